@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.22)
+project(gabortrace VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Portable x86-64 baseline: no -march=native. Wider SIMD is chosen at run time
+# (GCC target_clones in the noise kernels; Embree dispatches on its own).
+# -ffp-contract=off: no silent FMA contraction, so every ISA path rounds alike.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+
+option(GABORTRACE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GABORTRACE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(src)
+
+if(GABORTRACE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GABORTRACE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

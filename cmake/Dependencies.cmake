@@ -1,0 +1,31 @@
+# Finds every third-party package once and mends the known quirks of Debian 12's
+# CMake configs, so the layers below can link plain targets.
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
+find_package(OpenMesh REQUIRED)         # target `OpenMeshCore` (no namespace)
+find_package(TinyGLTF REQUIRED)         # target TinyGLTF::TinyGLTF (shared lib, no IMPLEMENTATION)
+
+# Debian's OpenImageIO targets list /usr/include/opencv4, which does not exist
+# unless OpenCV's headers are installed; CMake refuses missing include dirs.
+foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  if(TARGET ${_oiio_target})
+    get_target_property(_dirs ${_oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_dirs)
+      list(FILTER _dirs EXCLUDE REGEX "opencv4")
+      set_target_properties(${_oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_dirs}")
+    endif()
+  endif()
+endforeach()
+
+if(GABORTRACE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(GABORTRACE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

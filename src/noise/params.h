@@ -1,0 +1,71 @@
+// Parameters of a Gabor noise: spectral bands (Sec. 2.4, 3.1, 3.2), their linear
+// combination (Sec. 3.3), the evaluation mode and the seeding. Plain data, validated by
+// validate() with JSON-pointer-style field paths so every front end reports alike.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gabor {
+
+enum class BandType : uint8_t {
+  Anisotropic,  // fixed F0, w0 (Eq. 8)
+  Isotropic,    // fixed F0, w0 uniform on [0, 2pi) per impulse (Eq. 11)
+  Sector,       // F0 uniform on [F0min, F0max), w0 uniform on [w0min, w0max) (Sec. 3.2)
+};
+
+enum class EvalMode : uint8_t {
+  Classic,  // the paper exactly: Poisson count per cell, weights U[-1, 1], hard cut-off
+  Fast,     // Tavernier et al. 2019: fixed count per cell, weights +-1, optional C1 window
+};
+
+struct Band {
+  BandType type = BandType::Anisotropic;
+  float F0min = 0.0625f, F0max = 0.0625f;  // cycles per unit length
+  float w0min = 0.785398163f, w0max = 0.785398163f;  // radians
+
+  static Band anisotropic(float F0, float w0) { return {BandType::Anisotropic, F0, F0, w0, w0}; }
+  static Band isotropic(float F0) { return {BandType::Isotropic, F0, F0, 0.0f, 6.283185307f}; }
+  static Band sector(float F0lo, float F0hi, float w0lo, float w0hi) {
+    return {BandType::Sector, F0lo, F0hi, w0lo, w0hi};
+  }
+};
+
+struct LayerParams {
+  float weight = 1.0f;     // coefficient in the linear combination
+  float K = 1.0f;          // kernel magnitude (Eq. 6)
+  float a = 0.05f;         // envelope width / bandwidth (Eq. 6)
+  float impulses = 64.0f;  // expected impulses per kernel area pi r^2 (Sec. 4)
+  Band band;
+};
+
+struct NoiseParams {
+  std::vector<LayerParams> layers{LayerParams{}};
+  EvalMode mode = EvalMode::Classic;
+  uint32_t seed = 0;       // global seed offset o (Sec. 4); each layer derives its own
+  uint32_t period = 0;     // periodic seeding with this many cells per tile (Eq. 16); 0 = off
+  float tileSize = 0.0f;   // alternative to period: exact spatial period in units; 0 = off
+  float cutoff = 0.05f;    // envelope value (relative to K) at the truncation radius
+  bool window = false;     // fast mode: C1 window (1 - d^2/r^2)^2 on the envelope
+  bool stratified = false; // fast mode: impulses jittered on an m x m grid in each cell
+};
+
+// Thrown for invalid parameters; `field` is a JSON pointer such as "/layers/0/a".
+class ParamError : public std::invalid_argument {
+ public:
+  ParamError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// Throws ParamError for NaN/inf, non-positive sizes, empty ranges, absurd densities.
+void validate(const NoiseParams& params);
+
+const char* toString(BandType t);
+const char* toString(EvalMode m);
+
+}  // namespace gabor

@@ -1,0 +1,59 @@
+// Per-cell seeds (Sec. 4, Eq. 16): every cell owns a freshly seeded generator, so the
+// noise is a pure function of position and the global offset.
+#pragma once
+#include <cstdint>
+
+namespace gabor {
+
+// Spreads the 32 bits of v to the even bits of a 64-bit word.
+constexpr uint64_t spreadBits32(uint32_t v) {
+  uint64_t x = v;
+  x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
+  x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
+  x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
+  x = (x | (x << 2)) & 0x3333333333333333ull;
+  x = (x | (x << 1)) & 0x5555555555555555ull;
+  return x;
+}
+
+// Morton (Z-order) code of a cell with full 32 bits per axis. Signed cell indices are
+// biased by 2^31 so negative cells get distinct codes.
+constexpr uint64_t morton2(int32_t i, int32_t j) {
+  const uint32_t u = uint32_t(i) ^ 0x80000000u;
+  const uint32_t v = uint32_t(j) ^ 0x80000000u;
+  return spreadBits32(u) | (spreadBits32(v) << 1);
+}
+
+// The generator state is 32 bits, so the 64-bit Morton code must be folded. The authors'
+// code truncates to 16 bits per axis, which makes the noise repeat every 2^16 cells; we
+// keep the low word (Morton order for nearby cells) and mix the high word into it, so
+// cells 2^16 apart (or any power of two up to 2^32) get unrelated seeds.
+constexpr uint32_t foldMorton(uint64_t m) {
+  const uint32_t lo = uint32_t(m);
+  uint32_t hi = uint32_t(m >> 32);
+  hi ^= hi >> 16;
+  hi *= 0x7feb352du;
+  hi ^= hi >> 15;
+  hi *= 0x846ca68bu;
+  hi ^= hi >> 16;
+  return lo ^ hi;
+}
+
+constexpr uint32_t nonperiodicSeed2(int32_t i, int32_t j, uint32_t offset) {
+  const uint32_t s = foldMorton(morton2(i, j)) + offset;
+  return s == 0 ? 1u : s;
+}
+
+constexpr int32_t positiveMod(int32_t v, int32_t p) {
+  const int32_t m = v % p;
+  return m < 0 ? m + p : m;
+}
+
+// Eq. 16: row-major enumeration of the P x P tile of cells, plus the offset.
+constexpr uint32_t periodicSeed2(int32_t i, int32_t j, uint32_t period, uint32_t offset) {
+  const int32_t p = int32_t(period);
+  const uint32_t s = uint32_t(positiveMod(j, p)) * period + uint32_t(positiveMod(i, p)) + offset;
+  return s == 0 ? 1u : s;
+}
+
+}  // namespace gabor
