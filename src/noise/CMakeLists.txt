@@ -6,3 +6,6 @@ add_library(gt_noise STATIC
 )
 target_include_directories(gt_noise PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(gt_noise PUBLIC cxx_std_17)
+# Lets GCC if-convert the branch-free selects in fast_math.h so the kernel loops
+# vectorise; no result changes (we never rely on FP exceptions).
+target_compile_options(gt_noise PRIVATE -fno-trapping-math)

@@ -17,6 +17,7 @@ struct ValueGrad2 {
 // Per-layer constants, precomputed once so the inner loop does no needless work. This is
 // the whole state of one noise realisation: a few dozen bytes, as in the paper (32).
 struct Layer2D {
+  double expNegMean;   // exp(-expected impulses per cell), for Knuth's sampler (classic)
   float weight;        // linear-combination coefficient
   float K;             // magnitude
   float piA2;          // pi a^2 (envelope exponent)
@@ -26,7 +27,6 @@ struct Layer2D {
   float invCellSize;
   float F0min, F0range;  // F0 = F0min + F0range * U
   float w0min, w0range;  // w0 = w0min + w0range * U
-  float expNegMean;    // exp(-impulses per cell), for Knuth's Poisson sampler (classic)
   uint32_t offset;     // seed offset o of this layer
   uint32_t period;     // cells per tile, 0 = nonperiodic
   uint16_t fixedCount; // impulses per cell in fast mode

@@ -56,4 +56,19 @@ constexpr uint32_t periodicSeed2(int32_t i, int32_t j, uint32_t period, uint32_t
   return s == 0 ? 1u : s;
 }
 
+// Neighbouring cells get consecutive seeds (Morton order, Eq. 16), and a multiplicative
+// LCG maps seeds s and s + 1 to states that differ by the constant a^k at every draw k:
+// the impulses of adjacent cells are then correlated, which biases the variance by
+// several percent (measured: +3.6 % at 16 impulses, up to 25 % with fixed counts). A
+// bijective mixer (Wellons' lowbias32) applied to the seed before it starts the
+// generator removes the correlation and keeps seeds distinct; never returns 0.
+constexpr uint32_t scrambleSeed(uint32_t s) {
+  s ^= s >> 16;
+  s *= 0x7feb352du;
+  s ^= s >> 15;
+  s *= 0x846ca68bu;
+  s ^= s >> 16;
+  return s == 0 ? 1u : s;
+}
+
 }  // namespace gabor

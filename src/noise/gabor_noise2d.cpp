@@ -1,0 +1,385 @@
+#include "noise/gabor_noise2d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "noise/fast_math.h"
+#include "noise/impulses.h"
+#include "noise/spectrum.h"
+
+namespace gabor {
+namespace {
+
+constexpr float kTwoPi = 6.28318530717958648f;
+
+// Per-call constants of one layer in cell units (the evaluator works in the frame of the
+// cell holding the point, which keeps precision far from the origin).
+struct LayerFrame {
+  float piA2;       // pi a^2 cell^2
+  float radius2;    // r^2 / cell^2
+  float invRadius2;
+  float fx, fy;     // 2 pi F0 cell (cos w0, sin w0) when F0 and w0 are fixed
+  float twoPiCell;  // 2 pi cell
+  uint32_t skipMul;
+  bool fixedFrequency;
+  bool window;
+
+  explicit LayerFrame(const Layer2D& L) {
+    const float c = L.cellSize;
+    piA2 = L.piA2 * c * c;
+    radius2 = L.radius2 * L.invCellSize * L.invCellSize;
+    invRadius2 = 1.0f / radius2;
+    twoPiCell = kTwoPi * c;
+    fixedFrequency = !(L.flags & (GaborNoise2D::kFlagRandomF0 | GaborNoise2D::kFlagRandomW0));
+    fx = twoPiCell * L.F0min * std::cos(L.w0min);
+    fy = twoPiCell * L.F0min * std::sin(L.w0min);
+    skipMul = Prng::multiplierPower(detail::drawsAfterPosition(L.flags));
+    window = (L.flags & GaborNoise2D::kFlagWindow) != 0;
+  }
+
+  void frequency(float F0, float w0, float& ox, float& oy) const {
+    if (fixedFrequency) {
+      ox = fx;
+      oy = fy;
+    } else {
+      ox = twoPiCell * F0 * std::cos(w0);
+      oy = twoPiCell * F0 * std::sin(w0);
+    }
+  }
+};
+
+// Deterministic summation: eight partial sums by index mod 8, combined pairwise. Both
+// evaluators add terms in this same order, so single and batch results are bit-equal.
+struct Sum8 {
+  float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  void add(unsigned index, float v) { p[index & 7u] += v; }
+  float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
+};
+
+// One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
+// The optional C1 window (1 - d^2/r^2)^2 vanishes with its derivative at r.
+template <bool kWindow>
+inline float kernelValue(float piA2, float invRadius2, float amp, float d2, float phase) {
+  float s, c;
+  fastmath::sinCos(phase, s, c);
+  float v = amp * fastmath::expNonPositive(-piA2 * d2) * c;
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    v *= t * t;
+  }
+  return v;
+}
+
+inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) {
+  return F.window ? kernelValue<true>(F.piA2, F.invRadius2, amp, d2, phase)
+                  : kernelValue<false>(F.piA2, F.invRadius2, amp, d2, phase);
+}
+
+// Cached impulses of the 3x3 neighbourhood of one cell, struct-of-arrays.
+struct Neighbourhood {
+  int32_t ci = 0, cj = 0;
+  bool valid = false;
+  std::vector<float> x, y, amp, fx, fy;
+  void clear() { x.clear(); y.clear(); amp.clear(); fx.clear(); fy.clear(); }
+};
+
+// Impulses within the radius of one point, compacted so exp/cos run only on them.
+struct Compact {
+  std::vector<float> d2, phase, amp, dx, dy, fx, fy, term, gx, gy;
+  void reserve(std::size_t n) {
+    for (auto* v : {&d2, &phase, &amp, &dx, &dy, &fx, &fy, &term, &gx, &gy})
+      if (v->size() < n) v->resize(n);
+  }
+};
+
+void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, int32_t cj) {
+  h.clear();
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di)
+      detail::forEachImpulse(
+          L, ci + di, cj + dj, float(di), float(dj), F.skipMul, [](float, float) { return true; },
+          [&](float x, float y, float w, float F0, float w0) {
+            float fx, fy;
+            F.frequency(F0, w0, fx, fy);
+            h.x.push_back(x);
+            h.y.push_back(y);
+            h.amp.push_back(L.K * w);
+            h.fx.push_back(fx);
+            h.fy.push_back(fy);
+          });
+  h.ci = ci;
+  h.cj = cj;
+  h.valid = true;
+}
+
+// Gathers the impulses within the radius of (lx, ly) (cell units) into c; returns count.
+std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
+  const std::size_t n = h.x.size();
+  c.reserve(n);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = lx - h.x[i], dy = ly - h.y[i];
+    const float d2 = dx * dx + dy * dy;
+    // Branch-free compaction: always write, advance only when inside.
+    c.d2[m] = d2;
+    c.dx[m] = dx;
+    c.dy[m] = dy;
+    c.amp[m] = h.amp[i];
+    c.fx[m] = h.fx[i];
+    c.fy[m] = h.fy[i];
+    m += d2 < F.radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+template <bool kWindow>
+inline void kernelTermsLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                            const float* __restrict dx, const float* __restrict dy, const float* __restrict amp,
+                            const float* __restrict fx, const float* __restrict fy, float* __restrict term) {
+  for (std::size_t i = 0; i < n; ++i)
+    term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], fx[i] * dx[i] + fy[i] * dy[i]);
+}
+
+// The vectorisable inner loops, cloned for AVX2 and dispatched at run time (the default
+// clone is plain x86-64 SSE2). Same arithmetic in every clone: identical results.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* dx, const float* dy,
+                 const float* amp, const float* fx, const float* fy, float* term) {
+  if (F.window)
+    kernelTermsLoop<true>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term);
+  else
+    kernelTermsLoop<false>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term);
+}
+
+// Gradient with respect to the point, in cell units (the caller divides by the cell size):
+// d/dx [e(d2) cos(phase) W(d2)] = e W (-2 pi a^2 dx cos - fx sin) + e cos W' 2 dx.
+template <bool kWindow>
+inline void kernelValueGrad(float piA2, float invRadius2, float amp, float d2, float dx, float dy, float fx,
+                            float fy, float& v, float& gx, float& gy) {
+  float s, c;
+  fastmath::sinCos(fx * dx + fy * dy, s, c);
+  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
+  float win = 1.0f, dwin = 0.0f;  // W and dW/d(d2)
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    win = t * t;
+    dwin = -2.0f * t * invRadius2;
+  }
+  const float radial = -2.0f * piA2 * c * win + 2.0f * c * dwin;
+  v = e * c * win;
+  gx = e * (radial * dx - s * fx * win);
+  gy = e * (radial * dy - s * fy * win);
+}
+
+inline void kernelValueGrad(const LayerFrame& F, float amp, float d2, float dx, float dy, float fx, float fy,
+                            float& v, float& gx, float& gy) {
+  if (F.window)
+    kernelValueGrad<true>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
+  else
+    kernelValueGrad<false>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
+}
+
+template <bool kWindow>
+inline void kernelTermsGradLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                                const float* __restrict dx, const float* __restrict dy,
+                                const float* __restrict amp, const float* __restrict fx,
+                                const float* __restrict fy, float* __restrict term, float* __restrict gx,
+                                float* __restrict gy) {
+  for (std::size_t i = 0; i < n; ++i) {
+    float v, x, y;
+    kernelValueGrad<kWindow>(piA2, invRadius2, amp[i], d2[i], dx[i], dy[i], fx[i], fy[i], v, x, y);
+    term[i] = v;
+    gx[i] = x;
+    gy[i] = y;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void kernelTermsGrad(const LayerFrame& F, std::size_t n, const float* d2, const float* dx, const float* dy,
+                     const float* amp, const float* fx, const float* fy, float* term, float* gx, float* gy) {
+  if (F.window)
+    kernelTermsGradLoop<true>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
+  else
+    kernelTermsGradLoop<false>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
+}
+
+inline void cellOf(const Layer2D& L, float x, float y, int32_t& ci, int32_t& cj, float& lx, float& ly) {
+  const float u = x * L.invCellSize, v = y * L.invCellSize;
+  const float fu = std::floor(u), fv = std::floor(v);
+  ci = int32_t(fu);
+  cj = int32_t(fv);
+  lx = u - fu;
+  ly = v - fv;
+}
+
+// Layer offsets: layer 0 uses the seed itself (the paper's offset o); further layers get
+// well-separated offsets so their realisations are independent.
+uint32_t layerOffset(uint32_t seed, std::size_t k) {
+  uint32_t h = uint32_t(k) * 0x9E3779B9u;
+  h ^= h >> 16;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  return seed + (k ? h : 0u);
+}
+
+// Single-point evaluation of one layer, culling during generation. Terms are summed in
+// the same (generation, mod-8) order as the batch path.
+template <bool kGrad>
+void evaluateLayerPoint(const Layer2D& L, float x, float y, float& v, float& gx, float& gy) {
+  const LayerFrame F(L);
+  int32_t ci, cj;
+  float lx, ly;
+  cellOf(L, x, y, ci, cj, lx, ly);
+  Sum8 sv, sx, sy;
+  unsigned index = 0;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      float dxk = 0, dyk = 0, d2k = 0;
+      detail::forEachImpulse(
+          L, ci + di, cj + dj, float(di), float(dj), F.skipMul,
+          [&](float px, float py) {
+            dxk = lx - px;
+            dyk = ly - py;
+            d2k = dxk * dxk + dyk * dyk;
+            return d2k < F.radius2;
+          },
+          [&](float, float, float w, float F0, float w0) {
+            float fx, fy;
+            F.frequency(F0, w0, fx, fy);
+            const float amp = L.K * w;
+            if constexpr (kGrad) {
+              float tv, tx, ty;
+              kernelValueGrad(F, amp, d2k, dxk, dyk, fx, fy, tv, tx, ty);
+              sv.add(index, tv);
+              sx.add(index, tx);
+              sy.add(index, ty);
+            } else {
+              sv.add(index, kernelValue(F, amp, d2k, fx * dxk + fy * dyk));
+            }
+            ++index;
+          });
+    }
+  v = sv.total();
+  gx = sx.total() * L.invCellSize;
+  gy = sy.total() * L.invCellSize;
+}
+
+}  // namespace
+
+GaborNoise2D::GaborNoise2D(const NoiseParams& params) : params_(params) {
+  validate(params_);
+  const bool fast = params_.mode == EvalMode::Fast;
+  for (std::size_t k = 0; k < params_.layers.size(); ++k) {
+    const LayerParams& lp = params_.layers[k];
+    const LayerGrid g = layerGrid(lp, params_, k);
+    Layer2D L{};
+    L.weight = lp.weight;
+    L.K = lp.K;
+    L.piA2 = float(M_PI * double(lp.a) * double(lp.a));
+    L.radius2 = float(g.radius * g.radius);
+    L.invRadius2 = float(1.0 / (g.radius * g.radius));
+    L.cellSize = float(g.cellSize);
+    L.invCellSize = float(1.0 / g.cellSize);
+    L.F0min = lp.band.F0min;
+    L.F0range = lp.band.F0max - lp.band.F0min;
+    L.w0min = lp.band.w0min;
+    L.w0range = lp.band.w0max - lp.band.w0min;
+    L.expNegMean = std::exp(-g.meanPerCell);  // > 0: layerGrid caps the mean at 700
+    L.offset = layerOffset(params_.seed, k);
+    L.period = g.period;
+    L.fixedCount = uint16_t(g.fixedCount);
+    L.strata = uint8_t(g.strata);
+    L.flags = 0;
+    if (fast) L.flags |= kFlagFast;
+    if (fast && params_.window) L.flags |= kFlagWindow;
+    const BandType t = lp.band.type;
+    if (t == BandType::Sector && L.F0range > 0.0f) L.flags |= kFlagRandomF0;
+    if (t == BandType::Isotropic || (t == BandType::Sector && L.w0range > 0.0f)) L.flags |= kFlagRandomW0;
+    if (t == BandType::Isotropic) {
+      L.w0min = 0.0f;
+      L.w0range = float(2.0 * M_PI);
+    }
+    if (t == BandType::Isotropic || t == BandType::Anisotropic) L.F0range = 0.0f;
+    layers_.push_back(L);
+  }
+  variance_ = noiseVariance(params_);
+}
+
+double GaborNoise2D::sigma() const { return std::sqrt(variance_); }
+
+float GaborNoise2D::evaluate(float x, float y) const {
+  float total = 0.0f;
+  for (const Layer2D& L : layers_) {
+    float v, gx, gy;
+    evaluateLayerPoint<false>(L, x, y, v, gx, gy);
+    total += L.weight * v;
+  }
+  return total;
+}
+
+ValueGrad2 GaborNoise2D::evaluateGrad(float x, float y) const {
+  ValueGrad2 r;
+  for (const Layer2D& L : layers_) {
+    float v, gx, gy;
+    evaluateLayerPoint<true>(L, x, y, v, gx, gy);
+    r.value += L.weight * v;
+    r.dx += L.weight * gx;
+    r.dy += L.weight * gy;
+  }
+  return r;
+}
+
+namespace {
+
+template <bool kGrad, class Out>
+void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, Out&& out) {
+  std::vector<Neighbourhood> hoods(layers.size());
+  std::vector<LayerFrame> frames;
+  frames.reserve(layers.size());
+  for (const Layer2D& L : layers) frames.emplace_back(L);
+  Compact c;
+  for (std::size_t p = 0; p < n; ++p) {
+    ValueGrad2 r;
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      const Layer2D& L = layers[k];
+      const LayerFrame& F = frames[k];
+      int32_t ci, cj;
+      float lx, ly;
+      cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
+      Neighbourhood& h = hoods[k];
+      if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
+      const std::size_t m = cull(h, F, lx, ly, c);
+      Sum8 sv, sx, sy;
+      if constexpr (kGrad) {
+        kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
+                        c.term.data(), c.gx.data(), c.gy.data());
+        for (std::size_t i = 0; i < m; ++i) {
+          sv.add(unsigned(i), c.term[i]);
+          sx.add(unsigned(i), c.gx[i]);
+          sy.add(unsigned(i), c.gy[i]);
+        }
+        r.dx += L.weight * (sx.total() * L.invCellSize);
+        r.dy += L.weight * (sy.total() * L.invCellSize);
+      } else {
+        kernelTerms(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
+                    c.term.data());
+        for (std::size_t i = 0; i < m; ++i) sv.add(unsigned(i), c.term[i]);
+      }
+      r.value += L.weight * sv.total();
+    }
+    out(p, r);
+  }
+}
+
+}  // namespace
+
+void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::size_t n) const {
+  evaluateBatch<false>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
+}
+
+void GaborNoise2D::evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const {
+  evaluateBatch<true>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r; });
+}
+
+}  // namespace gabor

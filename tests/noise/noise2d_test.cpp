@@ -1,0 +1,222 @@
+// Evaluation of 2D Gabor noise: against an independent double-precision implementation
+// of the paper's algorithm, determinism, periodicity, gradients, fast math, parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "noise/fast_math.h"
+#include "noise/gabor_noise2d.h"
+#include "noise/prng.h"
+#include "noise/seeding.h"
+#include "noise/spectrum.h"
+
+using namespace gabor;
+
+namespace {
+
+// Straight from Sec. 4 and Eq. 6 (plus our seed scrambling, seeding.h), in double
+// precision with std::exp / std::cos: the
+// classic anisotropic or isotropic noise of layer 0 with cell size r.
+double referenceNoise(const NoiseParams& p, double x, double y) {
+  const LayerParams& l = p.layers[0];
+  const double r = truncationRadius(l.a, p.cutoff);
+  const double mean = l.impulses / M_PI;  // N / pi impulses per cell
+  const int ci = int(std::floor(x / r)), cj = int(std::floor(y / r));
+  double sum = 0;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      Prng rng(scrambleSeed(nonperiodicSeed2(ci + di, cj + dj, p.seed)));
+      const unsigned n = rng.poisson(std::exp(-mean));
+      for (unsigned k = 0; k < n; ++k) {
+        const double px = (ci + di + rng.uniform()) * r, py = (cj + dj + rng.uniform()) * r;
+        const double w = 2.0 * rng.uniform() - 1.0;
+        const double w0 = l.band.type == BandType::Isotropic ? 2.0 * M_PI * rng.uniform() : l.band.w0min;
+        const double dx = x - px, dy = y - py;
+        if (dx * dx + dy * dy >= r * r) continue;
+        sum += w * l.K * std::exp(-M_PI * l.a * l.a * (dx * dx + dy * dy)) *
+               std::cos(2.0 * M_PI * l.band.F0min * (dx * std::cos(w0) + dy * std::sin(w0)));
+      }
+    }
+  return sum;
+}
+
+NoiseParams defaults(BandType type = BandType::Anisotropic) {
+  NoiseParams p;
+  p.seed = 31337u;
+  if (type == BandType::Isotropic) p.layers[0].band = Band::isotropic(0.0625f);
+  return p;
+}
+
+}  // namespace
+
+TEST(GaborNoise2D, MatchesReferenceImplementation) {
+  for (BandType type : {BandType::Anisotropic, BandType::Isotropic}) {
+    const NoiseParams p = defaults(type);
+    const GaborNoise2D noise(p);
+    std::mt19937 gen(5);
+    std::uniform_real_distribution<float> u(-300.0f, 300.0f);
+    double worst = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const float x = u(gen), y = u(gen);
+      worst = std::max(worst, std::abs(noise.evaluate(x, y) - referenceNoise(p, x, y)));
+    }
+    // Float positions and the fast exp/cos differ from double by ~1e-6 per term; with
+    // ~20 terms of magnitude <= 1 the sum can move by ~1e-4. Impulses exactly at the
+    // cut-off may flip in or out, worth at most K * cutoff = 0.05: none of 2000 do.
+    EXPECT_LT(worst, 1e-3) << toString(type);
+  }
+}
+
+TEST(GaborNoise2D, SamePointSameValueAndBatchEqualsSingle) {
+  for (EvalMode mode : {EvalMode::Classic, EvalMode::Fast}) {
+    NoiseParams p = defaults(BandType::Isotropic);
+    p.mode = mode;
+    p.layers.push_back(LayerParams{0.5f, 1.0f, 0.08f, 32.0f, Band::sector(0.05f, 0.1f, 0.0f, 1.0f)});
+    const GaborNoise2D a(p), b(p);
+    std::vector<float> xs, ys;
+    for (int i = 0; i < 300; ++i) {
+      xs.push_back(-50.0f + 0.7f * i);
+      ys.push_back(13.0f + 0.05f * i * (i % 7));
+    }
+    std::vector<float> batch(xs.size());
+    std::vector<ValueGrad2> grads(xs.size());
+    a.evaluate(xs.data(), ys.data(), batch.data(), xs.size());
+    a.evaluateGrad(xs.data(), ys.data(), grads.data(), xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const float v = a.evaluate(xs[i], ys[i]);
+      ASSERT_EQ(v, b.evaluate(xs[i], ys[i]));
+      ASSERT_EQ(v, batch[i]) << i;  // bit-identical: same impulses, same summation order
+      ASSERT_EQ(v, grads[i].value) << i;
+      const ValueGrad2 g = a.evaluateGrad(xs[i], ys[i]);
+      ASSERT_EQ(g.dx, grads[i].dx);
+      ASSERT_EQ(g.dy, grads[i].dy);
+    }
+  }
+}
+
+TEST(GaborNoise2D, SeedChangesTheRealisation) {
+  NoiseParams p = defaults();
+  const GaborNoise2D a(p);
+  p.seed += 1;
+  const GaborNoise2D b(p);
+  int differ = 0;
+  for (int i = 0; i < 100; ++i) differ += a.evaluate(3.0f * i, 1.0f) != b.evaluate(3.0f * i, 1.0f);
+  EXPECT_GT(differ, 95);
+}
+
+TEST(GaborNoise2D, PeriodicNoiseTiles) {
+  NoiseParams p = defaults(BandType::Isotropic);
+  p.period = 5;
+  const GaborNoise2D cells(p);
+  const float P = 5 * cells.layers()[0].cellSize;
+  p.period = 0;
+  p.tileSize = 256.0f;
+  const GaborNoise2D tile(p);
+  for (int i = 0; i < 200; ++i) {
+    const float x = 1.3f * i, y = 0.7f * i + 2.0f;
+    // The same impulses relative to the point; only float rounding of the cell-local
+    // coordinate differs (~1e-5 cell), far below the noise's sigma of ~0.3.
+    EXPECT_NEAR(cells.evaluate(x, y), cells.evaluate(x + P, y - 2 * P), 1e-3);
+    EXPECT_NEAR(tile.evaluate(x, y), tile.evaluate(x + 256.0f, y + 256.0f), 1e-3);
+  }
+}
+
+TEST(GaborNoise2D, GradientMatchesFiniteDifferences) {
+  // The windowed fast mode is C1, so central differences converge everywhere.
+  for (BandType type : {BandType::Anisotropic, BandType::Isotropic}) {
+    NoiseParams p = defaults(type);
+    p.mode = EvalMode::Fast;
+    p.window = true;
+    const GaborNoise2D noise(p);
+    std::mt19937 gen(9);
+    std::uniform_real_distribution<float> u(-100.0f, 100.0f);
+    // Gradient scale: sigma times the largest spatial frequency (2 pi F0 + envelope).
+    const double scale = noise.sigma() * 2 * M_PI * (0.0625 + 0.05);
+    for (int i = 0; i < 300; ++i) {
+      const float x = u(gen), y = u(gen), h = 1e-2f;
+      const ValueGrad2 g = noise.evaluateGrad(x, y);
+      const double fdx = (double(noise.evaluate(x + h, y)) - noise.evaluate(x - h, y)) / (2 * h);
+      const double fdy = (double(noise.evaluate(x, y + h)) - noise.evaluate(x, y - h)) / (2 * h);
+      // Central-difference error ~h^2 f''' / 6 ~ 1e-4 scale; float noise values ~1e-6
+      // over 2h = 0.02 add ~1e-4 absolute. Tolerance: 2% of the gradient scale.
+      EXPECT_NEAR(g.dx, fdx, 0.02 * scale) << i;
+      EXPECT_NEAR(g.dy, fdy, 0.02 * scale) << i;
+    }
+  }
+}
+
+TEST(GaborNoise2D, WindowMakesNoiseContinuousAtTheCutoff) {
+  NoiseParams p = defaults();
+  p.mode = EvalMode::Fast;
+  const GaborNoise2D hard(p);
+  p.window = true;
+  const GaborNoise2D smooth(p);
+  // Largest jump between points 1e-3 apart: the hard cut-off jumps by up to ~K * 0.05
+  // where an impulse crosses r; the window's C1 noise moves by ~gradient * 1e-3.
+  double jumpHard = 0, jumpSmooth = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const float x = 0.05f * i, y = 3.0f;
+    jumpHard = std::max(jumpHard, double(std::abs(hard.evaluate(x + 1e-3f, y) - hard.evaluate(x, y))));
+    jumpSmooth = std::max(jumpSmooth, double(std::abs(smooth.evaluate(x + 1e-3f, y) - smooth.evaluate(x, y))));
+  }
+  EXPECT_GT(jumpHard, 5e-3);
+  EXPECT_LT(jumpSmooth, 2e-3);
+}
+
+TEST(GaborNoise2D, StateIsSmall) {
+  EXPECT_LE(sizeof(Layer2D), 64u);
+}
+
+TEST(FastMath, ExpAndSinCosMatchStd) {
+  double worstExp = 0, worstTrig = 0;
+  for (int i = 0; i <= 100000; ++i) {
+    const float x = -20.0f * i / 100000.0f;
+    worstExp = std::max(worstExp, std::abs(fastmath::expNonPositive(x) / std::exp(double(x)) - 1.0));
+    const float a = -400.0f + 800.0f * i / 100000.0f;
+    float s, c;
+    fastmath::sinCos(a, s, c);
+    worstTrig = std::max({worstTrig, std::abs(s - std::sin(double(a))), std::abs(c - std::cos(double(a)))});
+  }
+  EXPECT_LT(worstExp, 3e-7);   // a few float ulps (measured 1e-7)
+  EXPECT_LT(worstTrig, 5e-7);  // Cody-Waite reduction keeps ~2 ulps up to |a| = 400
+  EXPECT_EQ(fastmath::expNonPositive(-100.0f), 0.0f);
+  EXPECT_EQ(fastmath::expNonPositive(0.0f), 1.0f);
+}
+
+TEST(Params, InvalidValuesNameTheirField) {
+  auto fieldOf = [](NoiseParams p) {
+    try {
+      GaborNoise2D n(p);
+    } catch (const ParamError& e) {
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  NoiseParams p;
+  p.layers[0].a = std::nanf("");
+  EXPECT_EQ(fieldOf(p), "/layers/0/a");
+  p = NoiseParams{};
+  p.layers.push_back(LayerParams{});
+  p.layers[1].impulses = -3;
+  EXPECT_EQ(fieldOf(p), "/layers/1/impulses");
+  p = NoiseParams{};
+  p.layers[0].impulses = 1e9f;
+  EXPECT_EQ(fieldOf(p), "/layers/0/impulses");
+  p = NoiseParams{};
+  p.cutoff = 1.5f;
+  EXPECT_EQ(fieldOf(p), "/cutoff");
+  p = NoiseParams{};
+  p.window = true;  // classic mode has no window
+  EXPECT_EQ(fieldOf(p), "/window");
+  p = NoiseParams{};
+  p.tileSize = 5.0f;  // smaller than r ~ 19.5
+  EXPECT_EQ(fieldOf(p), "/tile_size");
+  p = NoiseParams{};
+  p.layers[0].band = Band::sector(0.2f, 0.1f, 0.0f, 1.0f);
+  EXPECT_EQ(fieldOf(p), "/layers/0/F0");
+  p = NoiseParams{};
+  p.layers.clear();
+  EXPECT_EQ(fieldOf(p), "/layers");
+}
