@@ -213,15 +213,11 @@ inline void cellOf(const Layer2D& L, float x, float y, int32_t& ci, int32_t& cj,
   ly = v - fv;
 }
 
-// Layer offsets: layer 0 uses the seed itself (the paper's offset o); further layers get
-// well-separated offsets so their realisations are independent.
-uint32_t layerOffset(uint32_t seed, std::size_t k) {
-  uint32_t h = uint32_t(k) * 0x9E3779B9u;
-  h ^= h >> 16;
-  h *= 0x85EBCA6Bu;
-  h ^= h >> 13;
-  return seed + (k ? h : 0u);
-}
+// Layer offsets o (Sec. 4) are derived from the user's seed by a bijective mixer rather
+// than used as given: with Eq. 16, offsets o and o + 1 make the same tile shifted by one
+// cell (and Morton seeds the same cells permuted), so seeds 1, 2, 3 would not be
+// independent realisations. Layer k mixes in k so layers are independent too.
+uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(seed + uint32_t(k) * 0x9E3779B9u); }
 
 // Single-point evaluation of one layer, culling during generation. Terms are summed in
 // the same (generation, mod-8) order as the batch path.
