@@ -54,6 +54,13 @@ struct LayerFrame {
 struct Sum8 {
   float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   void add(unsigned index, float v) { p[index & 7u] += v; }
+  // Adds v[0..n) as add(i, v[i]) would, eight lanes at a time.
+  void addAll(const float* v, std::size_t n) {
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+      for (unsigned k = 0; k < 8; ++k) p[k] += v[i + k];
+    for (unsigned k = 0; i < n; ++i, ++k) p[k] += v[i];
+  }
   float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
 };
 
@@ -87,8 +94,9 @@ struct Neighbourhood {
 // Impulses within the radius of one point, compacted so exp/cos run only on them.
 struct Compact {
   std::vector<float> d2, phase, amp, dx, dy, fx, fy, term, gx, gy;
+  std::vector<float> allD2, allPhase;  // value path: every impulse, before culling
   void reserve(std::size_t n) {
-    for (auto* v : {&d2, &phase, &amp, &dx, &dy, &fx, &fy, &term, &gx, &gy})
+    for (auto* v : {&d2, &phase, &amp, &dx, &dy, &fx, &fy, &term, &gx, &gy, &allD2, &allPhase})
       if (v->size() < n) v->resize(n);
   }
 };
@@ -113,15 +121,50 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
   h.valid = true;
 }
 
-// Gathers the impulses within the radius of (lx, ly) (cell units) into c; returns count.
+// Distance and phase of every impulse of the neighbourhood to (lx, ly), cell units.
+// Vectorised (cheap for all ~3 N impulses); exp/cos wait until after culling.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void distancesAndPhases(std::size_t n, float lx, float ly, const float* __restrict x, const float* __restrict y,
+                        const float* __restrict fx, const float* __restrict fy, float* __restrict d2,
+                        float* __restrict phase) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = lx - x[i], dy = ly - y[i];
+    d2[i] = dx * dx + dy * dy;
+    phase[i] = fx[i] * dx + fy[i] * dy;
+  }
+}
+
+// Value path: keeps the impulses within the radius of (lx, ly); returns their count.
 std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
+  const std::size_t n = h.x.size();
+  c.reserve(n);
+  distancesAndPhases(n, lx, ly, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), c.allD2.data(), c.allPhase.data());
+  const float* __restrict allD2 = c.allD2.data();
+  const float* __restrict allPhase = c.allPhase.data();
+  const float* __restrict allAmp = h.amp.data();
+  float* __restrict d2 = c.d2.data();
+  float* __restrict phase = c.phase.data();
+  float* __restrict amp = c.amp.data();
+  const float radius2 = F.radius2;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Branch-free compaction: always write, advance only when inside.
+    d2[m] = allD2[i];
+    phase[m] = allPhase[i];
+    amp[m] = allAmp[i];
+    m += allD2[i] < radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+// Gradient path: also keeps the offsets and frequencies.
+std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   const std::size_t n = h.x.size();
   c.reserve(n);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const float dx = lx - h.x[i], dy = ly - h.y[i];
     const float d2 = dx * dx + dy * dy;
-    // Branch-free compaction: always write, advance only when inside.
     c.d2[m] = d2;
     c.dx[m] = dx;
     c.dy[m] = dy;
@@ -135,21 +178,19 @@ std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly
 
 template <bool kWindow>
 inline void kernelTermsLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
-                            const float* __restrict dx, const float* __restrict dy, const float* __restrict amp,
-                            const float* __restrict fx, const float* __restrict fy, float* __restrict term) {
-  for (std::size_t i = 0; i < n; ++i)
-    term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], fx[i] * dx[i] + fy[i] * dy[i]);
+                            const float* __restrict phase, const float* __restrict amp, float* __restrict term) {
+  for (std::size_t i = 0; i < n; ++i) term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i]);
 }
 
 // The vectorisable inner loops, cloned for AVX2 and dispatched at run time (the default
 // clone is plain x86-64 SSE2). Same arithmetic in every clone: identical results.
 __attribute__((target_clones("arch=x86-64-v3", "default")))
-void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* dx, const float* dy,
-                 const float* amp, const float* fx, const float* fy, float* term) {
+void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
+                 float* term) {
   if (F.window)
-    kernelTermsLoop<true>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term);
+    kernelTermsLoop<true>(F.piA2, F.invRadius2, n, d2, phase, amp, term);
   else
-    kernelTermsLoop<false>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term);
+    kernelTermsLoop<false>(F.piA2, F.invRadius2, n, d2, phase, amp, term);
 }
 
 // Gradient with respect to the point, in cell units (the caller divides by the cell size):
@@ -345,22 +386,20 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
       cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
       Neighbourhood& h = hoods[k];
       if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
-      const std::size_t m = cull(h, F, lx, ly, c);
       Sum8 sv, sx, sy;
       if constexpr (kGrad) {
+        const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
         kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
                         c.term.data(), c.gx.data(), c.gy.data());
-        for (std::size_t i = 0; i < m; ++i) {
-          sv.add(unsigned(i), c.term[i]);
-          sx.add(unsigned(i), c.gx[i]);
-          sy.add(unsigned(i), c.gy[i]);
-        }
+        sv.addAll(c.term.data(), m);
+        sx.addAll(c.gx.data(), m);
+        sy.addAll(c.gy.data(), m);
         r.dx += L.weight * (sx.total() * L.invCellSize);
         r.dy += L.weight * (sy.total() * L.invCellSize);
       } else {
-        kernelTerms(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
-                    c.term.data());
-        for (std::size_t i = 0; i < m; ++i) sv.add(unsigned(i), c.term[i]);
+        const std::size_t m = cull(h, F, lx, ly, c);
+        kernelTerms(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data());
+        sv.addAll(c.term.data(), m);
       }
       r.value += L.weight * sv.total();
     }
