@@ -2,7 +2,7 @@
 add_library(gt_app STATIC
   noise_command.cpp
 )
-target_link_libraries(gt_app PUBLIC gt_noise gt_config gt_imageio CLI11::CLI11)
+target_link_libraries(gt_app PUBLIC gt_noise gt_config gt_imageio CLI11::CLI11 TBB::tbb)
 
 add_executable(gabortrace main.cpp)
 target_link_libraries(gabortrace PRIVATE gt_app)

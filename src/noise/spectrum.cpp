@@ -156,12 +156,12 @@ AnalyticSpectrum::AnalyticSpectrum(const NoiseParams& noise, bool exact) : exact
     L.w0min = lp.band.type == BandType::Isotropic ? 0.0 : lp.band.w0min;
     L.w0max = lp.band.type == BandType::Isotropic ? 2.0 * kPi : lp.band.w0max;
     if (exact) {
-      // Tabulate E(q) out to where the Gaussian part is ~1e-30 below its peak; the
-      // truncation's ringing there is below the cut-off squared times that.
+      // Tabulate E(q) to 12 a: the Gaussian part is gone by 5 a, but the hard cut's
+      // ringing (a sinc-like tail of relative size ~cutoff) shows on log plots further out.
       const double R = truncationRadius(lp.a, noise.cutoff);
       const bool win = noise.mode == EvalMode::Fast && noise.window;
-      const double qmax = 5.0 * lp.a;
-      const int n = 1024;
+      const double qmax = 12.0 * lp.a;
+      const int n = 2048;
       L.dq = qmax / (n - 1);
       L.envelope.resize(n);
       for (int i = 0; i < n; ++i) {

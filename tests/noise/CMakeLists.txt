@@ -6,3 +6,8 @@ gt_add_test_suite(gt_noise_tests
   spectrum_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
+
+# Periodograms need an FFT: OpenImageIO's, through the imageio layer (tests only; the
+# noise library itself stays dependency-free).
+gt_add_test_suite(gt_noise_periodogram_tests periodogram_test.cpp)
+target_link_libraries(gt_noise_periodogram_tests PRIVATE gt_noise gt_imageio)

@@ -1,0 +1,114 @@
+#include "imageio/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+
+#include "imageio/atomic_file.h"
+
+namespace gt::io {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+bool isFloatFormat(const std::string& formatName) {
+  return formatName == "openexr" || formatName == "tiff" || formatName == "hdr";
+}
+
+void checkShape(const std::string& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || image.channels <= 0)
+    throw IoError("cannot write '" + path + "': empty image (" + std::to_string(image.width) + "x" +
+                  std::to_string(image.height) + "x" + std::to_string(image.channels) + ")");
+  if (int(image.channelNames.size()) != image.channels)
+    throw IoError("cannot write '" + path + "': " + std::to_string(image.channels) + " channels but " +
+                  std::to_string(image.channelNames.size()) + " channel names");
+  const std::size_t expected =
+      std::size_t(image.width) * std::size_t(image.height) * std::size_t(image.channels);
+  if (image.pixels.size() != expected)
+    throw IoError("cannot write '" + path + "': pixel buffer holds " + std::to_string(image.pixels.size()) +
+                  " values, expected " + std::to_string(expected));
+}
+
+// 8-bit formats: clamp to [0,1] and round to nearest (NaN becomes 0). Done here rather
+// than left to OIIO so the quantisation is explicit and the same for every format.
+std::vector<uint8_t> quantise8(const std::vector<float>& pixels) {
+  std::vector<uint8_t> out(pixels.size());
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const float v = pixels[i];
+    const float c = std::isnan(v) ? 0.0f : std::min(1.0f, std::max(0.0f, v));
+    out[i] = uint8_t(std::lround(c * 255.0f));
+  }
+  return out;
+}
+
+}  // namespace
+
+void writeImage(const std::string& path, const Image& image) {
+  checkShape(path, image);
+  requireParentDirectory(path);
+  // Probe the format before touching the disk, so an unknown extension is a clear error.
+  {
+    auto probe = OIIO::ImageOutput::create(path);
+    if (!probe)
+      throw IoError("cannot write '" + path + "': no image format for extension '" + lowerExtension(path) +
+                    "' (" + OIIO::geterror() + ")");
+  }
+  writeAtomically(path, [&](const std::string& temp) {
+    auto out = OIIO::ImageOutput::create(temp);
+    if (!out) throw IoError("cannot write '" + path + "': " + OIIO::geterror());
+    const bool floatFormat = isFloatFormat(out->format_name());
+    OIIO::ImageSpec spec(image.width, image.height, image.channels,
+                         floatFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    spec.channelnames = image.channelNames;
+    // The alpha channel is whichever is named "A" (or none): OIIO would otherwise guess
+    // from the channel count and e.g. premultiply-treat a 2-channel image.
+    spec.alpha_channel = -1;
+    for (int c = 0; c < image.channels; ++c)
+      if (image.channelNames[c] == "A") spec.alpha_channel = c;
+    if (!floatFormat && image.channels > 4)
+      throw IoError("cannot write '" + path + "': " + std::to_string(image.channels) +
+                    " channels do not fit an 8-bit " + out->format_name() + " file (at most 4)");
+    if (!out->open(temp, spec))
+      throw IoError("cannot write '" + path + "': " + out->geterror());
+    bool ok;
+    if (floatFormat) {
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
+    } else {
+      const std::vector<uint8_t> bytes = quantise8(image.pixels);
+      ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    }
+    std::string message = ok ? std::string() : out->geterror();
+    if (!out->close() && ok) {
+      ok = false;
+      message = out->geterror();
+    }
+    if (!ok) throw IoError("cannot write '" + path + "': " + message);
+  });
+}
+
+Image readImage(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw IoError("cannot read '" + path + "': " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.depth > 1) throw IoError("cannot read '" + path + "': volume images are not supported");
+  Image image(spec.width, spec.height, spec.channelnames);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
+    const std::string message = in->geterror();
+    in->close();
+    throw IoError("cannot read '" + path + "': " + message);
+  }
+  in->close();
+  return image;
+}
+
+}  // namespace gt::io

@@ -1,0 +1,63 @@
+#include "imageio/periodogram.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "imageio/imagebuf_convert.h"
+
+namespace gt::io {
+
+Image periodogram(const Image& mono, double spacing) {
+  if (mono.width <= 0 || mono.height <= 0 || mono.channels <= 0)
+    throw std::invalid_argument("periodogram: empty image");
+  if (!(spacing > 0.0) || !std::isfinite(spacing))
+    throw std::invalid_argument("periodogram: spacing must be positive and finite");
+  const OIIO::ImageBuf src = toImageBuf(mono);
+  // OIIO's fft transforms channel 0 and returns the unitary DFT (scaled by 1/sqrt(W H)),
+  // so |U|^2 = |DFT|^2 / (W H) and S_hat = spacing^2 |U|^2.
+  OIIO::ImageBuf spectrum = OIIO::ImageBufAlgo::fft(src);
+  if (spectrum.has_error()) throw std::runtime_error("periodogram: OIIO fft failed: " + spectrum.geterror());
+  OIIO::ImageBuf centred =
+      OIIO::ImageBufAlgo::circular_shift(spectrum, mono.width / 2, mono.height / 2);
+  if (centred.has_error())
+    throw std::runtime_error("periodogram: OIIO circular_shift failed: " + centred.geterror());
+  const Image complex = fromImageBuf(centred);
+  Image psd(mono.width, mono.height, {"Y"});
+  const double scale = spacing * spacing;
+  for (std::size_t i = 0; i < psd.pixels.size(); ++i) {
+    const double re = complex.pixels[2 * i], im = complex.pixels[2 * i + 1];
+    psd.pixels[i] = float(scale * (re * re + im * im));
+  }
+  return psd;
+}
+
+std::vector<RadialBin> radialAverage(const Image& psd, double spacing, int bins) {
+  if (bins <= 0) throw std::invalid_argument("radialAverage: bins must be positive");
+  if (!(spacing > 0.0) || !std::isfinite(spacing))
+    throw std::invalid_argument("radialAverage: spacing must be positive and finite");
+  const double dfx = 1.0 / (psd.width * spacing), dfy = 1.0 / (psd.height * spacing);
+  const double fmax = 0.5 / spacing, width = fmax / bins;
+  std::vector<RadialBin> out(static_cast<std::size_t>(bins));
+  std::vector<double> sums(static_cast<std::size_t>(bins), 0.0);
+  for (int py = 0; py < psd.height; ++py) {
+    const double fy = (py - psd.height / 2) * dfy;
+    for (int px = 0; px < psd.width; ++px) {
+      const double fx = (px - psd.width / 2) * dfx;
+      const double fr = std::sqrt(fx * fx + fy * fy);
+      const int b = int(fr / width);
+      if (b >= bins) continue;
+      sums[b] += psd.at(px, py, 0);
+      out[b].samples++;
+    }
+  }
+  for (int b = 0; b < bins; ++b) {
+    out[b].frequency = (b + 0.5) * width;
+    out[b].meanPsd = out[b].samples ? sums[b] / out[b].samples : 0.0;
+  }
+  return out;
+}
+
+}  // namespace gt::io
