@@ -72,3 +72,38 @@ constexpr uint32_t scrambleSeed(uint32_t s) {
 }
 
 }  // namespace gabor
+
+namespace gabor {
+
+// Spreads the low 21 bits of v to every third bit of a 64-bit word.
+constexpr uint64_t spreadBits21(uint32_t v) {
+  uint64_t x = v & 0x1FFFFFu;
+  x = (x | (x << 32)) & 0x001F00000000FFFFull;
+  x = (x | (x << 16)) & 0x001F0000FF0000FFull;
+  x = (x | (x << 8)) & 0x100F00F00F00F00Full;
+  x = (x | (x << 4)) & 0x10C30C30C30C30C3ull;
+  x = (x | (x << 2)) & 0x1249249249249249ull;
+  return x;
+}
+
+// 3D Morton code with 21 bits per axis, cells biased by 2^20: unique for |i|, |j|,
+// |k| < 2^20, so 3D noise does not repeat within 2^20 cells either.
+constexpr uint64_t morton3(int32_t i, int32_t j, int32_t k) {
+  const uint32_t u = uint32_t(i + (1 << 20)), v = uint32_t(j + (1 << 20)), w = uint32_t(k + (1 << 20));
+  return spreadBits21(u) | (spreadBits21(v) << 1) | (spreadBits21(w) << 2);
+}
+
+constexpr uint32_t nonperiodicSeed3(int32_t i, int32_t j, int32_t k, uint32_t offset) {
+  const uint32_t s = foldMorton(morton3(i, j, k)) + offset;
+  return s == 0 ? 1u : s;
+}
+
+// Eq. 16 in 3D: row-major enumeration of the P x P x P tile.
+constexpr uint32_t periodicSeed3(int32_t i, int32_t j, int32_t k, uint32_t period, uint32_t offset) {
+  const int32_t p = int32_t(period);
+  const uint32_t s = (uint32_t(positiveMod(k, p)) * period + uint32_t(positiveMod(j, p))) * period +
+                     uint32_t(positiveMod(i, p)) + offset;
+  return s == 0 ? 1u : s;
+}
+
+}  // namespace gabor

@@ -4,6 +4,7 @@ gt_add_test_suite(gt_noise_tests
   noise2d_test.cpp
   statistics_test.cpp
   spectrum_test.cpp
+  surface_noise_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 

@@ -1,0 +1,77 @@
+// Setup-free surface noise (Sec. 5.1) with anisotropic filtering (Sec. 5.2).
+// At a surface point p with smooth normal n, the 3D Poisson impulses inside the cylinder
+// of radius r and height 2r around p along n are projected onto the tangent plane and
+// evaluated as 2D Gabor kernels there, weighted by 1 - |h| / r (h: distance to the
+// plane). No parameterisation, no set-up: any surface with normals will do.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "noise/filter.h"
+#include "noise/params.h"
+#include "noise/vec3.h"
+
+namespace gabor {
+
+// Where and how to evaluate: position, unit smooth normal, and the unit tangent t that
+// anisotropic kernels measure w0 from (towards b = n x t). For isotropic bands t only
+// sets the frame the result's gradient is expressed in.
+struct SurfacePoint {
+  Vec3 p, n, t;
+};
+
+// Position differentials per pixel (ray differentials), for filtering.
+struct Footprint {
+  Vec3 dpdx, dpdy;
+};
+
+struct SurfaceValueGrad {
+  float value = 0.0f;
+  Vec3 gradient;  // derivative along the tangent plane (world units), for bump mapping
+};
+
+class SurfaceGaborNoise {
+ public:
+  // The 2D description (bands, layers, mode) is reused as is; w0 is measured in the
+  // tangent plane from t. Throws ParamError like GaborNoise2D.
+  explicit SurfaceGaborNoise(const NoiseParams& params);
+
+  float evaluate(const SurfacePoint& s) const;
+  // Each kernel replaced by its filtered version (Eq. 22-23) for the Gaussian pixel
+  // filter of width sigma (pixels) carried by the footprint.
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const;
+  SurfaceValueGrad evaluateGrad(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f) const;
+
+  // Analytic variance (Eq. 9 with the projected density lambda, E[W^2] and
+  // E[(1 - |h|/r)^2] = 1/3), of the unfiltered and of the filtered noise at a footprint.
+  double variance() const { return variance_; }
+  double filteredVariance(const SurfacePoint& s, const Footprint& f, float sigma) const;
+  // Variance of the untruncated kernels (the reference the filtered variance is
+  // compared to; the truncation at r removes ~cutoff^2 of it).
+  double untruncatedVariance() const;
+
+  const NoiseParams& params() const { return params_; }
+
+  // The Jacobian of the pixel -> tangent-plane map in the frame (t, n x t) at s.
+  static Jacobian2 jacobian(const SurfacePoint& s, const Footprint& f);
+
+ private:
+  struct Layer {
+    float weight, K, a, radius, invCell, cell;
+    float F0min, F0range, w0min, w0range;
+    double expNegMean;
+    uint32_t offset, period;
+    uint16_t fixedCount;
+    uint8_t type;  // BandType
+    bool fast, window;
+    double lambdaEW2;  // projected density times E[W^2] times E[(1-|h|/r)^2]
+  };
+  template <bool kGrad>
+  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma) const;
+
+  NoiseParams params_;
+  std::vector<Layer> layers_;
+  double variance_ = 0.0;
+};
+
+}  // namespace gabor

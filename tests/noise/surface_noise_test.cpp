@@ -1,0 +1,243 @@
+// Setup-free surface noise (Sec. 5.1) and its anisotropic filtering (Sec. 5.2, Eq. 17-23).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "noise/filter.h"
+#include "noise/seeding.h"
+#include "noise/spectrum.h"
+#include "noise/surface_noise.h"
+
+using namespace gabor;
+
+namespace {
+
+NoiseParams params(Band band, EvalMode mode = EvalMode::Classic, bool window = false) {
+  NoiseParams p;
+  p.seed = 99u;
+  p.mode = mode;
+  p.window = window;
+  p.layers[0].band = band;
+  return p;
+}
+
+const Vec3 kUp{0, 0, 1}, kX{1, 0, 0};
+
+struct Moments {
+  double mean, var, kurtosis;
+  int n;
+};
+
+// Samples on the plane z = 0.3 on a lattice 3 cells apart: the cylinders of two samples
+// reach disjoint sets of 3D cells, so samples are independent (standard errors exact).
+template <class F>
+Moments planeMoments(const SurfaceGaborNoise& noise, F&& value) {
+  const float r = truncationRadius(noise.params().layers[0].a, noise.params().cutoff);
+  const float spacing = 3.0f * r + 1.0f;
+  const int side = 160;
+  std::vector<double> v;
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i) v.push_back(value(SurfacePoint{{spacing * (i + 0.37f), spacing * (j + 0.61f), 0.3f}, kUp, kX}));
+  double m = 0;
+  for (double x : v) m += x;
+  m /= v.size();
+  double m2 = 0, m4 = 0;
+  for (double x : v) m2 += (x - m) * (x - m), m4 += std::pow(x - m, 4);
+  m2 /= v.size(), m4 /= v.size();
+  return {m, m2, m4 / (m2 * m2), int(v.size())};
+}
+
+// Five standard errors of the sample variance: sigma^2 sqrt((kurtosis - 1) / n).
+double varianceTolerance(const Moments& m, double sigma2) { return 5.0 * sigma2 * std::sqrt((m.kurtosis - 1.0) / m.n); }
+
+}  // namespace
+
+TEST(SurfaceNoise, PlaneHasTheVarianceOfProjected2DNoise) {
+  for (EvalMode mode : {EvalMode::Classic, EvalMode::Fast})
+    for (Band band : {Band::anisotropic(0.0625f, 0.5f), Band::isotropic(0.0625f)}) {
+      const SurfaceGaborNoise noise(params(band, mode, mode == EvalMode::Fast));
+      const Moments m = planeMoments(noise, [&](const SurfacePoint& s) { return noise.evaluate(s); });
+      const double s2 = noise.variance();
+      EXPECT_NEAR(m.mean, 0.0, 5.0 * std::sqrt(s2 / m.n));
+      EXPECT_NEAR(m.var, s2, varianceTolerance(m, s2)) << toString(mode) << " " << toString(band.type);
+    }
+}
+
+TEST(SurfaceNoise, SamePointSameValueAndFiniteOnBadInput) {
+  const SurfaceGaborNoise noise(params(Band::isotropic(0.0625f)));
+  const SurfacePoint s{{10.5f, -3.25f, 7.0f}, normalize(Vec3{0.3f, 0.4f, 0.8f}), kX};
+  EXPECT_EQ(noise.evaluate(s), noise.evaluate(s));
+  EXPECT_NE(noise.evaluate(s), 0.0f);
+  SurfacePoint bad = s;
+  bad.n = Vec3{std::nanf(""), 0, 1};
+  EXPECT_EQ(noise.evaluate(bad), 0.0f);
+  bad = s;
+  bad.n = Vec3{0, 0, 0};
+  EXPECT_EQ(noise.evaluate(bad), 0.0f);
+  bad = s;
+  bad.t = s.n;  // tangent parallel to the normal: a frame is made up, value still finite
+  EXPECT_TRUE(std::isfinite(noise.evaluate(bad)));
+}
+
+// Isotropic surface noise on a sphere, sampled along a great circle with exact normals:
+// with the C1 window the noise is continuous, so steps of 1e-3 change it by at most
+// ~|gradient| 1e-3. Anisotropic noise follows a global direction projected per point.
+TEST(SurfaceNoise, ContinuousAlongACurvedSurface) {
+  for (Band band : {Band::isotropic(0.0625f), Band::anisotropic(0.0625f, 0.0f)}) {
+    const SurfaceGaborNoise noise(params(band, EvalMode::Fast, true));
+    const float R = 200.0f;
+    const Vec3 dir{0.3f, 0.9f, 0.1f};
+    double worst = 0, spread = 0;
+    float prev = 0;
+    for (int i = 0; i <= 20000; ++i) {
+      const float th = 0.5f + 1e-3f * i / R;  // arc steps of 1e-3 units
+      const Vec3 n{std::cos(th), 0.0f, std::sin(th)};
+      const Vec3 t = normalize(dir - dot(dir, n) * n);
+      const float v = noise.evaluate(SurfacePoint{R * n, n, t});
+      if (i) worst = std::max(worst, double(std::abs(v - prev)));
+      spread = std::max(spread, double(std::abs(v)));
+      prev = v;
+    }
+    EXPECT_GT(spread, 0.5 * std::sqrt(noise.variance()));  // it is not flat
+    EXPECT_LT(worst, 2e-3) << toString(band.type);
+  }
+}
+
+TEST(SurfaceNoise, GradientMatchesFiniteDifferencesOnAPlane) {
+  const SurfaceGaborNoise noise(params(Band::isotropic(0.0625f), EvalMode::Fast, true));
+  const double scale = std::sqrt(noise.variance()) * 2 * M_PI * (0.0625 + 0.05);
+  for (int i = 0; i < 200; ++i) {
+    const float x = 3.7f * i - 300.0f, y = 1.3f * i, h = 1e-2f;
+    const SurfaceValueGrad g = noise.evaluateGrad(SurfacePoint{{x, y, 0.2f}, kUp, kX});
+    auto at = [&](float px, float py) { return double(noise.evaluate(SurfacePoint{{px, py, 0.2f}, kUp, kX})); };
+    // Central differences: O(h^2) error plus float noise ~1e-6 / h; 2 % of the scale.
+    EXPECT_NEAR(g.gradient.x, (at(x + h, y) - at(x - h, y)) / (2 * h), 0.02 * scale);
+    EXPECT_NEAR(g.gradient.y, (at(x, y + h) - at(x, y - h)) / (2 * h), 0.02 * scale);
+    EXPECT_NEAR(g.gradient.z, 0.0, 1e-6);
+  }
+}
+
+TEST(Filter, ZeroFootprintLeavesKernelUnchanged) {
+  const FilteredKernel k = filterKernel(1.0, 0.05, 0.0625, 0.7, Jacobian2{}, 0.5);
+  EXPECT_DOUBLE_EQ(k.K, 1.0);
+  EXPECT_NEAR(k.a, 0.05, 1e-12);
+  EXPECT_NEAR(k.F0, 0.0625, 1e-12);
+  EXPECT_NEAR(k.w0, 0.7, 1e-12);
+}
+
+TEST(Filter, IsotropicFootprintMatchesGaussianProduct) {
+  // J = s I: Sigma_F^-1 = 4 pi^2 sigma^2 s^2 I; the product of Gaussians is isotropic, so
+  // Eq. 22-23 are exact: 1/a'^2 = 1/a^2 + 2 pi sigma^2 s^2, mu' = mu a'^2 / a^2, and
+  // K' = K a'^2/a^2 exp(-pi F0^2 (1/a^2 - a'^2/a^4)).
+  const double a = 0.05, F0 = 0.0625, sigma = 0.5, s = 3.0;
+  const FilteredKernel k = filterKernel(1.0, a, F0, 0.3, Jacobian2{s, 0, 0, s}, sigma);
+  const double a2p = 1.0 / (1.0 / (a * a) + 2 * M_PI * sigma * sigma * s * s);
+  EXPECT_NEAR(k.a * k.a, a2p, 1e-12);
+  EXPECT_NEAR(k.F0, F0 * a2p / (a * a), 1e-12);
+  EXPECT_NEAR(k.w0, 0.3, 1e-12);
+  const double Fp = F0 * a2p / (a * a);
+  // Amplitude from matching the lobes: K/(2a^2) exp(-pi |f-mu|^2/a^2) F(f) at f = mu'.
+  const double lobe = 1.0 / (2 * a * a) * std::exp(-M_PI * (Fp - F0) * (Fp - F0) / (a * a)) *
+                      std::exp(-2 * M_PI * M_PI * sigma * sigma * s * s * Fp * Fp);
+  EXPECT_NEAR(k.K / (2 * k.a * k.a), lobe, 1e-9 * lobe);
+}
+
+TEST(Filter, DegenerateFootprintsGiveTheMeanNotNaN) {
+  const double inf = INFINITY, nan = NAN;
+  for (Jacobian2 J : {Jacobian2{nan, 0, 0, 1}, Jacobian2{inf, 0, 0, 1}, Jacobian2{1e20, 0, 0, 1e20}}) {
+    const FilteredKernel k = filterKernel(1.0, 0.05, 0.0625, 0.7, J, 0.5);
+    EXPECT_EQ(k.K, 0.0);
+    EXPECT_TRUE(std::isfinite(k.a) && std::isfinite(k.F0) && std::isfinite(k.w0));
+  }
+  // Grazing: a pixel 1e6 units long along x averages any kernel along a line far longer
+  // than the kernel, so little energy survives whatever the kernel's orientation; a
+  // kernel whose frequency points along x loses even its slice through f_x = 0.
+  const double e0 = kernelEnergyUntruncated(1.0, 0.05, 0.0625);
+  const FilteredKernel along = filterKernel(1.0, 0.05, 0.0625, 0.0, Jacobian2{1e6, 0, 0, 0.01}, 0.5);
+  const FilteredKernel across = filterKernel(1.0, 0.05, 0.0625, M_PI / 2, Jacobian2{1e6, 0, 0, 0.01}, 0.5);
+  EXPECT_TRUE(std::isfinite(along.K) && std::isfinite(across.K) && along.K >= 0.0 && across.K >= 0.0);
+  EXPECT_LT(filteredKernelEnergy(along), 1e-6 * e0);
+  EXPECT_LT(filteredKernelEnergy(across), 1e-3 * e0);
+  EXPECT_LT(filteredKernelEnergy(along), filteredKernelEnergy(across));
+}
+
+TEST(SurfaceNoise, DegenerateFootprintsNeverNaN) {
+  const SurfaceGaborNoise noise(params(Band::isotropic(0.0625f)));
+  const SurfacePoint s{{1.0f, 2.0f, 3.0f}, kUp, kX};
+  const float nan = std::nanf(""), inf = INFINITY;
+  const Footprint cases[] = {{{nan, 0, 0}, {0, 1, 0}}, {{inf, 0, 0}, {0, inf, 0}}, {{1e30f, 0, 0}, {0, 1e30f, 0}},
+                             {{0, 0, 0}, {0, 0, 0}}, {{1e-30f, 0, 0}, {0, 1e-30f, 0}}, {{5e4f, 0, 0}, {0, 1e-3f, 0}}};
+  for (const Footprint& f : cases) {
+    const float v = noise.evaluateFiltered(s, f, 0.5f);
+    SCOPED_TRACE(::testing::Message() << "footprint " << f.dpdx.x << " " << f.dpdy.y << " value " << v);
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_TRUE(std::isfinite(noise.filteredVariance(s, f, 0.5f)));
+  }
+  EXPECT_EQ(noise.evaluateFiltered(s, cases[0], 0.5f), 0.0f);
+  EXPECT_EQ(noise.evaluateFiltered(s, cases[1], 0.5f), 0.0f);
+  // A footprint far larger than the kernel averages the noise to its mean.
+  EXPECT_LT(std::abs(noise.evaluateFiltered(s, cases[2], 0.5f)), 1e-6);
+  // No footprint: exactly the unfiltered noise.
+  EXPECT_EQ(noise.evaluateFiltered(s, cases[3], 0.5f), noise.evaluate(s));
+  EXPECT_NEAR(noise.evaluateFiltered(s, cases[4], 0.5f), noise.evaluate(s), 1e-6);
+}
+
+// The measured variance of filtered surface noise on a plane with a known Jacobian
+// equals the analytic variance of the filtered spectrum, lambda E[W^2]/3 int |G F|^2.
+TEST(SurfaceNoise, FilteredVarianceMatchesFilteredSpectrum) {
+  struct Case {
+    Band band;
+    Footprint f;
+    double approx;  // allowance for the isotropic approximation of Eq. 22 (see below)
+  };
+  const Case cases[] = {
+      {Band::anisotropic(0.0625f, 0.5f), {{3.0f, 0, 0}, {0, 3.0f, 0}}, 0.0},  // camera facing the plane
+      {Band::isotropic(0.0625f), {{2.5f, 0, 0}, {0, 2.5f, 0}}, 0.0},
+      {Band::isotropic(0.0625f), {{3.0f, 0, 0}, {0, 0.6f, 0}}, 0.05},  // oblique view (measured: 0.4 % off)
+  };
+  const float sigma = 0.5f;
+  for (const Case& c : cases) {
+    const SurfaceGaborNoise noise(params(c.band));
+    const SurfacePoint probe{{0, 0, 0.3f}, kUp, kX};
+    const double analytic = noise.filteredVariance(probe, c.f, sigma);
+    const Moments m = planeMoments(noise, [&](const SurfacePoint& s) { return noise.evaluateFiltered(s, c.f, sigma); });
+    // The evaluation still cuts kernels at the unfiltered radius r, although filtering
+    // widens them (a' < a): the missing energy is at most exp(-2 pi a'^2 r^2) of it.
+    const FilteredKernel k = filterKernel(1, 0.05, 0.0625, 0.0, SurfaceGaborNoise::jacobian(probe, c.f), sigma);
+    const double r = truncationRadius(0.05, 0.05);
+    const double cut = std::exp(-2 * M_PI * k.a * k.a * r * r);
+    // For an oblique footprint Eq. 22's product is an anisotropic Gaussian that Eq. 23
+    // replaces by an isotropic one of the same determinant: the kernels' energy then
+    // differs from int |G F|^2; the allowance bounds that approximation.
+    const double tol = varianceTolerance(m, analytic) + (cut + c.approx) * analytic;
+    EXPECT_LT(analytic, 0.9 * noise.variance());  // filtering did remove variance
+    EXPECT_NEAR(m.var, analytic, tol) << toString(c.band.type) << " measured " << m.var << " analytic " << analytic;
+    RecordProperty(std::string("ratio_") + toString(c.band.type) + std::to_string(int(c.f.dpdy.y * 10)), std::to_string(m.var / analytic) + " tol " + std::to_string(tol / analytic));
+  }
+}
+
+TEST(Seeding3D, MortonInterleavesAndDoesNotRepeat) {
+  EXPECT_EQ(spreadBits21(0b111u), 0b1001001ull);
+  const uint64_t m = morton3(-1, 0, 1);
+  uint32_t x = 0, y = 0, z = 0;
+  for (int b = 0; b < 21; ++b) {
+    x |= uint32_t((m >> (3 * b)) & 1u) << b;
+    y |= uint32_t((m >> (3 * b + 1)) & 1u) << b;
+    z |= uint32_t((m >> (3 * b + 2)) & 1u) << b;
+  }
+  EXPECT_EQ(x, (1u << 20) - 1u);
+  EXPECT_EQ(y, 1u << 20);
+  EXPECT_EQ(z, (1u << 20) + 1u);
+  for (int e = 0; e <= 19; ++e) {  // shifts up to 2^19 keep |cell| < 2^20
+    const int s = 1 << e;
+    int equal = 0;
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 16; ++j)
+        for (int i = 0; i < 16; ++i)
+          equal += nonperiodicSeed3(i, j, k, 3u) == nonperiodicSeed3(i + s, j, k - s, 3u);
+    EXPECT_LE(equal, 2) << e;
+  }
+  EXPECT_EQ(periodicSeed3(1, 2, 3, 4, 10u), (3u * 4 + 2) * 4 + 1 + 10u);
+  EXPECT_EQ(periodicSeed3(1, 2, 3, 4, 10u), periodicSeed3(5, -2, 7, 4, 10u));
+}
