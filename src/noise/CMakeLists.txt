@@ -5,6 +5,7 @@ add_library(gt_noise STATIC
   spectrum.cpp
   filter.cpp
   surface_noise.cpp
+  gabor_noise3d.cpp
 )
 target_include_directories(gt_noise PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(gt_noise PUBLIC cxx_std_17)

@@ -44,6 +44,10 @@ void validateLayer(const LayerParams& l, const std::string& at) {
   requireFinite(at + "/omega0", b.w0max);
   if (b.F0max < b.F0min) throw ParamError(at + "/F0", "range is empty: max " + fmt(b.F0max) + " < min " + fmt(b.F0min));
   if (b.w0max < b.w0min) throw ParamError(at + "/omega0", "range is empty: max " + fmt(b.w0max) + " < min " + fmt(b.w0min));
+  requireFinite(at + "/theta0", b.th0min);
+  requireFinite(at + "/theta0", b.th0max);
+  if (b.th0max < b.th0min || b.th0min < 0.0f || b.th0max > float(M_PI) + 1e-6f)
+    throw ParamError(at + "/theta0", "must satisfy 0 <= min <= max <= pi, got [" + fmt(b.th0min) + ", " + fmt(b.th0max) + "]");
   if (b.w0max - b.w0min > 2.0 * M_PI + 1e-5)
     throw ParamError(at + "/omega0", "range wider than 2 pi: " + fmt(b.w0max - b.w0min));
   // Frequencies beyond a cycles per envelope width are still valid noise, but F0 * r must

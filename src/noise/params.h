@@ -24,6 +24,12 @@ struct Band {
   BandType type = BandType::Anisotropic;
   float F0min = 0.0625f, F0max = 0.0625f;  // cycles per unit length
   float w0min = 0.785398163f, w0max = 0.785398163f;  // radians
+  // Solid (3D) noise only: polar angle of the frequency direction from +z, so that
+  // mu = F0 (sin th cos w0, sin th sin w0, cos th). The default pi/2 lies in the xy
+  // plane, where a 3D anisotropic noise sliced by z = const looks like its 2D namesake.
+  // Sectors draw cos(th) uniformly between cos(th0max) and cos(th0min) (uniform on
+  // the sphere's zone); isotropic solid noise draws directions uniformly on the sphere.
+  float th0min = 1.570796327f, th0max = 1.570796327f;
 
   static Band anisotropic(float F0, float w0) { return {BandType::Anisotropic, F0, F0, w0, w0}; }
   static Band isotropic(float F0) { return {BandType::Isotropic, F0, F0, 0.0f, 6.283185307f}; }

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "imageio/periodogram.h"
 #include "noise/gabor_noise2d.h"
+#include "noise/gabor_noise3d.h"
+#include "noise/surface_noise.h"
 #include "noise/spectrum.h"
 
 using namespace gabor;
@@ -33,17 +36,14 @@ struct Averaged {
   double sampleVariance = 0;
 };
 
-Averaged averagedPeriodogram(NoiseParams p) {
+// `render(params, image)` fills the image with one realisation.
+template <class Render>
+Averaged averagedPeriodogram(NoiseParams p, Render&& render) {
   Averaged out;
   for (int s = 1; s <= kRealisations; ++s) {
     p.seed = uint32_t(s);
-    const GaborNoise2D noise(p);
     gt::io::Image img(kSize, kSize, {"Y"});
-    std::vector<float> xs(kSize), ys(kSize);
-    for (int j = 0; j < kSize; ++j) {
-      for (int i = 0; i < kSize; ++i) xs[i] = i + 0.5f, ys[i] = j + 0.5f;
-      noise.evaluate(xs.data(), ys.data(), &img.pixels[std::size_t(j) * kSize], kSize);
-    }
+    render(p, img);
     double m = 0, m2 = 0;
     for (float v : img.pixels) m += v, m2 += double(v) * v;
     m /= img.pixels.size();
@@ -57,7 +57,24 @@ Averaged averagedPeriodogram(NoiseParams p) {
   return out;
 }
 
+void render2D(const NoiseParams& p, gt::io::Image& img) {
+  const GaborNoise2D noise(p);
+  std::vector<float> xs(kSize), ys(kSize);
+  for (int j = 0; j < kSize; ++j) {
+    for (int i = 0; i < kSize; ++i) xs[i] = i + 0.5f, ys[i] = j + 0.5f;
+    noise.evaluate(xs.data(), ys.data(), &img.pixels[std::size_t(j) * kSize], kSize);
+  }
+}
+
+Averaged averagedPeriodogram(const NoiseParams& p) { return averagedPeriodogram(p, render2D); }
+
 double freq(int pixel) { return double(pixel - kSize / 2) / kSize; }
+
+// Any analytic spectrum as a function of (fx, fy).
+struct SpectrumFn {
+  std::function<double(double, double)> f;
+  double operator()(double fx, double fy) const { return f(fx, fy); }
+};
 
 // Radial bins of width one frequency step, measured and analytic averaged over the same
 // frequency samples (so binning introduces no bias).
@@ -65,7 +82,8 @@ struct Radial {
   std::vector<double> measured, analytic, analytic2;  // analytic2: sum of S^2 per bin
   std::vector<int> count;
 };
-Radial radialProfiles(const gt::io::Image& psd, const AnalyticSpectrum& S) {
+template <class Spectrum>
+Radial radialProfiles(const gt::io::Image& psd, const Spectrum& S) {
   Radial r;
   const int bins = kSize / 2;
   r.measured.assign(bins, 0);
@@ -195,4 +213,47 @@ TEST(Periodogram, SectorEnergyInsideTheSector) {
       if (fr >= F0lo && fr < F0hi && ang >= wlo + M_PI / 2 && ang < whi + M_PI / 2) outM += a.psd.at(px, py, 0);
     }
   EXPECT_LT(outM / allM, 0.1 * inM / allM);
+}
+
+// Setup-free surface noise on a plane is 2D noise (Sec. 5.1): its spectrum is the 2D
+// spectrum of the same band, times E[(1 - |h|/r)^2] = 1/3 from the impulse weights.
+TEST(Periodogram, SurfaceNoiseOnAPlaneHasThe2DSpectrum) {
+  const NoiseParams p = tiled(Band::isotropic(0.0625f));
+  const Averaged a = averagedPeriodogram(p, [](const NoiseParams& q, gt::io::Image& img) {
+    const SurfaceGaborNoise noise(q);
+    for (int j = 0; j < kSize; ++j)
+      for (int i = 0; i < kSize; ++i)
+        img.at(i, j, 0) = noise.evaluate(SurfacePoint{{i + 0.5f, j + 0.5f, 13.7f}, {0, 0, 1}, {1, 0, 0}});
+  });
+  const AnalyticSpectrum S2(p, false);
+  expectRadialAgreement(radialProfiles(a.psd, SpectrumFn{[&](double fx, double fy) { return S2(fx, fy) / 3.0; }}));
+}
+
+// A slice z = c of isotropic solid noise: its 2D spectrum is the 3D shell projected
+// along z, S2(f) = int S3(sqrt(|f|^2 + fz^2)) dfz.
+TEST(Periodogram, SolidNoiseSliceIsTheProjectedShell) {
+  const NoiseParams p = tiled(Band::isotropic(0.0625f));
+  const Averaged a = averagedPeriodogram(p, [](const NoiseParams& q, gt::io::Image& img) {
+    const GaborNoise3D noise(q);
+    for (int j = 0; j < kSize; ++j)
+      for (int i = 0; i < kSize; ++i) img.at(i, j, 0) = noise.evaluate(Vec3{i + 0.5f, j + 0.5f, 37.3f});
+  });
+  const double lew2 = solidLambdaEW2(p.layers[0], p, 0);
+  // Radial table of the projection, 8 entries per frequency bin, linearly interpolated.
+  const double step = 1.0 / (8.0 * kSize);
+  std::vector<double> table;
+  for (double fr = 0; fr < 0.75; fr += step) {
+    const double dz = 5e-4;  // the shell is ~0.014 wide: 28 samples across it
+    double sum = 0;
+    for (double fz = -0.4 + dz / 2; fz < 0.4; fz += dz)
+      sum += isotropicSolidSpectrum(lew2, 1.0, 0.05, 0.0625, std::sqrt(fr * fr + fz * fz)) * dz;
+    table.push_back(sum);
+  }
+  auto slice = [&](double fx, double fy) {
+    const double t = std::hypot(fx, fy) / step;
+    const std::size_t i = std::size_t(t);
+    return i + 1 < table.size() ? table[i] + (t - i) * (table[i + 1] - table[i]) : 0.0;
+  };
+  // The projected shell is a disc with a bright rim at F0: check the rim and the inside.
+  expectRadialAgreement(radialProfiles(a.psd, SpectrumFn{slice}), 0.2);
 }

@@ -1,0 +1,72 @@
+// Solid (3D) Gabor noise: 3D kernels g(x) = K exp(-pi a^2 |x|^2) cos(2 pi F0 d.x) on a 3D
+// grid of cell size r (27 cells per evaluation), impulses N per kernel volume 4/3 pi r^3.
+// The paper's Sec. 2-4 in three dimensions; filtering (which the paper leaves to future
+// work) acts on the tangent-plane slice at a surface point, as OSL does.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "noise/filter.h"
+#include "noise/params.h"
+#include "noise/surface_noise.h"
+#include "noise/vec3.h"
+
+namespace gabor {
+
+class GaborNoise3D {
+ public:
+  // Bands: anisotropic = fixed direction (w0, theta0) and F0; isotropic = directions
+  // uniform on the sphere; sector = F0, w0 and cos(theta0) uniform in their ranges.
+  explicit GaborNoise3D(const NoiseParams& params);
+
+  float evaluate(Vec3 p) const;
+  // Value and 3D gradient (for bump mapping).
+  float evaluateGrad(Vec3 p, Vec3& gradient) const;
+
+  // The noise as seen on a surface: each 3D kernel's restriction to the tangent plane
+  // through s.p is a 2D Gabor kernel (amplitude K exp(-pi a^2 h^2), the in-plane part of
+  // its frequency, a phase from the normal part), which is filtered by Eq. 22-23 for the
+  // pixel footprint. Equals evaluate(s.p) when the footprint is zero.
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const;
+
+  // Analytic variance: lambda E[W^2] int g^2 with the exact energy of the truncated (or
+  // windowed) 3D kernel: K^2 int_0^r 4 pi rho^2 e^{-2 pi a^2 rho^2} W^2 (1 + sinc(4 pi F0 rho)) / 2.
+  double variance() const { return variance_; }
+  double sigma() const;
+
+  const NoiseParams& params() const { return params_; }
+
+ private:
+  struct Layer {
+    float weight, K, a, radius, cell, invCell;
+    float F0min, F0range, w0min, w0range, cosThMin, cosThRange;
+    float dirX, dirY, dirZ;  // fixed direction (anisotropic)
+    double expNegMean;
+    uint32_t offset, period;
+    uint16_t fixedCount;
+    uint8_t type;
+    bool fast, window;
+  };
+  template <int kMode>  // 0 value, 1 gradient, 2 filtered slice
+  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma) const;
+
+  NoiseParams params_;
+  std::vector<Layer> layers_;
+  double variance_ = 0.0;
+};
+
+// Energy of a truncated 3D Gabor kernel (integral of g^2), optionally windowed; and the
+// untruncated closed form K^2 / 2 (2 a^2)^{-3/2} (1 + exp(-2 pi F0^2 / a^2)).
+double kernelEnergy3D(double K, double a, double F0, double radius, bool window);
+double kernelEnergy3DUntruncated(double K, double a, double F0);
+
+// Power spectrum of an isotropic solid noise layer (the shell of radius F0):
+// S(fr) = lambda E[W^2] K^2 / (2 a^6) e^{-2 pi (fr^2 + F0^2) / a^2} (1 + sinh(x) / x),
+// x = 4 pi F0 fr / a^2 (untruncated kernels).
+double isotropicSolidSpectrum(double lambdaEW2, double K, double a, double F0, double fr);
+
+// lambda E[W^2] of a solid layer: classic lambda = N / (4/3 pi r^3), E[W^2] = 1/3;
+// fast: count / cell^3 and 1.
+double solidLambdaEW2(const LayerParams& layer, const NoiseParams& noise, std::size_t index);
+
+}  // namespace gabor
