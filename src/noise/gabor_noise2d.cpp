@@ -1,5 +1,9 @@
 #include "noise/gabor_noise2d.h"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -135,9 +139,9 @@ void distancesAndPhases(std::size_t n, float lx, float ly, const float* __restri
 }
 
 // Value path: keeps the impulses within the radius of (lx, ly); returns their count.
-std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
+// Portable version: vectorised distances, then a branch-free scalar compaction.
+std::size_t cullPortable(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   const std::size_t n = h.x.size();
-  c.reserve(n);
   distancesAndPhases(n, lx, ly, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), c.allD2.data(), c.allPhase.data());
   const float* __restrict allD2 = c.allD2.data();
   const float* __restrict allPhase = c.allPhase.data();
@@ -155,6 +159,64 @@ std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly
     m += allD2[i] < radius2 ? 1 : 0;
   }
   return m;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// AVX2 version: distances, phases and an 8-wide left-pack (a permutation looked up from
+// the comparison mask) in one pass. Same operations in the same order as the portable
+// version (explicit mul/add, no FMA), so the results are bit-identical.
+struct LeftPackTable {
+  alignas(32) uint32_t perm[256][8];
+  LeftPackTable() {
+    for (unsigned mask = 0; mask < 256; ++mask) {
+      unsigned k = 0;
+      for (unsigned lane = 0; lane < 8; ++lane)
+        if (mask & (1u << lane)) perm[mask][k++] = lane;
+      for (; k < 8; ++k) perm[mask][k] = 0;
+    }
+  }
+};
+const LeftPackTable kLeftPack;
+
+__attribute__((target("avx2,popcnt")))
+std::size_t cullAvx2(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
+  const std::size_t n = h.x.size();
+  const float *x = h.x.data(), *y = h.y.data(), *fx = h.fx.data(), *fy = h.fy.data(), *am = h.amp.data();
+  float *d2o = c.d2.data(), *pho = c.phase.data(), *ampo = c.amp.data();
+  const __m256 vlx = _mm256_set1_ps(lx), vly = _mm256_set1_ps(ly), vr2 = _mm256_set1_ps(F.radius2);
+  std::size_t m = 0, i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 dx = _mm256_sub_ps(vlx, _mm256_loadu_ps(x + i));
+    const __m256 dy = _mm256_sub_ps(vly, _mm256_loadu_ps(y + i));
+    const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+    const __m256 ph = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(fx + i), dx), _mm256_mul_ps(_mm256_loadu_ps(fy + i), dy));
+    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+    _mm256_storeu_ps(d2o + m, _mm256_permutevar8x32_ps(d2, perm));
+    _mm256_storeu_ps(pho + m, _mm256_permutevar8x32_ps(ph, perm));
+    _mm256_storeu_ps(ampo + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(am + i), perm));
+    m += unsigned(__builtin_popcount(mask));
+  }
+  for (; i < n; ++i) {
+    const float dx = lx - x[i], dy = ly - y[i];
+    const float d2 = dx * dx + dy * dy;
+    d2o[m] = d2;
+    pho[m] = fx[i] * dx + fy[i] * dy;
+    ampo[m] = am[i];
+    m += d2 < F.radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+#endif
+
+std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
+  c.reserve(h.x.size() + 8);  // the 8-wide stores may write up to 7 floats past the count
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kHasAvx2) return cullAvx2(h, F, lx, ly, c);
+#endif
+  return cullPortable(h, F, lx, ly, c);
 }
 
 // Gradient path: also keeps the offsets and frequencies.
