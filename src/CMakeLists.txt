@@ -2,7 +2,9 @@
 #   noise    - dependency-free Gabor noise (std C++ only)
 #   config   - JSON descriptions (nlohmann-json) of noises, later scenes
 #   imageio  - image files through OpenImageIO (atomic writes, FFT periodograms)
+#   texture  - colour maps and their prefiltered tables (std C++ only)
 add_subdirectory(noise)
 add_subdirectory(config)
 add_subdirectory(imageio)
 add_subdirectory(app)
+add_subdirectory(texture)
