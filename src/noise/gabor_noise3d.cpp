@@ -242,3 +242,59 @@ float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, 
 }
 
 }  // namespace gabor
+
+namespace gabor {
+namespace {
+
+// Energy of the filtered slice of one unit 3D kernel with direction d (see the header).
+double sliceEnergy(double a, double F0, Vec3 d, Vec3 n, Vec3 t, Vec3 b, const Jacobian2& J, double sigma) {
+  const double dt = dot(d, t), db = dot(d, b), dn = dot(d, n);
+  const double Ft = F0 * std::sqrt(dt * dt + db * db);
+  const FilteredKernel k = filterKernel(1.0, a, Ft, std::atan2(db, dt), J, sigma);
+  if (k.K == 0.0) return 0.0;
+  const double cross = std::exp(-2.0 * M_PI * F0 * F0 * dn * dn / (a * a)) * std::exp(-2.0 * M_PI * k.F0 * k.F0 / (k.a * k.a));
+  return k.K * k.K / (4.0 * k.a * k.a) * (1.0 + cross) / (a * std::sqrt(2.0));
+}
+
+}  // namespace
+
+double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const {
+  if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
+  const Vec3 n = normalize(s.n);
+  Vec3 t = s.t - dot(s.t, n) * n;
+  if (!(length(t) > 1e-6f)) {
+    const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    t = helper - dot(helper, n) * n;
+  }
+  t = normalize(t);
+  const Vec3 b = cross(n, t);
+  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  double v = 0.0;
+  for (std::size_t k = 0; k < layers_.size(); ++k) {
+    const Layer& L = layers_[k];
+    const double lew2 = solidLambdaEW2(params_.layers[k], params_, k);
+    double e = 0.0;
+    if (L.type == uint8_t(BandType::Isotropic) || L.type == uint8_t(BandType::Sector)) {
+      // Directions: a Fibonacci set over the band's zone (the whole sphere when
+      // isotropic), 48 points; F0 at 4 points of its range.
+      const bool iso = L.type == uint8_t(BandType::Isotropic);
+      const int nd = 48, nf = L.F0range > 0.0f ? 4 : 1;
+      for (int i = 0; i < nf; ++i) {
+        const double F0 = L.F0min + (i + 0.5) / nf * L.F0range;
+        for (int j = 0; j < nd; ++j) {
+          const double z = iso ? 1.0 - (2.0 * j + 1.0) / nd : L.cosThMin + (j + 0.5) / nd * L.cosThRange;
+          const double phi = iso ? j * 2.399963229728653 : L.w0min + std::fmod(j * 0.618033988749895, 1.0) * L.w0range;
+          const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+          const Vec3 d{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)};
+          e += sliceEnergy(L.a, F0, d, n, t, b, J, sigma) / (nd * nf);
+        }
+      }
+    } else {
+      e = sliceEnergy(L.a, L.F0min, Vec3{L.dirX, L.dirY, L.dirZ}, n, t, b, J, sigma);
+    }
+    v += double(L.weight) * L.weight * lew2 * L.K * L.K * e;
+  }
+  return v;
+}
+
+}  // namespace gabor

@@ -34,6 +34,15 @@ class GaborNoise3D {
   double variance() const { return variance_; }
   double sigma() const;
 
+  // Analytic variance of the filtered slice at s (and, with a zero footprint, of the
+  // unfiltered slice), untruncated kernels. A 3D kernel sliced at normal offset h is a 2D
+  // kernel of amplitude K e^{-pi a^2 h^2} and phase 2 pi F0 (d.n) h; integrating its
+  // filtered energy over h gives lambda E[W^2] / (a sqrt 2) times the filtered energy of
+  // the unit 2D kernel with frequency F0 (d.t, d.b), whose cross term is damped by
+  // e^{-2 pi F0^2 (d.n)^2 / a^2} (the average of cos 2 phase). Directions are averaged over
+  // the band (a fixed set of 48 for isotropic noise). For colour-map prefiltering.
+  double sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const;
+
   const NoiseParams& params() const { return params_; }
 
  private:

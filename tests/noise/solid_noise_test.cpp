@@ -158,3 +158,30 @@ TEST(SolidNoise, FilteredSliceVarianceMatchesFilteredSpectrum) {
   EXPECT_NEAR(m2, analytic, 5.0 * analytic * std::sqrt((kurt - 1) / v.size()) + cut * analytic)
       << "measured " << m2 << " analytic " << analytic;
 }
+
+// The slice-variance formula used for colour-map prefiltering: without a footprint it
+// equals the 3D variance (untruncated); with one it agrees with the measured variance.
+TEST(SolidNoise, SliceVarianceFormula) {
+  Band band = Band::anisotropic(0.0625f, 0.4f);
+  band.th0min = band.th0max = 1.1f;
+  const NoiseParams p = solid(band);
+  const GaborNoise3D noise(p);
+  const SurfacePoint s{{0, 0, 11}, {0, 0, 1}, {1, 0, 0}};
+  const double lew2 = solidLambdaEW2(p.layers[0], p, 0);
+  EXPECT_NEAR(noise.sliceVariance(s, Footprint{}, 0.5f) / (lew2 * kernelEnergy3DUntruncated(1, 0.05, 0.0625)), 1.0, 1e-6);
+  const GaborNoise3D iso(solid(Band::isotropic(0.0625f)));
+  // 48 quadrature directions: the isotropic average is good to ~1 %.
+  EXPECT_NEAR(iso.sliceVariance(s, Footprint{}, 0.5f) / (lew2 * kernelEnergy3DUntruncated(1, 0.05, 0.0625)), 1.0, 0.01);
+  // Filtered: the formula against the measured variance of the same setup as above.
+  const float cell = truncationRadius(0.05, 0.05);
+  double m2 = 0;
+  int n = 0;
+  for (int j = 0; j < 200; ++j)
+    for (int i = 0; i < 200; ++i, ++n) {
+      const SurfacePoint q{{3 * cell * (i + 0.3f), 3 * cell * (j + 0.6f), 11.0f}, {0, 0, 1}, {1, 0, 0}};
+      const double v = noise.evaluateFiltered(q, Footprint{{3, 0, 0}, {0, 3, 0}}, 0.5f);
+      m2 += v * v;
+    }
+  // Measured agrees with int S3 |F|^2 within ~1.5 % (test above); allow 6 % (5 sd + cut).
+  EXPECT_NEAR(m2 / n / noise.sliceVariance(s, Footprint{{3, 0, 0}, {0, 3, 0}}, 0.5f), 1.0, 0.06);
+}
