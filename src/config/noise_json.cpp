@@ -17,7 +17,7 @@ namespace {
 
 const char* const kGlobalKeys[] = {"mode", "seed", "period", "tile_size", "cutoff", "window", "stratified",
                                    "layers", "comment"};
-const char* const kLayerKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "omega0"};
+const char* const kLayerKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "omega0", "theta0"};
 
 template <std::size_t N>
 bool contains(const char* const (&keys)[N], const std::string& k) {
@@ -138,6 +138,12 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
         w0 = finite(j["omega0"], key("omega0"));
       }
       layer.band = gabor::Band::anisotropic(F0, w0);
+      if (j.contains("theta0")) {  // solid noise: polar angle of the direction
+        if (j["theta0"].is_array())
+          fail(key("theta0"), "must be a number for an anisotropic layer ([min, max] is for sector layers), got " +
+                                  got(j["theta0"]));
+        layer.band.th0min = layer.band.th0max = finite(j["theta0"], key("theta0"));
+      }
       break;
     }
     case gabor::BandType::Isotropic: {
@@ -150,6 +156,8 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
       }
       if (j.contains("omega0"))
         fail(key("omega0"), "not allowed for an isotropic layer (its orientations are uniform on [0, 2 pi))");
+      if (j.contains("theta0"))
+        fail(key("theta0"), "not allowed for an isotropic layer (solid isotropic directions are uniform on the sphere)");
       layer.band = gabor::Band::isotropic(F0);
       break;
     }
@@ -159,6 +167,10 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
       const auto F0 = range(j["F0"], key("F0"), "sector", nonNegative);
       const auto w0 = range(j["omega0"], key("omega0"), "sector", finite);
       layer.band = gabor::Band::sector(F0.first, F0.second, w0.first, w0.second);
+      if (j.contains("theta0")) {
+        const auto th = range(j["theta0"], key("theta0"), "sector", finite);
+        layer.band.th0min = th.first, layer.band.th0max = th.second;
+      }
       break;
     }
   }
@@ -364,6 +376,7 @@ json toJson(const gabor::NoiseParams& p) {
       case gabor::BandType::Anisotropic:
         layer["F0"] = asDouble(l.band.F0min);
         layer["omega0"] = asDouble(l.band.w0min);
+        if (l.band.th0min != gabor::Band{}.th0min) layer["theta0"] = asDouble(l.band.th0min);
         break;
       case gabor::BandType::Isotropic:
         layer["F0"] = asDouble(l.band.F0min);
@@ -371,6 +384,8 @@ json toJson(const gabor::NoiseParams& p) {
       case gabor::BandType::Sector:
         layer["F0"] = {asDouble(l.band.F0min), asDouble(l.band.F0max)};
         layer["omega0"] = {asDouble(l.band.w0min), asDouble(l.band.w0max)};
+        if (l.band.th0min != gabor::Band{}.th0min || l.band.th0max != gabor::Band{}.th0max)
+          layer["theta0"] = {asDouble(l.band.th0min), asDouble(l.band.th0max)};
         break;
     }
     layers.push_back(layer);

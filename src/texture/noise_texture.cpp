@@ -1,0 +1,84 @@
+#include "texture/noise_texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gt::tex {
+namespace {
+
+// A unit tangent for the noise's frame: the direction field projected onto the plane.
+Vec3 fieldTangent(const NoiseTextureDesc& d, Vec3 n, Vec3 meshTangent) {
+  auto project = [&](Vec3 v) { return v - gabor::dot(v, n) * n; };
+  if (d.field == DirectionField::MeshTangent) {
+    const Vec3 t = project(meshTangent);
+    if (gabor::length(t) > 1e-4f && gabor::isFinite(t)) return gabor::normalize(t);
+  }
+  const Vec3 t = project(d.direction);
+  if (gabor::length(t) > 1e-4f) return gabor::normalize(t);
+  // The direction is (nearly) normal to the surface: any tangent; the noise there is
+  // not oriented anyway (the projection of the field vanishes).
+  const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  return gabor::normalize(project(helper));
+}
+
+}  // namespace
+
+NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
+  if (!std::isfinite(desc_.scale) || desc_.scale <= 0.0f)
+    throw gabor::ParamError("/scale", "must be a positive finite number");
+  if (!std::isfinite(desc_.filterWidth) || desc_.filterWidth < 0.0f)
+    throw gabor::ParamError("/filter_width", "must be a non-negative finite number");
+  if (!gabor::isFinite(desc_.direction) || gabor::length(desc_.direction) == 0.0f)
+    throw gabor::ParamError("/direction", "must be a non-zero finite vector");
+  desc_.direction = gabor::normalize(desc_.direction);
+  switch (desc_.domain) {
+    case NoiseDomain::Surface:
+      surface_ = std::make_unique<gabor::SurfaceGaborNoise>(desc_.noise);
+      referenceVariance_ = surface_->untruncatedVariance();
+      break;
+    case NoiseDomain::Solid:
+      solid_ = std::make_unique<gabor::GaborNoise3D>(desc_.noise);
+      referenceVariance_ = solid_->sliceVariance(gabor::SurfacePoint{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, 0.0f);
+      break;
+  }
+}
+
+double NoiseTexture::variance() const { return surface_ ? surface_->variance() : solid_->variance(); }
+
+double NoiseTexture::sigma() const { return std::sqrt(variance()); }
+
+NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const {
+  NoiseSample out;
+  const bool object = desc_.space == NoiseSpace::Object;
+  const float s = desc_.scale;
+  const Vec3 p = s * (object ? sp.pObject : sp.p);
+  const Vec3 n = gabor::normalize(object ? sp.nObject : sp.n);
+  const gabor::Footprint fp{s * (object ? sp.dpdxObject : sp.dpdx), s * (object ? sp.dpdyObject : sp.dpdy)};
+  const float sigma = desc_.filter ? desc_.filterWidth : 0.0f;
+
+  const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, object ? sp.tangentObject : sp.tangent)};
+  if (surface_) {
+    out.value = sigma > 0.0f ? surface_->evaluateFiltered(q, fp, sigma) : surface_->evaluate(q);
+    if (wantGradient) out.gradient = s * surface_->evaluateGrad(q).gradient;
+    if (wantRemoved && sigma > 0.0f)
+      out.removedVariance = float(std::max(0.0, referenceVariance_ - surface_->filteredVariance(q, fp, sigma)));
+  } else {
+    out.value = sigma > 0.0f ? solid_->evaluateFiltered(q, fp, sigma) : solid_->evaluate(q.p);
+    if (wantGradient) {
+      Vec3 g;
+      solid_->evaluateGrad(q.p, g);
+      out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
+    }
+    if (wantRemoved && sigma > 0.0f)
+      out.removedVariance = float(std::max(0.0, solid_->sliceVariance(q, {}, 0.0f) - solid_->sliceVariance(q, fp, sigma)));
+  }
+  if (object && wantGradient) {
+    const float* M = sp.gradientToWorld;
+    const Vec3 g = out.gradient;
+    out.gradient = Vec3{M[0] * g.x + M[1] * g.y + M[2] * g.z, M[3] * g.x + M[4] * g.y + M[5] * g.z,
+                        M[6] * g.x + M[7] * g.y + M[8] * g.z};
+  }
+  return out;
+}
+
+}  // namespace gt::tex

@@ -1,0 +1,85 @@
+// A noise placed on surfaces: which noise (setup-free surface or solid), in
+// which space (world, or object so it moves with the object), at what scale, oriented by
+// which direction field, filtered or not (Sec. 5.2). Renderers hand it a ShadingPoint
+// and get the noise value, the variance the filter removed (for colour-map
+// prefiltering) and the gradient (for bump mapping).
+#pragma once
+#include <memory>
+
+#include "noise/gabor_noise3d.h"
+#include "noise/params.h"
+#include "noise/surface_noise.h"
+#include "noise/vec3.h"
+
+namespace gt::tex {
+
+using gabor::Vec3;
+
+// Everything a texture reads at a hit. Object-space fields are the world ones mapped by
+// the inverse of the shape's transform (normals by its transpose); for world-space
+// noise they may be left equal to the world ones.
+struct ShadingPoint {
+  Vec3 p, n;            // world position, unit smooth shading normal
+  Vec3 pObject, nObject;
+  Vec3 tangent;         // unit tangent from the mesh (glTF TANGENT or dp/du), or zero
+  Vec3 tangentObject;
+  Vec3 dpdx, dpdy;      // pixel footprint (ray differentials), world
+  Vec3 dpdxObject, dpdyObject;
+  // Maps an object-space gradient (a covector) to world space: the inverse transpose
+  // of the shape's linear part, row-major. Identity for world-space use.
+  float gradientToWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+};
+
+enum class NoiseDomain : uint8_t {
+  Surface,  // setup-free surface noise (Sec. 5.1)
+  Solid,    // 3D noise, filtered on the tangent-plane slice
+};
+enum class NoiseSpace : uint8_t { World, Object };
+enum class DirectionField : uint8_t {
+  Global,       // a fixed direction projected onto the tangent plane
+  MeshTangent,  // the mesh's tangents (glTF TANGENT, or from uvs); Global where absent
+};
+
+// The image-space filter width sigma (pixels) of Eq. 17. 0.5 keeps |F|^2 at Nyquist
+// (0.5 cycles/pixel) at exp(-pi^2 sigma^2) = 8.5 %: aliasing suppressed, detail below
+// Nyquist kept; docs/FILTERING.md measures the choice against other widths.
+constexpr float kDefaultFilterWidth = 0.5f;
+
+struct NoiseTextureDesc {
+  gabor::NoiseParams noise;
+  NoiseDomain domain = NoiseDomain::Surface;
+  NoiseSpace space = NoiseSpace::World;
+  float scale = 1.0f;           // noise coordinates = position * scale
+  DirectionField field = DirectionField::Global;
+  Vec3 direction{1, 0, 0};      // for DirectionField::Global
+  bool filter = true;
+  float filterWidth = kDefaultFilterWidth;
+};
+
+struct NoiseSample {
+  float value = 0.0f;
+  float removedVariance = 0.0f;  // variance the filter removed at this footprint, >= 0
+  Vec3 gradient;                 // d(value)/d(world position) along the surface
+};
+
+class NoiseTexture {
+ public:
+  // Throws gabor::ParamError for invalid noise parameters.
+  explicit NoiseTexture(const NoiseTextureDesc& desc);
+
+  // `wantRemoved`: also compute the removed variance (costs a few filtered-energy
+  // evaluations); `wantGradient`: the gradient (unfiltered; used for bumps).
+  NoiseSample sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const;
+
+  double variance() const;  // unfiltered, analytic
+  double sigma() const;
+  const NoiseTextureDesc& desc() const { return desc_; }
+
+ private:
+  NoiseTextureDesc desc_;
+  std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
+  std::unique_ptr<gabor::GaborNoise3D> solid_;
+  double referenceVariance_ = 0.0;  // untruncated: what filtered variances are compared to
+};
+
+}  // namespace gt::tex
