@@ -3,6 +3,7 @@
 // map, multiplies each kernel's spectrum; the product is again a Gabor kernel with
 // parameters (K', a', F0', w0').
 #pragma once
+#include <cmath>
 
 namespace gabor {
 
@@ -30,6 +31,30 @@ struct FilteredKernel {
 // when J is singular (no filtering along a direction). A zero J leaves the kernel as it
 // is; a non-finite or huge J gives K' = 0 (the noise's mean) rather than NaN.
 FilteredKernel filterKernel(double K, double a, double F0, double w0, const Jacobian2& J, double sigma);
+
+// The same computation split for speed: everything that depends only on the footprint
+// and the layer's a (Sigma_FG, a', the quadratic form's matrix) is done once per pixel,
+// leaving a few multiplies and one exp per kernel. Same results as filterKernel.
+class PixelFilter {
+ public:
+  PixelFilter(double a, const Jacobian2& J, double sigma);
+  bool nothing() const { return nothing_; }  // zero footprint: kernels pass unchanged
+  bool killsAll() const { return kill_; }    // non-finite or huge footprint: K' = 0
+  double a() const { return a_; }            // filtered a'
+  // Filtered frequency (cycles per unit, Cartesian) and amplitude factor K'/K of a
+  // kernel whose frequency is (mx, my).
+  void apply(double mx, double my, double& ux, double& uy, double& kScale) const {
+    ux = beta_ * (S00_ * mx + S01_ * my);
+    uy = beta_ * (S01_ * mx + S11_ * my);
+    const double q = beta_ * (mx * (T00_ * mx + T01_ * my) + my * (T10_ * mx + T11_ * my));
+    kScale = amp_ * std::exp(-0.5 * q);
+  }
+
+ private:
+  bool nothing_ = false, kill_ = false;
+  double a_ = 0, beta_ = 0, amp_ = 1;
+  double S00_ = 0, S01_ = 0, S11_ = 0, T00_ = 0, T01_ = 0, T10_ = 0, T11_ = 0;
+};
 
 // Energy (integral of g^2) of the filtered kernel, Eq. 9 with the primed parameters.
 double filteredKernelEnergy(const FilteredKernel& k);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "noise/fast_math.h"
@@ -148,6 +149,14 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     const float r2 = L.radius * L.radius, piA2 = float(M_PI) * L.a * L.a;
     const float pc[3] = {p.x * L.invCell, p.y * L.invCell, p.z * L.invCell};
     const int ci = int(std::floor(pc[0])), cj = int(std::floor(pc[1])), ck = int(std::floor(pc[2]));
+    // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
+    std::unique_ptr<PixelFilter> filter;
+    float ap2 = 0.0f;
+    if constexpr (kMode == 2) {
+      filter = std::make_unique<PixelFilter>(L.a, *J, sigma);
+      if (filter->killsAll()) continue;
+      ap2 = float(M_PI * filter->a() * filter->a());
+    }
     Sum8 sv, sx, sy, sz;
     unsigned index = 0;
     for (int k = ck - 1; k <= ck + 1; ++k)
@@ -180,7 +189,9 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
                 z = randomTh ? L.cosThMin + L.cosThRange * rng.uniform() : L.cosThMin;
               }
               const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-              dir = Vec3{rho * std::cos(phi), rho * std::sin(phi), z};
+              float sp, cp;
+              fastmath::sinCos(phi, sp, cp);
+              dir = Vec3{rho * cp, rho * sp, z};
             }
             float win = 1.0f, dwin = 0.0f;
             if (L.window) {
@@ -196,15 +207,12 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
               const float mt = dot(dir, t), mb = dot(dir, b);
               const float phase0 = kTwoPi * F0 * dot(dir, n) * h;
               const float K2 = L.K * fastmath::expNonPositive(-piA2 * h * h);
-              const FilteredKernel fk =
-                  filterKernel(K2, L.a, F0 * std::sqrt(mt * mt + mb * mb), std::atan2(mb, mt), *J, sigma);
-              if (fk.K != 0.0) {
-                const float fx = kTwoPi * float(fk.F0 * std::cos(fk.w0)), fy = kTwoPi * float(fk.F0 * std::sin(fk.w0));
-                const float ap2 = float(M_PI * fk.a * fk.a);
-                float sn, cs;
-                fastmath::sinCos(fx * dx + fy * dy + phase0, sn, cs);
-                sv.add(index, w * float(fk.K) * fastmath::expNonPositive(-ap2 * (dx * dx + dy * dy)) * cs * win);
-              }
+              double ux, uy, kScale;
+              filter->apply(F0 * mt, F0 * mb, ux, uy, kScale);
+              const float fx = kTwoPi * float(ux), fy = kTwoPi * float(uy);
+              float sn, cs;
+              fastmath::sinCos(fx * dx + fy * dy + phase0, sn, cs);
+              sv.add(index, w * K2 * float(kScale) * fastmath::expNonPositive(-ap2 * (dx * dx + dy * dy)) * cs * win);
             } else {
               const Vec3 f = kTwoPi * F0 * dir;
               float sn, cs;

@@ -117,6 +117,11 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       lo[axis] = int(std::floor(pc[axis] - ext));
       hi[axis] = int(std::floor(pc[axis] + ext));
     }
+    // Filtering: the footprint-dependent part of Eq. 22-23, once per layer and pixel.
+    const PixelFilter filter(L.a, J ? *J : Jacobian2{}, J ? sigma : 0.0f);
+    if (filter.killsAll()) continue;  // the layer averages to its mean, 0
+    const float aPrime = float(filter.a());
+    const float fixedCos = std::cos(L.w0min), fixedSin = std::sin(L.w0min);
     Sum8 sv, sx, sy;
     unsigned index = 0;
     for (int k = lo[2]; k <= hi[2]; ++k)
@@ -146,30 +151,30 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
               // kernel's orientation is then continuous as n varies (no frame seams).
               const float z = 2.0f * rng.uniform() - 1.0f, phi = kTwoPi * rng.uniform();
               const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-              const Vec3 dir{rho * std::cos(phi), rho * std::sin(phi), z};
+              float sp, cp;
+              fastmath::sinCos(phi, sp, cp);
+              const Vec3 dir{rho * cp, rho * sp, z};
               const float a1 = dot(dir, t), a2 = dot(dir, b), len = std::sqrt(a1 * a1 + a2 * a2);
               cw = len > 1e-12f ? a1 / len : 1.0f;
               sw = len > 1e-12f ? a2 / len : 0.0f;
+            } else if (randomW0) {
+              fastmath::sinCos(L.w0min + L.w0range * rng.uniform(), sw, cw);
             } else {
-              const float w0 = randomW0 ? L.w0min + L.w0range * rng.uniform() : L.w0min;
-              cw = std::cos(w0);
-              sw = std::sin(w0);
+              cw = fixedCos;
+              sw = fixedSin;
             }
-            float K = L.K, a = L.a, F = F0;
-            if (J) {
-              const FilteredKernel fk = filterKernel(L.K, L.a, F0, std::atan2(sw, cw), *J, sigma);
-              K = float(fk.K), a = float(fk.a), F = float(fk.F0);
-              cw = float(std::cos(fk.w0));
-              sw = float(std::sin(fk.w0));
-              if (K == 0.0f) {
-                ++index;
-                continue;
-              }
+            float K = L.K, a = L.a, fx = kTwoPi * F0 * cw, fy = kTwoPi * F0 * sw;
+            if (!filter.nothing()) {
+              double ux, uy, kScale;
+              filter.apply(F0 * cw, F0 * sw, ux, uy, kScale);
+              K = float(L.K * kScale);
+              a = aPrime;
+              fx = kTwoPi * float(ux);
+              fy = kTwoPi * float(uy);
             }
             // Kernel of Eq. 6 at p - q (tangent coordinates (-u, -v)), weighted by w and
             // by 1 - |h| / r; the C1 window in the fast mode.
             const float dx = -u, dy = -v;
-            const float fx = kTwoPi * F * cw, fy = kTwoPi * F * sw;
             float sn, cs;
             fastmath::sinCos(fx * dx + fy * dy, sn, cs);
             const float piA2 = float(M_PI) * a * a;
