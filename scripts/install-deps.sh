@@ -9,6 +9,7 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libopenmesh-dev libtinygltf-dev nlohmann-json3-dev
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev
+  fonts-dejavu-core
 )
 
 sudo_cmd=()
