@@ -14,8 +14,13 @@ struct TriangleMesh {
   std::string name;                    // for messages: file name or shape name
   std::vector<Imath::V3f> positions;
   std::vector<Imath::V3f> normals;     // per vertex, unit length; empty = faceted shading
-  std::vector<Imath::V2f> uvs;         // per vertex; empty = none
-  std::vector<Imath::V4f> tangents;    // per vertex, xyz + handedness w (glTF); empty = none
+  // per vertex; empty = none. glTF convention everywhere: (0,0) is the top-left of a
+  // texture image (row 0 of scene::Texture::pixels), v grows downwards. OBJ/PLY/OFF
+  // store OpenGL-style uvs (v up) and are flipped (v' = 1 - v) by loadMesh.
+  std::vector<Imath::V2f> uvs;
+  // per vertex, xyz = direction of increasing u, w = +-1 handedness as in glTF:
+  // bitangent = w * cross(normal, xyz) points towards decreasing v (image "up").
+  std::vector<Imath::V4f> tangents;    // empty = none
   std::vector<uint32_t> indices;       // 3 per triangle, each < positions.size()
 
   std::size_t triangleCount() const { return indices.size() / 3; }

@@ -1,0 +1,228 @@
+#include "geometry/mesh_loader.h"
+
+// OpenMesh wants its IO headers before the kernel headers.
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <unordered_map>
+
+#include "geometry/mesh_prescan.h"
+#include "geometry/mesh_validate.h"
+
+namespace gt::geom {
+namespace {
+
+struct OmTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3f;
+  using Normal = OpenMesh::Vec3f;
+  using TexCoord2D = OpenMesh::Vec2f;
+};
+using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<OmTraits>;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// OpenMesh reports problems only on its own log streams (std::cerr by default).
+// Redirect them into a string while reading so the messages end up in our error
+// text instead of interleaved on stderr. The streams are global: one reader at a time.
+class OpenMeshLogCapture {
+ public:
+  OpenMeshLogCapture() : lock_(mutex()) {
+    errWasCerr_ = omerr().disconnect(std::cerr);
+    logWasClog_ = omlog().disconnect(std::clog);
+    omerr().connect(text_);
+    omlog().connect(text_);
+  }
+  ~OpenMeshLogCapture() {
+    omerr().flush();
+    omlog().flush();
+    omerr().disconnect(text_);
+    omlog().disconnect(text_);
+    if (errWasCerr_) omerr().connect(std::cerr);
+    if (logWasClog_) omlog().connect(std::clog);
+  }
+  // The captured messages on one line, de-duplicated ("a; b").
+  std::string text() {
+    omerr().flush();
+    omlog().flush();
+    std::istringstream is(text_.str());
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(is, l);) {
+      while (!l.empty() && std::isspace(static_cast<unsigned char>(l.back()))) l.pop_back();
+      if (!l.empty() && std::find(lines.begin(), lines.end(), l) == lines.end()) lines.push_back(l);
+    }
+    std::string out;
+    for (const auto& l : lines) out += (out.empty() ? "" : "; ") + l;
+    return out;
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::ostringstream text_;
+  bool errWasCerr_ = false, logWasClog_ = false;
+};
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& log) {
+  throw MeshError(path + ": " + what + (log.empty() ? "" : " (OpenMesh: " + log + ")"));
+}
+
+// Per-corner uvs of each polygon, recorded before triangulation: OpenMesh's
+// triangulate() copies face properties to the new triangles but fills the new
+// halfedges' texcoords from an arbitrary neighbour, so corner uvs are looked up by
+// (original polygon, vertex) instead.
+struct CornerUvs {
+  OpenMesh::FPropHandleT<int> polygon;
+  std::vector<std::vector<std::pair<int, OpenMesh::Vec2f>>> uvs;  // per polygon: (vertex, uv)
+
+  void record(OmMesh& om) {
+    om.add_property(polygon);
+    uvs.resize(om.n_faces());
+    for (auto fh : om.faces()) {
+      om.property(polygon, fh) = fh.idx();
+      for (auto heh : om.fh_range(fh))
+        uvs[fh.idx()].emplace_back(om.to_vertex_handle(heh).idx(), om.texcoord2D(heh));
+    }
+  }
+  OpenMesh::Vec2f lookup(const OmMesh& om, OpenMesh::FaceHandle fh, OpenMesh::VertexHandle vh) const {
+    for (const auto& c : uvs[om.property(polygon, fh)])
+      if (c.first == vh.idx()) return c.second;
+    return OpenMesh::Vec2f(0.0f, 0.0f);  // unreachable: triangles only reuse polygon corners
+  }
+};
+
+// Converts the triangulated OpenMesh mesh, splitting vertices whose corners carry
+// different uvs (OBJ and PLY may store uvs per face corner).
+TriangleMesh convert(const OmMesh& om, const CornerUvs* cornerUvs, bool vertexUvs, bool normals) {
+  TriangleMesh m;
+  m.positions.reserve(om.n_vertices());
+  // For each OpenMesh vertex: the output vertices made from it, with their uv.
+  std::vector<std::vector<std::pair<OpenMesh::Vec2f, uint32_t>>> copies(om.n_vertices());
+  auto emit = [&](OpenMesh::VertexHandle vh, const OpenMesh::Vec2f& uv) -> uint32_t {
+    auto& list = copies[vh.idx()];
+    for (const auto& c : list)
+      if (c.first == uv) return c.second;
+    const uint32_t index = uint32_t(m.positions.size());
+    const auto& p = om.point(vh);
+    m.positions.emplace_back(p[0], p[1], p[2]);
+    if (normals) {
+      const auto& n = om.normal(vh);
+      m.normals.emplace_back(n[0], n[1], n[2]);
+    }
+    // Files store OpenGL-style uvs (v up); the renderer uses glTF's (v down).
+    if (cornerUvs || vertexUvs) m.uvs.emplace_back(uv[0], 1.0f - uv[1]);
+    list.emplace_back(uv, index);
+    return index;
+  };
+  m.indices.reserve(om.n_faces() * 3);
+  for (auto fh : om.faces()) {
+    for (auto heh : om.fh_range(fh)) {
+      const auto vh = om.to_vertex_handle(heh);
+      OpenMesh::Vec2f uv(0.0f, 0.0f);
+      if (cornerUvs) uv = cornerUvs->lookup(om, fh, vh);
+      else if (vertexUvs) uv = om.texcoord2D(vh);
+      m.indices.push_back(emit(vh, uv));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+bool isMeshFileExtension(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl";
+}
+
+TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
+                      std::vector<std::string>* warnings) {
+  const std::string ext = lowerExtension(path);
+  if (!isMeshFileExtension(path))
+    throw MeshError(path + ": unknown mesh file extension '" + ext + "' (expected .obj, .ply, .off or .stl)");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw MeshError(path + ": cannot open file (no such file)");
+  if (std::filesystem::is_directory(path, ec)) throw MeshError(path + ": is a directory, not a mesh file");
+
+  detail::FileCounts declared;
+  if (ext == ".obj") declared = detail::prescanObj(path);
+  else if (ext == ".off") declared = detail::prescanOff(path);
+  else if (ext == ".ply") declared = detail::prescanPly(path);
+  else declared = detail::prescanStl(path);
+  const bool stl = ext == ".stl";
+
+  OmMesh om;
+  om.request_vertex_normals();
+  om.request_vertex_texcoords2D();
+  om.request_halfedge_texcoords2D();
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
+  if (!options.faceted) opt += OpenMesh::IO::Options::VertexNormal;
+  std::string log;
+  {
+    OpenMeshLogCapture capture;
+    const bool ok = OpenMesh::IO::read_mesh(om, path, opt);
+    log = capture.text();
+    if (!ok) fail(path, "cannot read mesh (malformed or truncated file)", log);
+  }
+  // OpenMesh duplicates vertices to add non-manifold faces, so it may hold more
+  // vertices than the file; fewer means it stopped early.
+  const bool countsKnown = declared.vertices > 0 || declared.faces > 0;
+  if (countsKnown && !stl && om.n_vertices() < declared.vertices)
+    fail(path, "file declares " + std::to_string(declared.vertices) + " vertices but only " +
+                   std::to_string(om.n_vertices()) + " could be read (truncated or malformed)", log);
+  if (countsKnown) {
+    const size_t expected = declared.faces - declared.degenerateFaces;
+    if (om.n_faces() < expected && !stl)
+      fail(path, "file declares " + std::to_string(declared.faces) + " faces but only " +
+                     std::to_string(om.n_faces()) + " could be read (truncated file or invalid face indices)",
+           log);
+    if (warnings && declared.degenerateFaces)
+      warnings->push_back(path + ": dropped " + std::to_string(declared.degenerateFaces) +
+                          " face(s) that repeat a vertex");
+    if (warnings && stl && om.n_faces() < declared.faces)
+      warnings->push_back(path + ": dropped " + std::to_string(declared.faces - om.n_faces()) +
+                          " degenerate facet(s)");
+  }
+  if (om.n_faces() == 0) fail(path, om.n_vertices() == 0 ? "empty mesh (no vertices, no faces)" : "no triangles", log);
+  if (warnings && om.n_vertices() > declared.vertices && declared.vertices > 0 && !stl)
+    warnings->push_back(path + ": " + std::to_string(om.n_vertices() - declared.vertices) +
+                        " vertices duplicated to add non-manifold faces");
+
+  // STL stores only facet normals, and OpenMesh's STL reader reports options it did
+  // not read; trust only what the other formats say they found.
+  const bool fileNormals = !stl && opt.vertex_has_normal();
+  const bool cornerUvs = !stl && opt.face_has_texcoord();
+  const bool vertexUvs = !stl && !cornerUvs && opt.vertex_has_texcoord();
+  CornerUvs corners;
+  if (cornerUvs) corners.record(om);
+  om.triangulate();
+  bool normals = false;
+  if (!options.faceted) {
+    if (fileNormals) {
+      normals = true;
+    } else if (options.computeNormals) {
+      om.request_face_normals();
+      om.update_normals();  // face normals, then vertex normals from adjacent faces
+      normals = true;
+    }
+  }
+  TriangleMesh mesh = convert(om, cornerUvs ? &corners : nullptr, vertexUvs, normals);
+  mesh.name = path;
+  validateMesh(mesh, warnings);
+  return mesh;
+}
+
+}  // namespace gt::geom

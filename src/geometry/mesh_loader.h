@@ -1,0 +1,30 @@
+// Triangle meshes from OBJ, PLY, OFF and STL files through OpenMesh: polygons are
+// triangulated by OpenMesh, smooth vertex normals computed by OpenMesh when the file
+// has none, uvs kept when present (per-corner uvs split vertices along seams).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "geometry/mesh_error.h"
+#include "geometry/triangle_mesh.h"
+
+namespace gt::geom {
+
+struct MeshLoadOptions {
+  bool faceted = false;  // drop vertex normals (the file's and computed ones): flat shading
+  bool computeNormals = true;  // smooth normals via OpenMesh when the file has none
+};
+
+// True for the extensions loadMesh reads: .obj .ply .off .stl (case-insensitive).
+bool isMeshFileExtension(const std::string& path);
+
+// Reads a mesh file. Throws MeshError with a message naming the file and, where
+// known, the line / vertex / face at fault: unreadable or missing file, unknown
+// extension, malformed or truncated data, out-of-range indices, non-finite values,
+// no triangles. Recoverable problems (degenerate faces dropped, non-manifold faces
+// split off by OpenMesh, repaired normals) append a message to `warnings` if given.
+// The result has passed validateMesh; its name is `path`.
+TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options = {},
+                      std::vector<std::string>* warnings = nullptr);
+
+}  // namespace gt::geom

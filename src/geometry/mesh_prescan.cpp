@@ -1,0 +1,478 @@
+#include "geometry/mesh_prescan.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "geometry/mesh_error.h"
+
+namespace gt::geom::detail {
+namespace {
+
+[[noreturn]] void failAt(const std::string& path, size_t line, const std::string& what) {
+  throw MeshError(path + ":" + std::to_string(line) + ": " + what);
+}
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw MeshError(path + ": " + what);
+}
+
+std::ifstream openOrThrow(const std::string& path, std::ios::openmode mode = std::ios::in) {
+  std::ifstream in(path, mode);
+  if (!in) fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  return in;
+}
+
+// Whitespace-separated tokens; the reusing overload keeps big files fast (these scans
+// read every line of files with millions of lines).
+void tokens(const std::string& line, std::vector<std::string>& out) {
+  out.clear();
+  const size_t n = line.size();
+  size_t i = 0;
+  while (i < n) {
+    while (i < n && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const size_t start = i;
+    while (i < n && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > start) out.emplace_back(line, start, i - start);
+  }
+}
+std::vector<std::string> tokens(const std::string& line) {
+  std::vector<std::string> out;
+  tokens(line, out);
+  return out;
+}
+
+// Parses a whole token as a double; strtod accepts "nan" and "inf" so they can be
+// reported as non-finite rather than as garbage.
+bool parseNumber(const std::string& tok, double& value) {
+  const char* begin = tok.c_str();
+  char* end = nullptr;
+  value = std::strtod(begin, &end);
+  return end != begin && *end == '\0';
+}
+
+bool parseInt(const std::string& tok, long& value) {
+  const char* begin = tok.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtol(begin, &end, 10);
+  return end != begin && *end == '\0' && errno == 0;
+}
+
+// Reads `count` numbers from toks[first...] for element `what()` (e.g. "vertex 3");
+// the name is built only for a message, since this runs once per vertex.
+template <class Name>
+void checkCoordinates(const std::string& path, size_t line, const std::vector<std::string>& toks,
+                      size_t first, size_t count, const Name& what) {
+  if (toks.size() < first + count)
+    failAt(path, line, what() + " has " + std::to_string(toks.size() - first) + " coordinates, expected " +
+                           std::to_string(count));
+  for (size_t k = first; k < first + count; ++k) {
+    double v;
+    if (!parseNumber(toks[k], v)) failAt(path, line, what() + ": cannot parse '" + toks[k] + "' as a number");
+    if (!std::isfinite(v)) failAt(path, line, what() + " has a non-finite coordinate (" + toks[k] + ")");
+  }
+}
+
+std::string stripComment(std::string line) {
+  const size_t hash = line.find('#');
+  if (hash != std::string::npos) line.erase(hash);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
+}  // namespace
+
+FileCounts prescanObj(const std::string& path) {
+  std::ifstream in = openOrThrow(path);
+  FileCounts counts;
+  size_t texcoords = 0, normals = 0, lineNo = 0;
+  // Resolves an OBJ index (1-based, negative = relative to the end so far) or fails.
+  auto resolve = [&](const std::string& tok, size_t defined, const char* kind) -> long {
+    long idx;
+    if (!parseInt(tok, idx)) failAt(path, lineNo, std::string("face: cannot parse ") + kind + " index '" + tok + "'");
+    const long resolved = idx < 0 ? long(defined) + idx + 1 : idx;
+    if (idx == 0 || resolved < 1 || resolved > long(defined))
+      failAt(path, lineNo, "face " + std::to_string(counts.faces + 1) + " references " + kind + " " + tok +
+                               " but only " + std::to_string(defined) + " " + kind + "s are defined");
+    return resolved;
+  };
+  std::vector<std::string> toks;
+  std::vector<long> seen;
+  for (std::string raw; std::getline(in, raw);) {
+    ++lineNo;
+    tokens(stripComment(raw), toks);
+    if (toks.empty()) continue;
+    const std::string& key = toks[0];
+    if (key == "v") {
+      ++counts.vertices;
+      checkCoordinates(path, lineNo, toks, 1, 3, [&] { return "vertex " + std::to_string(counts.vertices); });
+    } else if (key == "vt") {
+      ++texcoords;
+      checkCoordinates(path, lineNo, toks, 1, 2, [&] { return "texture coordinate " + std::to_string(texcoords); });
+    } else if (key == "vn") {
+      ++normals;
+      checkCoordinates(path, lineNo, toks, 1, 3, [&] { return "normal " + std::to_string(normals); });
+    } else if (key == "f") {
+      if (toks.size() < 4)
+        failAt(path, lineNo, "face " + std::to_string(counts.faces + 1) + " has fewer than 3 vertices");
+      seen.clear();
+      for (size_t k = 1; k < toks.size(); ++k) {
+        // v, v/vt, v//vn or v/vt/vn
+        const std::string& ref = toks[k];
+        const size_t s1 = ref.find('/');
+        const size_t s2 = s1 == std::string::npos ? std::string::npos : ref.find('/', s1 + 1);
+        if (s2 != std::string::npos && ref.find('/', s2 + 1) != std::string::npos)
+          failAt(path, lineNo, "face: malformed vertex reference '" + ref + "'");
+        const long v = resolve(ref.substr(0, s1), counts.vertices, "vertex");
+        if (std::find(seen.begin(), seen.end(), v) == seen.end()) seen.push_back(v);
+        if (s1 != std::string::npos) {
+          const std::string vt = ref.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
+          if (!vt.empty()) resolve(vt, texcoords, "texture coordinate");
+          if (s2 != std::string::npos) {
+            const std::string vn = ref.substr(s2 + 1);
+            if (!vn.empty()) resolve(vn, normals, "normal");
+          }
+        }
+      }
+      ++counts.faces;
+      if (seen.size() < toks.size() - 1) ++counts.degenerateFaces;
+    }
+    // Other statements (o, g, s, usemtl, mtllib, l, p, ...) carry no geometry we use.
+  }
+  if (in.bad()) fail(path, "read error");
+  return counts;
+}
+
+FileCounts prescanOff(const std::string& path) {
+  std::ifstream in = openOrThrow(path);
+  FileCounts counts;
+  size_t lineNo = 0;
+  auto nextTokens = [&](std::vector<std::string>& toks) {
+    for (std::string raw; std::getline(in, raw);) {
+      ++lineNo;
+      // OpenMesh's OFF reader does not skip comments and would read nothing.
+      if (raw.find('#') != std::string::npos)
+        failAt(path, lineNo, "comments ('#') are not supported in OFF files");
+      toks = tokens(stripComment(raw));
+      if (!toks.empty()) return true;
+    }
+    return false;
+  };
+  std::vector<std::string> toks;
+  if (!nextTokens(toks)) fail(path, "empty file");
+  // The keyword: [ST][C][N][4][n]OFF, optionally followed by BINARY; the counts may
+  // follow on the same line.
+  const std::string keyword = toks[0];
+  if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0)
+    failAt(path, lineNo, "not an OFF file (first keyword '" + keyword + "')");
+  size_t next = 1;
+  if (toks.size() > 1 && toks[1] == "BINARY") {
+    // Binary OFF: the counts are binary too; OpenMesh reads it and the loader checks
+    // what it read. Nothing more to scan as text.
+    return counts;
+  }
+  if (toks.size() <= next) {
+    if (!nextTokens(toks)) fail(path, "truncated: missing vertex/face counts");
+    next = 0;
+  }
+  long nv, nf;
+  if (toks.size() < next + 2 || !parseInt(toks[next], nv) || !parseInt(toks[next + 1], nf) || nv < 0 || nf < 0)
+    failAt(path, lineNo, "malformed counts line (expected '<vertices> <faces> <edges>')");
+  counts.vertices = size_t(nv);
+  counts.faces = size_t(nf);
+  for (long i = 0; i < nv; ++i) {
+    if (!nextTokens(toks))
+      fail(path, "truncated: header declares " + std::to_string(nv) + " vertices, file ends after " +
+                     std::to_string(i));
+    // Positions only: colour fields vary in width; normals/uvs are checked after reading.
+    checkCoordinates(path, lineNo, toks, 0, 3, [&] { return "vertex " + std::to_string(i); });
+  }
+  for (long f = 0; f < nf; ++f) {
+    if (!nextTokens(toks))
+      fail(path, "truncated: header declares " + std::to_string(nf) + " faces, file ends after " +
+                     std::to_string(f));
+    long k;
+    if (!parseInt(toks[0], k) || k < 3)
+      failAt(path, lineNo, "face " + std::to_string(f) + ": vertex count '" + toks[0] + "' is not an integer >= 3");
+    if (toks.size() < size_t(k) + 1)
+      failAt(path, lineNo, "face " + std::to_string(f) + " lists " + std::to_string(toks.size() - 1) +
+                               " indices, expected " + std::to_string(k));
+    std::set<long> seen;
+    for (long j = 1; j <= k; ++j) {
+      long idx;
+      if (!parseInt(toks[j], idx))
+        failAt(path, lineNo, "face " + std::to_string(f) + ": cannot parse index '" + toks[j] + "'");
+      if (idx < 0 || idx >= nv)
+        failAt(path, lineNo, "face " + std::to_string(f) + " references vertex " + toks[j] + " but only " +
+                                 std::to_string(nv) + " vertices are defined");
+      seen.insert(idx);
+    }
+    if (seen.size() < size_t(k)) ++counts.degenerateFaces;
+  }
+  return counts;
+}
+
+namespace {
+
+// PLY scalar types and their sizes; both the classic and the sized names.
+int plyTypeSize(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+struct PlyProperty {
+  std::string name, type, countType;  // countType non-empty for lists
+  bool list() const { return !countType.empty(); }
+};
+struct PlyElement {
+  std::string name;
+  size_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Reads one binary PLY scalar as a double (handles byte order).
+double readPlyBinary(const unsigned char* p, const std::string& type, bool bigEndian) {
+  unsigned char b[8];
+  const int n = plyTypeSize(type);
+  for (int i = 0; i < n; ++i) b[i] = bigEndian ? p[n - 1 - i] : p[i];
+  auto as = [&](auto v) {
+    std::memcpy(&v, b, sizeof v);
+    return double(v);
+  };
+  if (type == "char" || type == "int8") return as(int8_t());
+  if (type == "uchar" || type == "uint8") return as(uint8_t());
+  if (type == "short" || type == "int16") return as(int16_t());
+  if (type == "ushort" || type == "uint16") return as(uint16_t());
+  if (type == "int" || type == "int32") return as(int32_t());
+  if (type == "uint" || type == "uint32") return as(uint32_t());
+  if (type == "float" || type == "float32") return as(float());
+  return as(double());
+}
+
+}  // namespace
+
+// OpenMesh's PLY reader trusts the header and the data and can crash on malformed
+// files, so the whole file is checked here: header grammar, then every element,
+// property and list against the file size (binary) or the token stream (ASCII),
+// vertex coordinates finite, face indices in range.
+FileCounts prescanPly(const std::string& path) {
+  std::ifstream in = openOrThrow(path, std::ios::in | std::ios::binary);
+  std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  FileCounts counts;
+  size_t pos = 0, lineNo = 0;
+  auto nextLine = [&](std::string& line) {
+    if (pos >= data.size()) return false;
+    size_t end = pos;
+    while (end < data.size() && data[end] != '\n') ++end;
+    line.assign(reinterpret_cast<const char*>(data.data()) + pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = std::min(end + 1, data.size());
+    ++lineNo;
+    return true;
+  };
+  std::string line;
+  if (!nextLine(line) || line != "ply") fail(path, "not a PLY file (no 'ply' magic)");
+  std::string format;
+  std::vector<PlyElement> elements;
+  bool ended = false;
+  while (nextLine(line)) {
+    const std::vector<std::string> toks = tokens(line);
+    if (toks.empty()) continue;
+    const std::string& key = toks[0];
+    if (key == "end_header") { ended = true; break; }
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      // Version too: OpenMesh's reader loops forever on some malformed format lines.
+      if (toks.size() != 3 || toks[2] != "1.0" ||
+          (toks[1] != "ascii" && toks[1] != "binary_little_endian" && toks[1] != "binary_big_endian"))
+        failAt(path, lineNo, "malformed format line '" + line + "'");
+      format = toks[1];
+    } else if (key == "element") {
+      long n;
+      if (toks.size() != 3 || !parseInt(toks[2], n) || n < 0) failAt(path, lineNo, "malformed element line '" + line + "'");
+      elements.push_back({toks[1], size_t(n), {}});
+    } else if (key == "property") {
+      if (elements.empty()) failAt(path, lineNo, "property before any element");
+      PlyProperty prop;
+      if (toks.size() == 5 && toks[1] == "list" && plyTypeSize(toks[2]) && plyTypeSize(toks[3])) {
+        prop = {toks[4], toks[3], toks[2]};
+      } else if (toks.size() == 3 && plyTypeSize(toks[1])) {
+        prop = {toks[2], toks[1], ""};
+      } else {
+        failAt(path, lineNo, "malformed property line '" + line + "'");
+      }
+      elements.back().properties.push_back(prop);
+    } else {
+      failAt(path, lineNo, "unexpected header line '" + line + "'");
+    }
+  }
+  if (!ended) fail(path, "truncated header (no end_header)");
+  if (format.empty()) fail(path, "header has no format line");
+
+  const PlyElement* vertex = nullptr;
+  const PlyElement* face = nullptr;
+  for (const auto& e : elements) {
+    if (e.name == "vertex") vertex = &e;
+    if (e.name == "face") face = &e;
+  }
+  if (!vertex) fail(path, "no vertex element");
+  int coordIndex[3] = {-1, -1, -1};
+  for (size_t i = 0; i < vertex->properties.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      if (vertex->properties[i].name == std::string(1, char('x' + c)) && !vertex->properties[i].list()) coordIndex[c] = int(i);
+  if (coordIndex[0] < 0 || coordIndex[1] < 0 || coordIndex[2] < 0) fail(path, "vertex element lacks x, y, z properties");
+  int indexProp = -1;
+  if (face)
+    for (size_t i = 0; i < face->properties.size(); ++i)
+      if ((face->properties[i].name == "vertex_indices" || face->properties[i].name == "vertex_index") &&
+          face->properties[i].list())
+        indexProp = int(i);
+  if (face && indexProp < 0) fail(path, "face element lacks a vertex_indices list");
+  counts.vertices = vertex->count;
+  counts.faces = face ? face->count : 0;
+
+  const bool ascii = format == "ascii";
+  const bool bigEndian = format == "binary_big_endian";
+  // ASCII: the body as a token stream (elements need not be one per line).
+  std::istringstream body(ascii ? std::string(data.begin() + pos, data.end()) : std::string());
+  auto value = [&](const std::string& type, const std::string& what) -> double {
+    if (ascii) {
+      std::string tok;
+      if (!(body >> tok)) fail(path, "truncated: file ends in " + what);
+      double v;
+      if (!parseNumber(tok, v)) fail(path, what + ": cannot parse '" + tok + "' as a number");
+      return v;
+    }
+    const size_t n = size_t(plyTypeSize(type));
+    if (pos + n > data.size()) fail(path, "truncated: file ends in " + what);
+    const double v = readPlyBinary(&data[pos], type, bigEndian);
+    pos += n;
+    return v;
+  };
+  for (const auto& e : elements) {
+    const bool isVertex = &e == vertex, isFace = &e == face;
+    for (size_t item = 0; item < e.count; ++item) {
+      const std::string what = e.name + " " + std::to_string(item);
+      for (size_t pi = 0; pi < e.properties.size(); ++pi) {
+        const PlyProperty& prop = e.properties[pi];
+        if (!prop.list()) {
+          const double v = value(prop.type, what);
+          if (isVertex && (int(pi) == coordIndex[0] || int(pi) == coordIndex[1] || int(pi) == coordIndex[2]) &&
+              !std::isfinite(v))
+            fail(path, "vertex " + std::to_string(item) + " has a non-finite coordinate");
+          continue;
+        }
+        const double n = value(prop.countType, what);
+        if (!(n >= 0) || n != std::floor(n) || n > 1e6) fail(path, what + ": invalid list length");
+        if (isFace && int(pi) == indexProp && n < 3)
+          fail(path, "face " + std::to_string(item) + " has fewer than 3 vertices");
+        std::set<double> seen;
+        for (size_t k = 0; k < size_t(n); ++k) {
+          const double v = value(prop.type, what);
+          if (isFace && int(pi) == indexProp) {
+            if (!(v >= 0 && v < double(vertex->count) && v == std::floor(v)))
+            {
+              std::ostringstream os;
+              os << "face " << item << " references vertex " << v << " but only " << vertex->count
+                 << " vertices are defined";
+              fail(path, os.str());
+            }
+            seen.insert(v);
+          }
+        }
+        if (isFace && int(pi) == indexProp && seen.size() < size_t(n)) ++counts.degenerateFaces;
+      }
+    }
+  }
+  return counts;
+}
+
+FileCounts prescanStl(const std::string& path) {
+  std::ifstream in = openOrThrow(path, std::ios::in | std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  FileCounts counts;
+  if (size >= 84) {
+    char header[84];
+    in.read(header, 84);
+    uint32_t n;
+    std::memcpy(&n, header + 80, 4);  // little-endian, as on every platform we build on
+    if (std::streamoff(84) + std::streamoff(50) * n == size) {
+      counts.faces = n;
+      std::vector<char> facet(50);
+      for (uint32_t f = 0; f < n; ++f) {
+        in.read(facet.data(), 50);
+        float v[9];
+        std::memcpy(v, facet.data() + 12, sizeof v);  // skip the facet normal
+        for (int k = 0; k < 9; ++k)
+          if (!std::isfinite(v[k]))
+            fail(path, "facet " + std::to_string(f) + " vertex " + std::to_string(k / 3) +
+                           " has a non-finite coordinate");
+      }
+      counts.vertices = 3 * size_t(n);
+      return counts;
+    }
+    in.seekg(0);
+  }
+  std::string first;
+  in >> first;
+  if (first != "solid") {
+    if (size >= 84) {
+      char header[84];
+      in.seekg(0);
+      in.read(header, 84);
+      uint32_t n;
+      std::memcpy(&n, header + 80, 4);
+      fail(path, "binary STL of " + std::to_string(n) + " triangles should be " +
+                     std::to_string(84 + 50 * uint64_t(n)) + " bytes, file has " + std::to_string(size) +
+                     " (truncated?)");
+    }
+    fail(path, "not an STL file (too short for binary, no 'solid' keyword)");
+  }
+  // ASCII: facet normal ... outer loop vertex x y z (x3) endloop endfacet ... endsolid
+  in.seekg(0);
+  size_t lineNo = 0, begun = 0, ended = 0, vertsInFacet = 0;
+  bool endSolid = false;
+  for (std::string raw; std::getline(in, raw);) {
+    ++lineNo;
+    const std::vector<std::string> toks = tokens(raw);
+    if (toks.empty()) continue;
+    if (toks[0] == "facet") {
+      ++begun;
+      vertsInFacet = 0;
+    } else if (toks[0] == "vertex") {
+      ++vertsInFacet;
+      checkCoordinates(path, lineNo, toks, 1, 3, [&] {
+        return "facet " + std::to_string(begun - 1) + " vertex " + std::to_string(vertsInFacet - 1);
+      });
+    } else if (toks[0] == "endfacet") {
+      if (vertsInFacet != 3)
+        failAt(path, lineNo, "facet " + std::to_string(begun - 1) + " has " + std::to_string(vertsInFacet) +
+                                 " vertices, expected 3");
+      ++ended;
+    } else if (toks[0] == "endsolid") {
+      endSolid = true;
+    }
+  }
+  if (begun != ended || !endSolid)
+    fail(path, "truncated ASCII STL: " + std::to_string(begun) + " facets begun, " + std::to_string(ended) +
+                   " complete" + (endSolid ? "" : ", no 'endsolid'"));
+  counts.faces = ended;
+  counts.vertices = 3 * ended;
+  return counts;
+}
+
+}  // namespace gt::geom::detail

@@ -1,0 +1,12 @@
+# Scenes: the JSON scene format, glTF files, the built-in default scene.
+add_library(gt_scene STATIC
+  texture_image.cpp
+  gltf_loader.cpp
+  json_scene.cpp
+  scene_loader.cpp
+  default_scene.cpp
+)
+target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(gt_scene
+  PUBLIC gt_geometry Imath::Imath
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)

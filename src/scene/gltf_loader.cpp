@@ -1,0 +1,499 @@
+#include "scene/gltf_loader.h"
+
+#include <Imath/ImathMatrixAlgo.h>
+#include <Imath/ImathQuat.h>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "geometry/mesh_validate.h"
+#include "scene/texture_image.h"
+
+namespace gt::scene {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+class GltfReader {
+ public:
+  GltfReader(Scene& scene, const std::string& path, std::vector<std::string>* warnings)
+      : scene_(scene), path_(path), warnings_(warnings) {}
+
+  GltfImport run(const M44f& placement, bool takeCamera) {
+    load();
+    GltfImport result;
+    result.firstShape = scene_.shapes.size();
+    takeCamera_ = takeCamera;
+    std::vector<int> roots;
+    const int sceneIndex = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+    if (!model_.scenes.empty()) {
+      if (sceneIndex >= int(model_.scenes.size())) fail("/scene", "scene " + std::to_string(sceneIndex) + " does not exist");
+      roots = model_.scenes[sceneIndex].nodes;
+    } else {
+      // No scenes: every node that is nobody's child is a root.
+      std::vector<bool> isChild(model_.nodes.size(), false);
+      for (const auto& n : model_.nodes)
+        for (int c : n.children)
+          if (c >= 0 && c < int(isChild.size())) isChild[c] = true;
+      for (size_t i = 0; i < model_.nodes.size(); ++i)
+        if (!isChild[i]) roots.push_back(int(i));
+    }
+    std::set<int> onPath;
+    for (int r : roots) visit(r, placement, onPath, "/scenes/" + std::to_string(sceneIndex) + "/nodes");
+    result.shapeCount = scene_.shapes.size() - result.firstShape;
+    result.cameraSet = cameraSet_;
+    result.worldBounds = bounds_;
+    if (result.shapeCount == 0) fail("", "no triangle meshes in the scene");
+    return result;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& pointer, const std::string& what) const {
+    throw SceneError(path_ + ": " + (pointer.empty() ? "" : pointer + ": ") + what);
+  }
+  void warn(const std::string& what) {
+    if (warnings_) warnings_->push_back(path_ + ": " + what);
+  }
+
+  void load() {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec)) fail("", "cannot open file (no such file)");
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    const bool binary = lowerExtension(path_) == ".glb";
+    const bool ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
+                           : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
+    if (!warn.empty()) this->warn(trim(warn));
+    if (!ok) fail("", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
+    // Extensions change what a file means; say which ones are not honoured.
+    static const std::set<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_materials_ior"};
+    for (const std::string& ext : model_.extensionsRequired)
+      if (!kSupported.count(ext)) fail("/extensionsRequired", "required extension " + ext + " is not supported");
+    for (const std::string& ext : model_.extensionsUsed)
+      if (!kSupported.count(ext)) this->warn("extension " + ext + " is ignored");
+  }
+
+  static std::string trim(std::string s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    return s;
+  }
+
+  static M44f localMatrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+      // glTF stores column-major column-vector matrices; read in order they are
+      // exactly Imath's row-major row-vector matrix (the transpose).
+      M44f m;
+      for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(n.matrix[i]);
+      return m;
+    }
+    M44f s, r, t;
+    if (n.scale.size() == 3) s.setScale(V3f(float(n.scale[0]), float(n.scale[1]), float(n.scale[2])));
+    if (n.rotation.size() == 4) {
+      Imath::Quatf q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+      r = q.normalized().toMatrix44();
+    }
+    if (n.translation.size() == 3)
+      t.setTranslation(V3f(float(n.translation[0]), float(n.translation[1]), float(n.translation[2])));
+    return s * r * t;  // row vectors: scale first, then rotate, then translate (T*R*S)
+  }
+
+  void visit(int index, const M44f& parentToWorld, std::set<int>& onPath, const std::string& from) {
+    if (index < 0 || index >= int(model_.nodes.size()))
+      fail(from, "node " + std::to_string(index) + " does not exist");
+    const std::string pointer = "/nodes/" + std::to_string(index);
+    if (!onPath.insert(index).second) fail(pointer, "node hierarchy has a cycle");
+    const tinygltf::Node& node = model_.nodes[index];
+    const M44f toWorld = localMatrix(node) * parentToWorld;
+    for (int k = 0; k < 16; ++k)
+      if (!std::isfinite(toWorld[k / 4][k % 4])) fail(pointer, "non-finite transform");
+    if (node.mesh >= 0) addMeshInstance(node, index, toWorld);
+    if (node.camera >= 0 && takeCamera_ && !cameraSet_) setCamera(node.camera, toWorld, pointer);
+    for (int c : node.children) visit(c, toWorld, onPath, pointer + "/children");
+    onPath.erase(index);
+  }
+
+  void setCamera(int index, const M44f& toWorld, const std::string& nodePointer) {
+    if (index >= int(model_.cameras.size())) fail(nodePointer + "/camera", "camera " + std::to_string(index) + " does not exist");
+    const tinygltf::Camera& c = model_.cameras[index];
+    Camera cam;
+    M44f m = toWorld;
+    Imath::removeScaling(m, false);  // a camera frame must be orthonormal
+    cam.cameraToWorld = m;
+    if (c.type == "orthographic") {
+      cam.type = CameraType::Orthographic;
+      cam.orthoHeight = float(2.0 * c.orthographic.ymag);
+      if (!(cam.orthoHeight > 0.0f)) fail("/cameras/" + std::to_string(index), "orthographic ymag must be > 0");
+    } else {
+      cam.type = CameraType::Perspective;
+      cam.fovY = float(c.perspective.yfov * 180.0 / M_PI);
+      if (!(cam.fovY > 0.0f && cam.fovY < 180.0f))
+        fail("/cameras/" + std::to_string(index), "perspective yfov must be in (0, pi)");
+    }
+    scene_.camera = cam;
+    cameraSet_ = true;
+  }
+
+  // --- accessors ---------------------------------------------------------------
+
+  static int componentCount(int type) {
+    switch (type) {
+      case TINYGLTF_TYPE_SCALAR: return 1;
+      case TINYGLTF_TYPE_VEC2: return 2;
+      case TINYGLTF_TYPE_VEC3: return 3;
+      case TINYGLTF_TYPE_VEC4: return 4;
+      default: return 0;
+    }
+  }
+
+  // Reads accessor `index` as floats (`comps` per element), converting normalized
+  // integer components; validates every offset against the buffers.
+  std::vector<float> readFloats(int index, int comps, const std::string& what) {
+    const std::string pointer = "/accessors/" + std::to_string(index);
+    const tinygltf::Accessor& a = accessor(index, what);
+    if (componentCount(a.type) != comps)
+      fail(pointer, what + " must have " + std::to_string(comps) + " components");
+    std::vector<float> out(a.count * comps, 0.0f);
+    forEachElement(a, pointer, [&](size_t i, const unsigned char* p) {
+      for (int c = 0; c < comps; ++c) out[i * comps + c] = component(a, p, c, pointer, what);
+    });
+    return out;
+  }
+
+  std::vector<uint32_t> readIndices(int index) {
+    const std::string pointer = "/accessors/" + std::to_string(index);
+    const tinygltf::Accessor& a = accessor(index, "indices");
+    if (a.type != TINYGLTF_TYPE_SCALAR) fail(pointer, "indices must be SCALAR");
+    const int ct = a.componentType;
+    if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail(pointer, "indices must be unsigned byte/short/int");
+    std::vector<uint32_t> out(a.count, 0);
+    forEachElement(a, pointer, [&](size_t i, const unsigned char* p) {
+      if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) out[i] = p[0];
+      else if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { uint16_t v; std::memcpy(&v, p, 2); out[i] = v; }
+      else std::memcpy(&out[i], p, 4);
+    });
+    return out;
+  }
+
+  const tinygltf::Accessor& accessor(int index, const std::string& what) const {
+    if (index < 0 || index >= int(model_.accessors.size()))
+      fail("", what + " accessor " + std::to_string(index) + " does not exist");
+    return model_.accessors[index];
+  }
+
+  static size_t componentSize(int ct) {
+    switch (ct) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+      case TINYGLTF_COMPONENT_TYPE_INT:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+      default: return 0;
+    }
+  }
+
+  float component(const tinygltf::Accessor& a, const unsigned char* p, int c, const std::string& pointer,
+                  const std::string& what) const {
+    const unsigned char* q = p + c * componentSize(a.componentType);
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, q, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? q[0] / 255.0f : float(q[0]);
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const float v = float(int8_t(q[0]));
+        return a.normalized ? std::max(v / 127.0f, -1.0f) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v; std::memcpy(&v, q, 2);
+        return a.normalized ? v / 65535.0f : float(v);
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v; std::memcpy(&v, q, 2);
+        return a.normalized ? std::max(v / 32767.0f, -1.0f) : float(v);
+      }
+      default: fail(pointer, what + ": unsupported component type " + std::to_string(a.componentType));
+    }
+  }
+
+  // The bytes of `count` elements of `elementSize` bytes (stride `stride`, 0 = packed)
+  // starting `offset` bytes into buffer view `viewIndex`, all bounds-checked.
+  const unsigned char* viewData(int viewIndex, size_t offset, size_t count, size_t elementSize, size_t stride,
+                                const std::string& pointer) const {
+    if (viewIndex < 0 || viewIndex >= int(model_.bufferViews.size()))
+      fail(pointer, "bufferView " + std::to_string(viewIndex) + " does not exist");
+    const tinygltf::BufferView& view = model_.bufferViews[viewIndex];
+    const std::string viewPointer = "/bufferViews/" + std::to_string(viewIndex);
+    if (view.buffer < 0 || view.buffer >= int(model_.buffers.size()))
+      fail(viewPointer, "buffer " + std::to_string(view.buffer) + " does not exist");
+    const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
+    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+      fail(viewPointer, "extends past the end of buffer " + std::to_string(view.buffer) + " (" +
+                            std::to_string(buffer.data.size()) + " bytes)");
+    if (stride == 0) stride = elementSize;
+    if (stride < elementSize) fail(viewPointer, "byteStride is smaller than the element size");
+    if (count > 0 && (offset > view.byteLength || (count - 1) > (view.byteLength - offset) / stride ||
+                      offset + stride * (count - 1) + elementSize > view.byteLength))
+      fail(pointer, std::to_string(count) + " elements do not fit in bufferView " + std::to_string(viewIndex) +
+                        " (" + std::to_string(view.byteLength) + " bytes)");
+    return buffer.data.data() + view.byteOffset + offset;
+  }
+
+  // Calls f(elementIndex, bytes) for each element: the base values from the buffer view
+  // (all zeros without one), then the sparse substitutions if any.
+  template <class F>
+  void forEachElement(const tinygltf::Accessor& a, const std::string& pointer, F&& f) {
+    const size_t csize = componentSize(a.componentType);
+    const int comps = componentCount(a.type);
+    if (csize == 0 || comps == 0) fail(pointer, "unsupported accessor type/componentType");
+    const size_t elementSize = csize * comps;
+    if (a.bufferView >= 0) {
+      const size_t stride = a.bufferView < int(model_.bufferViews.size()) ? model_.bufferViews[a.bufferView].byteStride : 0;
+      const unsigned char* base = viewData(a.bufferView, a.byteOffset, a.count, elementSize, stride, pointer);
+      for (size_t i = 0; i < a.count; ++i) f(i, base + i * (stride ? stride : elementSize));
+    }
+    if (!a.sparse.isSparse) return;
+    const std::string sp = pointer + "/sparse";
+    const size_t n = size_t(std::max(a.sparse.count, 0));
+    if (n == 0 || n > a.count) fail(sp, "sparse count must be in [1, accessor count]");
+    const int ict = a.sparse.indices.componentType;
+    const size_t isize = ict == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                         : ict == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                         : ict == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                         : 0;
+    if (isize == 0) fail(sp + "/indices", "componentType must be unsigned byte/short/int");
+    const unsigned char* idx = viewData(a.sparse.indices.bufferView, size_t(std::max(a.sparse.indices.byteOffset, 0)),
+                                        n, isize, 0, sp + "/indices");
+    const unsigned char* val = viewData(a.sparse.values.bufferView, size_t(std::max(a.sparse.values.byteOffset, 0)),
+                                        n, elementSize, 0, sp + "/values");
+    for (size_t k = 0; k < n; ++k) {
+      uint32_t i = 0;
+      if (isize == 1) i = idx[k];
+      else if (isize == 2) { uint16_t v; std::memcpy(&v, idx + 2 * k, 2); i = v; }
+      else std::memcpy(&i, idx + 4 * k, 4);
+      if (i >= a.count)
+        fail(sp + "/indices", "index " + std::to_string(i) + " out of range (" + std::to_string(a.count) + " elements)");
+      f(i, val + k * elementSize);
+    }
+  }
+
+  // --- meshes ------------------------------------------------------------------
+
+  // Builds (once) the scene mesh for primitive `p` of glTF mesh `m`; -1 if skipped.
+  int sceneMesh(int m, int p) {
+    const auto key = std::make_pair(m, p);
+    auto it = meshCache_.find(key);
+    if (it != meshCache_.end()) return it->second;
+    const std::string pointer = "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p);
+    const tinygltf::Primitive& prim = model_.meshes[m].primitives[p];
+    int result = -1;
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        prim.mode != TINYGLTF_MODE_TRIANGLE_FAN && prim.mode != -1) {
+      warn(pointer + ": skipped (mode " + std::to_string(prim.mode) + " is not a triangle mode)");
+    } else {
+      geom::TriangleMesh mesh = buildMesh(prim, model_.meshes[m].name, pointer);
+      std::vector<std::string> meshWarnings;
+      try {
+        geom::validateMesh(mesh, &meshWarnings);
+      } catch (const geom::MeshError& e) {
+        throw SceneError(path_ + ": " + e.what());
+      }
+      for (const auto& w : meshWarnings) warn(w);
+      result = int(scene_.meshes.size());
+      scene_.meshes.push_back(std::move(mesh));
+    }
+    meshCache_[key] = result;
+    return result;
+  }
+
+  geom::TriangleMesh buildMesh(const tinygltf::Primitive& prim, const std::string& meshName,
+                               const std::string& pointer) {
+    geom::TriangleMesh mesh;
+    mesh.name = pointer + (meshName.empty() ? "" : " ('" + meshName + "')");
+    auto attr = [&](const char* name) {
+      auto it = prim.attributes.find(name);
+      return it == prim.attributes.end() ? -1 : it->second;
+    };
+    const int pos = attr("POSITION");
+    if (pos < 0) fail(pointer, "primitive has no POSITION attribute");
+    const std::vector<float> p = readFloats(pos, 3, pointer + "/attributes/POSITION");
+    const size_t n = p.size() / 3;
+    for (size_t i = 0; i < n; ++i) mesh.positions.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    auto sameCount = [&](const std::vector<float>& v, int comps, const char* name) {
+      if (v.size() / comps != n)
+        fail(pointer + "/attributes/" + name, "has " + std::to_string(v.size() / comps) + " elements for " +
+                                                  std::to_string(n) + " positions");
+    };
+    if (const int a = attr("NORMAL"); a >= 0) {
+      const std::vector<float> v = readFloats(a, 3, pointer + "/attributes/NORMAL");
+      sameCount(v, 3, "NORMAL");
+      for (size_t i = 0; i < n; ++i) mesh.normals.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    }
+    if (const int a = attr("TEXCOORD_0"); a >= 0) {
+      const std::vector<float> v = readFloats(a, 2, pointer + "/attributes/TEXCOORD_0");
+      sameCount(v, 2, "TEXCOORD_0");
+      for (size_t i = 0; i < n; ++i) mesh.uvs.emplace_back(v[2 * i], v[2 * i + 1]);  // glTF convention, kept
+    }
+    if (const int a = attr("TANGENT"); a >= 0 && !mesh.normals.empty()) {
+      const std::vector<float> v = readFloats(a, 4, pointer + "/attributes/TANGENT");
+      sameCount(v, 4, "TANGENT");
+      for (size_t i = 0; i < n; ++i) mesh.tangents.emplace_back(v[4 * i], v[4 * i + 1], v[4 * i + 2], v[4 * i + 3]);
+    }
+    std::vector<uint32_t> order;
+    if (prim.indices >= 0) {
+      order = readIndices(prim.indices);
+    } else {
+      order.resize(n);
+      for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+    }
+    const int mode = prim.mode == -1 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (order.size() % 3) fail(pointer, std::to_string(order.size()) + " indices is not a multiple of 3");
+      mesh.indices = std::move(order);
+    } else {
+      for (size_t i = 2; i < order.size(); ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN) mesh.indices.insert(mesh.indices.end(), {order[0], order[i - 1], order[i]});
+        else if (i % 2 == 0) mesh.indices.insert(mesh.indices.end(), {order[i - 2], order[i - 1], order[i]});
+        else mesh.indices.insert(mesh.indices.end(), {order[i - 1], order[i - 2], order[i]});  // keep winding
+      }
+    }
+    return mesh;
+  }
+
+  // --- materials and textures ----------------------------------------------------
+
+  int sceneMaterial(int index) {
+    auto it = materialCache_.find(index);
+    if (it != materialCache_.end()) return it->second;
+    Material mat;
+    mat.type = MaterialType::PbrMetalRough;
+    if (index < 0) {
+      // The glTF default material: white, metallic 1, roughness 1 (spec defaults).
+      mat.name = path_ + "#default";
+      mat.baseColor = C3f(1.0f);
+      mat.metallic = 1.0f;
+      mat.roughness = 1.0f;
+    } else {
+      if (index >= int(model_.materials.size())) fail("", "material " + std::to_string(index) + " does not exist");
+      const std::string pointer = "/materials/" + std::to_string(index);
+      const tinygltf::Material& m = model_.materials[index];
+      const auto& pbr = m.pbrMetallicRoughness;
+      mat.name = m.name.empty() ? path_ + "#material" + std::to_string(index) : m.name;
+      if (pbr.baseColorFactor.size() >= 3)
+        mat.baseColor = C3f(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
+      mat.metallic = float(pbr.metallicFactor);
+      mat.roughness = float(pbr.roughnessFactor);
+      float strength = 1.0f;
+      auto ext = m.extensions.find("KHR_materials_emissive_strength");
+      if (ext != m.extensions.end() && ext->second.Has("emissiveStrength"))
+        strength = float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
+      if (m.emissiveFactor.size() >= 3)
+        mat.emission = C3f(float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])) * strength;
+      if (auto ior = m.extensions.find("KHR_materials_ior"); ior != m.extensions.end() && ior->second.Has("ior"))
+        mat.ior = float(ior->second.Get("ior").GetNumberAsDouble());
+      const float values[] = {mat.baseColor.x, mat.baseColor.y, mat.baseColor.z, mat.metallic,
+                              mat.roughness,   mat.emission.x,  mat.emission.y,  mat.emission.z};
+      for (float v : values)
+        if (!std::isfinite(v) || v < 0.0f) fail(pointer, "material factors must be finite and >= 0");
+      mat.metallic = std::min(mat.metallic, 1.0f);
+      mat.roughness = std::min(mat.roughness, 1.0f);
+      if (pbr.baseColorTexture.index >= 0) {
+        if (pbr.baseColorTexture.texCoord != 0)
+          warn(pointer + ": baseColorTexture uses TEXCOORD_" + std::to_string(pbr.baseColorTexture.texCoord) +
+               ", only TEXCOORD_0 is supported; using TEXCOORD_0");
+        mat.baseColorTexture = sceneTexture(pbr.baseColorTexture.index, pointer + "/pbrMetallicRoughness/baseColorTexture");
+      }
+      if (m.emissiveTexture.index >= 0) warn(pointer + ": emissiveTexture ignored (emissiveFactor used)");
+      if (pbr.metallicRoughnessTexture.index >= 0) warn(pointer + ": metallicRoughnessTexture ignored (factors used)");
+    }
+    const int result = int(scene_.materials.size());
+    scene_.materials.push_back(std::move(mat));
+    materialCache_[index] = result;
+    return result;
+  }
+
+  int sceneTexture(int index, const std::string& from) {
+    if (index < 0 || index >= int(model_.textures.size())) fail(from, "texture " + std::to_string(index) + " does not exist");
+    const int source = model_.textures[index].source;
+    if (source < 0 || source >= int(model_.images.size()))
+      fail("/textures/" + std::to_string(index), "image " + std::to_string(source) + " does not exist");
+    auto it = textureCache_.find(source);
+    if (it != textureCache_.end()) return it->second;
+    const tinygltf::Image& img = model_.images[source];
+    const std::string name = path_ + "#" + (img.name.empty() ? (img.uri.empty() ? "image" + std::to_string(source) : img.uri) : img.name);
+    if (img.image.empty()) fail("/images/" + std::to_string(source), "image was not decoded");
+    Texture tex;
+    try {
+      // Base colour textures are sRGB-encoded (glTF 2.0, 3.9.2).
+      tex = textureFromPixels(name, img.width, img.height, img.component, img.bits, img.image.data(), img.image.size(), true);
+    } catch (const SceneError& e) {
+      fail("/images/" + std::to_string(source), e.what());
+    }
+    const int result = int(scene_.textures.size());
+    scene_.textures.push_back(std::move(tex));
+    textureCache_[source] = result;
+    return result;
+  }
+
+  void addMeshInstance(const tinygltf::Node& node, int nodeIndex, const M44f& toWorld) {
+    if (node.mesh >= int(model_.meshes.size()))
+      fail("/nodes/" + std::to_string(nodeIndex) + "/mesh", "mesh " + std::to_string(node.mesh) + " does not exist");
+    const tinygltf::Mesh& m = model_.meshes[node.mesh];
+    for (size_t p = 0; p < m.primitives.size(); ++p) {
+      const int meshIndex = sceneMesh(node.mesh, int(p));
+      if (meshIndex < 0) continue;
+      Shape shape;
+      shape.name = (node.name.empty() ? "node" + std::to_string(nodeIndex) : node.name) +
+                   (m.primitives.size() > 1 ? "/" + std::to_string(p) : "");
+      shape.mesh = meshIndex;
+      shape.material = sceneMaterial(m.primitives[p].material);
+      shape.objectToWorld = toWorld;
+      for (const V3f& pos : scene_.meshes[meshIndex].positions) {
+        V3f w;
+        toWorld.multVecMatrix(pos, w);
+        bounds_.extendBy(w);
+      }
+      scene_.shapes.push_back(std::move(shape));
+    }
+  }
+
+  Scene& scene_;
+  std::string path_;
+  std::vector<std::string>* warnings_;
+  tinygltf::Model model_;
+  bool takeCamera_ = true, cameraSet_ = false;
+  Imath::Box3f bounds_;
+  std::map<std::pair<int, int>, int> meshCache_;
+  std::map<int, int> materialCache_, textureCache_;
+};
+
+}  // namespace
+
+bool isGltfFileExtension(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".gltf" || ext == ".glb";
+}
+
+GltfImport appendGltf(Scene& scene, const std::string& path, const M44f& placement, bool takeCamera,
+                      std::vector<std::string>* warnings) {
+  // Build into a copy so a failure half-way leaves the caller's scene untouched.
+  Scene work = scene;
+  GltfReader reader(work, path, warnings);
+  GltfImport result = reader.run(placement, takeCamera);
+  scene = std::move(work);
+  return result;
+}
+
+}  // namespace gt::scene

@@ -1,0 +1,37 @@
+// glTF 2.0 (.gltf and .glb) through tinygltf, appended to a Scene: the node
+// hierarchy with its transforms, every triangle primitive of every mesh (indexed or
+// not; accessors of every component type, strided, normalized or sparse), the first
+// camera, PBR metallic-roughness materials with base-colour textures.
+#pragma once
+#include <Imath/ImathBox.h>
+
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "scene/scene_error.h"
+
+namespace gt::scene {
+
+struct GltfImport {
+  std::size_t firstShape = 0;  // the shapes added are scene.shapes[firstShape, +shapeCount)
+  std::size_t shapeCount = 0;
+  bool cameraSet = false;      // scene.camera was replaced by the file's camera
+  Imath::Box3f worldBounds;    // of the added shapes, after `placement`
+};
+
+// Loads `path` and appends meshes, materials (MaterialType::PbrMetalRough), textures
+// and one shape per (node, primitive) to `scene`; several nodes using one glTF mesh
+// share the scene meshes (instancing). Every node transform is followed by
+// `placement` (object -> glTF world -> scene world). With `takeCamera`, the first
+// camera met in the node hierarchy becomes scene.camera (scale removed).
+// Throws SceneError("<path>: ...") naming the glTF element at fault
+// ("/meshes/0/primitives/1: ..."); skipped non-triangle primitives and other
+// recoverable oddities go to `warnings`.
+GltfImport appendGltf(Scene& scene, const std::string& path, const M44f& placement = M44f(),
+                      bool takeCamera = true, std::vector<std::string>* warnings = nullptr);
+
+// True for .gltf and .glb (case-insensitive).
+bool isGltfFileExtension(const std::string& path);
+
+}  // namespace gt::scene

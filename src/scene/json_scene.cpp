@@ -1,0 +1,693 @@
+// The JSON scene format -> Scene. Strict: unknown keys and wrong types are errors,
+// and every error names the file and the JSON pointer of the offending value.
+#include <Imath/ImathMatrixAlgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "geometry/mesh_loader.h"
+#include "geometry/mesh_validate.h"
+#include "geometry/shapes.h"
+#include "scene/gltf_loader.h"
+#include "scene/scene_loader.h"
+#include "scene/texture_image.h"
+
+namespace gt::scene {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr float kPi = 3.14159265358979323846f;
+
+std::string escapePointerToken(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+class JsonSceneParser {
+ public:
+  JsonSceneParser(std::string source, std::string baseDir, std::vector<std::string>* warnings)
+      : source_(std::move(source)), baseDir_(std::move(baseDir)), warnings_(warnings) {}
+
+  Scene parse(const std::string& text) {
+    json root;
+    try {
+      root = json::parse(text, duplicateKeyCheck());
+    } catch (const json::parse_error& e) {
+      throw SceneError(source_ + ":" + lineColumn(text, e.byte) + ": JSON syntax error: " + stripPrefix(e.what()));
+    } catch (const json::exception& e) {  // e.g. out_of_range: a number literal overflows a double
+      throw SceneError(source_ + ": JSON error: " + stripPrefix(e.what()));
+    }
+    scene_.source = source_;
+    requireObject(root, "");
+    checkKeys(root, "", {"$schema", "description", "render", "camera", "environment", "materials", "textures",
+                         "noises", "lights", "shapes"});
+    if (root.contains("render")) parseRender(root["render"], "/render");
+    if (root.contains("textures")) parseSlots(root["textures"], "/textures");
+    if (root.contains("noises")) parseSlots(root["noises"], "/noises");
+    if (root.contains("materials")) parseMaterials(root["materials"], "/materials");
+    if (root.contains("environment")) parseEnvironment(root["environment"], "/environment");
+    if (root.contains("lights")) {
+      const json& lights = root["lights"];
+      requireArray(lights, "/lights");
+      for (size_t i = 0; i < lights.size(); ++i) parseLight(lights[i], "/lights/" + std::to_string(i));
+    }
+    if (root.contains("shapes")) {
+      const json& shapes = root["shapes"];
+      requireArray(shapes, "/shapes");
+      for (size_t i = 0; i < shapes.size(); ++i) parseShape(shapes[i], "/shapes/" + std::to_string(i));
+    }
+    const float aspect = float(scene_.settings.width) / float(scene_.settings.height);
+    if (root.contains("camera")) {
+      if (cameraFromGltf_) fail("/camera", "give either 'camera' or a gltf shape with \"camera\": true, not both");
+      parseCamera(root["camera"], "/camera");
+    } else if (!cameraFromGltf_ && !scene_.shapes.empty()) {
+      scene_.camera = frameBounds(sceneBounds(scene_), aspect);
+    }
+    return std::move(scene_);
+  }
+
+ private:
+  // nlohmann keeps the last of repeated keys silently; a repeated key in a scene is a
+  // mistake (two materials with one name, "radius" given twice), so it is an error.
+  // The callback tracks the JSON pointer of the object being parsed.
+  json::parser_callback_t duplicateKeyCheck() {
+    struct Frame {
+      bool array = false;
+      long index = -1;
+      std::string key;
+      std::set<std::string> keys;
+    };
+    auto stack = std::make_shared<std::vector<Frame>>();
+    return [this, stack](int, json::parse_event_t event, json& parsed) {
+      auto pointer = [&] {
+        std::string p;
+        for (const Frame& f : *stack) p += "/" + (f.array ? std::to_string(f.index) : escapePointerToken(f.key));
+        return p;
+      };
+      auto elementStarts = [&] {
+        if (!stack->empty() && stack->back().array) ++stack->back().index;
+      };
+      switch (event) {
+        case json::parse_event_t::object_start:
+          elementStarts();
+          stack->push_back(Frame{});
+          break;
+        case json::parse_event_t::array_start:
+          elementStarts();
+          stack->emplace_back();
+          stack->back().array = true;
+          break;
+        case json::parse_event_t::object_end:
+        case json::parse_event_t::array_end:
+          if (!stack->empty()) stack->pop_back();
+          break;
+        case json::parse_event_t::key: {
+          Frame& f = stack->back();
+          const std::string key = parsed.get<std::string>();
+          f.key = key;
+          if (!f.keys.insert(key).second) fail(pointer(), "duplicate key '" + key + "'");
+          break;
+        }
+        case json::parse_event_t::value:
+          elementStarts();
+          break;
+      }
+      return true;
+    };
+  }
+
+  // --- errors and generic value access ---------------------------------------------
+
+  [[noreturn]] void fail(const std::string& pointer, const std::string& what) const {
+    throw SceneError(source_ + ": " + (pointer.empty() ? std::string("/") : pointer) + ": " + what);
+  }
+  static std::string stripPrefix(std::string what) {
+    // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    if (!what.empty() && what[0] == '[' && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
+    if (what.rfind("parse error", 0) == 0 && what.find(": ") != std::string::npos) what = what.substr(what.find(": ") + 2);
+    return what;
+  }
+  static std::string lineColumn(const std::string& text, size_t byte) {
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+      if (text[i] == '\n') { ++line; col = 1; } else ++col;
+    }
+    return std::to_string(line) + ":" + std::to_string(col);
+  }
+  static const char* typeName(const json& j) { return j.type_name(); }
+
+  void requireObject(const json& j, const std::string& ptr) const {
+    if (!j.is_object()) fail(ptr, std::string("expected an object, got ") + typeName(j));
+  }
+  void requireArray(const json& j, const std::string& ptr) const {
+    if (!j.is_array()) fail(ptr, std::string("expected an array, got ") + typeName(j));
+  }
+  void checkKeys(const json& obj, const std::string& ptr, std::initializer_list<const char*> allowed) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(ptr + "/" + escapePointerToken(it.key()), "unknown key '" + it.key() + "' (allowed: " + list + ")");
+      }
+    }
+  }
+  static std::string child(const std::string& ptr, const std::string& key) { return ptr + "/" + escapePointerToken(key); }
+
+  float number(const json& j, const std::string& ptr, float lo = -INFINITY, float hi = INFINITY) const {
+    if (!j.is_number()) fail(ptr, std::string("expected a number, got ") + typeName(j));
+    const double v = j.get<double>();
+    if (!std::isfinite(v) || std::abs(v) > 3.0e38) fail(ptr, "number must be finite");
+    if (v < lo || v > hi) {
+      std::ostringstream os;
+      os << "value " << v << " is out of range [" << lo << ", " << hi << "]";
+      fail(ptr, os.str());
+    }
+    return float(v);
+  }
+  float number(const json& obj, const char* key, const std::string& ptr, float def, float lo = -INFINITY,
+               float hi = INFINITY) const {
+    return obj.contains(key) ? number(obj[key], child(ptr, key), lo, hi) : def;
+  }
+  int integer(const json& obj, const char* key, const std::string& ptr, int def, long lo, long hi) const {
+    if (!obj.contains(key)) return def;
+    const json& j = obj[key];
+    if (!j.is_number_integer()) fail(child(ptr, key), std::string("expected an integer, got ") + typeName(j));
+    const long long v = j.get<long long>();
+    if (v < lo || v > hi)
+      fail(child(ptr, key), "value " + std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+    return int(v);
+  }
+  bool boolean(const json& obj, const char* key, const std::string& ptr, bool def) const {
+    if (!obj.contains(key)) return def;
+    if (!obj[key].is_boolean()) fail(child(ptr, key), std::string("expected true or false, got ") + typeName(obj[key]));
+    return obj[key].get<bool>();
+  }
+  std::string string(const json& j, const std::string& ptr) const {
+    if (!j.is_string()) fail(ptr, std::string("expected a string, got ") + typeName(j));
+    const std::string s = j.get<std::string>();
+    if (s.empty()) fail(ptr, "must not be empty");
+    return s;
+  }
+  const json& required(const json& obj, const char* key, const std::string& ptr) const {
+    if (!obj.contains(key)) fail(ptr, std::string("missing required key '") + key + "'");
+    return obj[key];
+  }
+  std::vector<float> numbers(const json& j, const std::string& ptr, size_t n, float lo = -INFINITY,
+                             float hi = INFINITY) const {
+    if (!j.is_array() || j.size() != n)
+      fail(ptr, "expected an array of " + std::to_string(n) + " numbers, got " +
+                    (j.is_array() ? "an array of " + std::to_string(j.size()) : std::string(typeName(j))));
+    std::vector<float> v;
+    for (size_t i = 0; i < n; ++i) v.push_back(number(j[i], ptr + "/" + std::to_string(i), lo, hi));
+    return v;
+  }
+  V3f vec3(const json& j, const std::string& ptr) const {
+    const auto v = numbers(j, ptr, 3);
+    return V3f(v[0], v[1], v[2]);
+  }
+  V3f direction(const json& j, const std::string& ptr) const {
+    const V3f d = vec3(j, ptr);
+    if (!(d.length() > 1e-12f)) fail(ptr, "direction must not be zero");
+    return d.normalized();
+  }
+  // A colour: [r, g, b] or one number for grey; non-negative.
+  C3f color(const json& j, const std::string& ptr, float hi = 1e9f) const {
+    if (j.is_number()) return C3f(number(j, ptr, 0.0f, hi));
+    const auto v = numbers(j, ptr, 3, 0.0f, hi);
+    return C3f(v[0], v[1], v[2]);
+  }
+  std::string resolvePath(const std::string& file) const {
+    const fs::path p(file);
+    return (p.is_absolute() || baseDir_.empty()) ? p.string() : (fs::path(baseDir_) / p).lexically_normal().string();
+  }
+  // Resolves a file reference and checks it can be opened.
+  std::string existingFile(const json& j, const std::string& ptr) const {
+    const std::string file = string(j, ptr);
+    const std::string path = resolvePath(file);
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec) || !std::ifstream(path)) fail(ptr, "cannot open '" + file + "'");
+    return path;
+  }
+  void warn(const std::string& w) {
+    if (warnings_) warnings_->push_back(w);
+  }
+
+  // --- sections ------------------------------------------------------------------------
+
+  void parseRender(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    checkKeys(j, ptr, {"resolution", "spp", "max_depth", "seed", "tile_size", "exposure"});
+    RenderSettings& s = scene_.settings;
+    if (j.contains("resolution")) {
+      const json& r = j["resolution"];
+      const std::string rp = ptr + "/resolution";
+      if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer())
+        fail(rp, "expected [width, height] integers");
+      const long long w = r[0].get<long long>(), h = r[1].get<long long>();
+      // 16k per side is far beyond any sensible preview and keeps film buffers bounded.
+      if (w < 1 || w > 16384) fail(rp + "/0", "width must be in [1, 16384]");
+      if (h < 1 || h > 16384) fail(rp + "/1", "height must be in [1, 16384]");
+      s.width = int(w);
+      s.height = int(h);
+    }
+    s.spp = integer(j, "spp", ptr, s.spp, 1, 1 << 20);
+    s.maxDepth = integer(j, "max_depth", ptr, s.maxDepth, 1, 1024);
+    s.seed = uint32_t(integer(j, "seed", ptr, int(s.seed), 0, 0x7fffffff));
+    s.tileSize = integer(j, "tile_size", ptr, s.tileSize, 1, 4096);
+    s.exposure = number(j, "exposure", ptr, s.exposure, -30.0f, 30.0f);
+  }
+
+  void parseSlots(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string p = child(ptr, it.key());
+      if (it.key().empty()) fail(p, "slot name must not be empty");
+      if (scene_.textureSlots.count(it.key())) fail(p, "slot '" + it.key() + "' is defined twice (textures and noises share names)");
+      if (!it.value().is_object()) fail(p, std::string("expected an object, got ") + typeName(it.value()));
+      scene_.textureSlots[it.key()] = it.value().dump();
+    }
+  }
+
+  void parseMaterials(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string p = child(ptr, it.key());
+      if (it.key().empty()) fail(p, "material name must not be empty");
+      materialIndex_[it.key()] = int(scene_.materials.size());
+      scene_.materials.push_back(parseMaterial(it.key(), it.value(), p));
+    }
+  }
+
+  Material parseMaterial(const std::string& name, const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    Material m;
+    m.name = name;
+    const std::string type = string(required(j, "type", ptr), ptr + "/type");
+    // Parameters each type understands; anything else is an error, not ignored.
+    static const std::map<std::string, std::pair<MaterialType, std::vector<std::string>>> kTypes = {
+        {"diffuse", {MaterialType::Diffuse, {"color", "texture"}}},
+        {"conductor", {MaterialType::Conductor, {"color", "texture", "roughness"}}},
+        {"plastic", {MaterialType::Plastic, {"color", "texture", "roughness", "ior"}}},
+        {"dielectric", {MaterialType::Dielectric, {"color", "roughness", "ior"}}},
+        {"mirror", {MaterialType::Mirror, {"color"}}},
+        {"glass", {MaterialType::Glass, {"color", "ior"}}},
+        {"pbr", {MaterialType::PbrMetalRough, {"color", "texture", "roughness", "metallic", "ior"}}},
+    };
+    auto t = kTypes.find(type);
+    if (t == kTypes.end())
+      fail(ptr + "/type", "unknown material type '" + type +
+                              "' (diffuse, conductor, plastic, dielectric, mirror, glass, pbr)");
+    m.type = t->second.first;
+    std::vector<std::string> allowed = t->second.second;
+    allowed.insert(allowed.end(), {"type", "emission", "slots"});
+    for (auto k = j.begin(); k != j.end(); ++k)
+      if (std::find(allowed.begin(), allowed.end(), k.key()) == allowed.end()) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(child(ptr, k.key()), "unknown key '" + k.key() + "' for a " + type + " material (allowed: " + list + ")");
+      }
+    if (j.contains("color")) m.baseColor = color(j["color"], ptr + "/color", 1.0f);
+    if (m.type == MaterialType::Mirror || m.type == MaterialType::Glass || m.type == MaterialType::Dielectric)
+      if (!j.contains("color")) m.baseColor = C3f(1.0f);  // clear glass / perfect mirror by default
+    m.roughness = number(j, "roughness", ptr, m.roughness, 0.0f, 1.0f);
+    m.metallic = number(j, "metallic", ptr, m.metallic, 0.0f, 1.0f);
+    m.ior = number(j, "ior", ptr, m.ior, 1.0f, 4.0f);
+    if (j.contains("emission")) m.emission = color(j["emission"], ptr + "/emission");
+    if (j.contains("texture")) {
+      const std::string path = existingFile(j["texture"], ptr + "/texture");
+      try {
+        scene_.textures.push_back(loadTextureFile(path));
+      } catch (const SceneError& e) {
+        fail(ptr + "/texture", e.what());
+      }
+      m.baseColorTexture = int(scene_.textures.size()) - 1;
+    }
+    if (j.contains("slots")) {
+      const json& s = j["slots"];
+      requireObject(s, ptr + "/slots");
+      // JSON parameter name -> Material::slots key.
+      static const std::map<std::string, std::string> kSlotParams = {
+          {"color", "baseColor"}, {"roughness", "roughness"}, {"metallic", "metallic"},
+          {"emission", "emission"}, {"bump", "bump"}};
+      for (auto it = s.begin(); it != s.end(); ++it) {
+        const std::string p = child(ptr + "/slots", it.key());
+        auto param = kSlotParams.find(it.key());
+        if (param == kSlotParams.end())
+          fail(p, "unknown slot parameter '" + it.key() + "' (color, roughness, metallic, emission, bump)");
+        const std::string slot = string(it.value(), p);
+        if (!scene_.textureSlots.count(slot)) fail(p, "no texture or noise named '" + slot + "'");
+        m.slots[param->second] = slot;
+      }
+    }
+    return m;
+  }
+
+  void parseEnvironment(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    checkKeys(j, ptr, {"color", "map", "scale", "rotation"});
+    Environment& env = scene_.environment;
+    if (j.contains("color")) env.color = color(j["color"], ptr + "/color");
+    env.scale = number(j, "scale", ptr, env.scale, 0.0f, 1e9f);
+    const float rotation = number(j, "rotation", ptr, 0.0f, -360.0f, 360.0f);
+    M44f mapToWorld;
+    mapToWorld.setAxisAngle(V3f(0, 1, 0), rotation * kPi / 180.0f);
+    env.rotation = mapToWorld.inverse();
+    if (j.contains("map")) {
+      const std::string path = existingFile(j["map"], ptr + "/map");
+      env.mapPath = path;
+      try {
+        env.map = std::make_shared<Texture>(loadTextureFile(path));
+      } catch (const SceneError& e) {
+        fail(ptr + "/map", e.what());
+      }
+      if (j.contains("color")) fail(ptr + "/color", "give either 'color' or 'map', not both");
+    }
+  }
+
+  void parseLight(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    Light l;
+    const std::string type = string(required(j, "type", ptr), ptr + "/type");
+    if (type == "point") {
+      checkKeys(j, ptr, {"type", "position", "intensity"});
+      l.type = LightType::Point;
+      l.position = vec3(required(j, "position", ptr), ptr + "/position");
+      l.intensity = color(required(j, "intensity", ptr), ptr + "/intensity");
+    } else if (type == "spot") {
+      checkKeys(j, ptr, {"type", "position", "direction", "to", "intensity", "angle", "falloff"});
+      l.type = LightType::Spot;
+      l.position = vec3(required(j, "position", ptr), ptr + "/position");
+      if (j.contains("direction") == j.contains("to")) fail(ptr, "a spot light needs exactly one of 'direction' or 'to'");
+      if (j.contains("direction")) {
+        l.direction = direction(j["direction"], ptr + "/direction");
+      } else {
+        const V3f d = vec3(j["to"], ptr + "/to") - l.position;
+        if (!(d.length() > 1e-12f)) fail(ptr + "/to", "'to' must differ from 'position'");
+        l.direction = d.normalized();
+      }
+      l.intensity = color(required(j, "intensity", ptr), ptr + "/intensity");
+      l.spotAngle = number(j, "angle", ptr, l.spotAngle, 0.01f, 90.0f);
+      l.spotFalloff = number(j, "falloff", ptr, std::min(l.spotFalloff, l.spotAngle), 0.0f, l.spotAngle);
+    } else if (type == "directional") {
+      checkKeys(j, ptr, {"type", "direction", "irradiance"});
+      l.type = LightType::Directional;
+      l.direction = direction(required(j, "direction", ptr), ptr + "/direction");
+      l.intensity = color(required(j, "irradiance", ptr), ptr + "/irradiance");
+    } else {
+      fail(ptr + "/type", "unknown light type '" + type +
+                              "' (point, spot, directional; area lights are shapes with an emissive material)");
+    }
+    scene_.lights.push_back(l);
+  }
+
+  // A 4x4 matrix written row by row acting on column vectors (translation in the last
+  // column) -> Imath's row-vector matrix (its transpose).
+  M44f matrix(const json& j, const std::string& ptr) const {
+    const auto v = numbers(j, ptr, 16);
+    M44f m;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) m[c][r] = v[r * 4 + c];
+    if (std::abs(m.determinant()) < 1e-20f) fail(ptr, "matrix is singular");
+    return m;
+  }
+
+  // "transform": a list of {"translate"}, {"rotate"}, {"scale"}, {"matrix"} applied to
+  // the object in the order listed (the first entry acts first).
+  M44f transform(const json& j, const std::string& ptr) const {
+    requireArray(j, ptr);
+    M44f result;
+    for (size_t i = 0; i < j.size(); ++i) {
+      const std::string p = ptr + "/" + std::to_string(i);
+      const json& op = j[i];
+      requireObject(op, p);
+      if (op.size() != 1) fail(p, "each transform step has exactly one of translate, rotate, scale, matrix");
+      checkKeys(op, p, {"translate", "rotate", "scale", "matrix"});
+      M44f step;
+      if (op.contains("translate")) {
+        step.setTranslation(vec3(op["translate"], p + "/translate"));
+      } else if (op.contains("rotate")) {
+        const json& r = op["rotate"];
+        const std::string rp = p + "/rotate";
+        requireObject(r, rp);
+        checkKeys(r, rp, {"angle", "axis"});
+        const float angle = number(required(r, "angle", rp), rp + "/angle");
+        const V3f axis = direction(required(r, "axis", rp), rp + "/axis");
+        step.setAxisAngle(axis, angle * kPi / 180.0f);
+      } else if (op.contains("scale")) {
+        const json& s = op["scale"];
+        const V3f v = s.is_number() ? V3f(number(s, p + "/scale")) : vec3(s, p + "/scale");
+        if (v.x == 0.0f || v.y == 0.0f || v.z == 0.0f) fail(p + "/scale", "scale must not be zero");
+        step.setScale(v);
+      } else {
+        step = matrix(op["matrix"], p + "/matrix");
+      }
+      result = result * step;  // row vectors: earlier steps act first
+    }
+    return result;
+  }
+
+  int materialFor(const json& j, const std::string& ptr) {
+    if (!j.contains("material")) {
+      if (defaultMaterial_ < 0) {
+        Material m;
+        m.name = "default";
+        defaultMaterial_ = int(scene_.materials.size());
+        scene_.materials.push_back(m);
+      }
+      return defaultMaterial_;
+    }
+    const std::string name = string(j["material"], ptr + "/material");
+    auto it = materialIndex_.find(name);
+    if (it == materialIndex_.end()) fail(ptr + "/material", "no material named '" + name + "'");
+    return it->second;
+  }
+
+  // Built-in shape meshes are shared by every shape with the same parameters.
+  int builtinMesh(const std::string& key, const std::function<geom::TriangleMesh()>& make, const std::string& ptr) {
+    auto it = meshCache_.find(key);
+    if (it != meshCache_.end()) return it->second;
+    geom::TriangleMesh mesh;
+    try {
+      mesh = make();
+      geom::validateMesh(mesh);
+    } catch (const std::exception& e) {
+      fail(ptr, e.what());
+    }
+    const int index = int(scene_.meshes.size());
+    scene_.meshes.push_back(std::move(mesh));
+    meshCache_[key] = index;
+    return index;
+  }
+
+  void parseShape(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    const std::string type = string(required(j, "type", ptr), ptr + "/type");
+    Shape shape;
+    shape.name = j.contains("name") ? string(j["name"], ptr + "/name") : type + std::to_string(scene_.shapes.size());
+    const M44f toWorld = j.contains("transform") ? transform(j["transform"], ptr + "/transform") : M44f();
+    shape.objectToWorld = toWorld;
+    auto num = [&](const char* key, float def) {
+      return number(j, key, ptr, def, 1e-6f, 1e6f);  // sizes: positive, bounded
+    };
+    std::ostringstream key;  // identifies equal built-in shapes; float-exact digits
+    key << std::setprecision(9) << type;
+    if (type == "sphere") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "radius", "segments"});
+      const float r = num("radius", 1.0f);
+      const int seg = integer(j, "segments", ptr, 64, 3, 4096);
+      key << ":" << r << ":" << seg;
+      shape.mesh = builtinMesh(key.str(), [&] { return geom::makeSphere(r, seg); }, ptr);
+    } else if (type == "quad") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "size"});
+      const auto s = j.contains("size") ? numbers(j["size"], ptr + "/size", 2, 1e-6f, 1e6f) : std::vector<float>{1, 1};
+      key << ":" << s[0] << ":" << s[1];
+      shape.mesh = builtinMesh(key.str(), [&] { return geom::makeQuad(s[0], s[1]); }, ptr);
+    } else if (type == "box") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "size"});
+      const auto s = j.contains("size") ? numbers(j["size"], ptr + "/size", 3, 1e-6f, 1e6f) : std::vector<float>{1, 1, 1};
+      key << ":" << s[0] << ":" << s[1] << ":" << s[2];
+      shape.mesh = builtinMesh(key.str(), [&] { return geom::makeBox(s[0], s[1], s[2]); }, ptr);
+    } else if (type == "disk") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "radius", "segments"});
+      const float r = num("radius", 1.0f);
+      const int seg = integer(j, "segments", ptr, 64, 3, 4096);
+      key << ":" << r << ":" << seg;
+      shape.mesh = builtinMesh(key.str(), [&] { return geom::makeDisk(r, seg); }, ptr);
+    } else if (type == "mesh") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "faceted"});
+      const std::string path = existingFile(required(j, "file", ptr), ptr + "/file");
+      shape.faceted = boolean(j, "faceted", ptr, false);
+      auto it = meshCache_.find("file:" + path);
+      if (it != meshCache_.end()) {
+        shape.mesh = it->second;  // instancing: one mesh, several transforms
+      } else {
+        std::vector<std::string> meshWarnings;
+        try {
+          scene_.meshes.push_back(geom::loadMesh(path, {}, &meshWarnings));
+        } catch (const geom::MeshError& e) {
+          fail(ptr + "/file", e.what());
+        }
+        for (const auto& w : meshWarnings) warn(source_ + ": " + ptr + "/file: " + w);
+        shape.mesh = int(scene_.meshes.size()) - 1;
+        meshCache_["file:" + path] = shape.mesh;
+      }
+    } else if (type == "gltf") {
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "camera"});
+      addGltf(j, ptr, toWorld);
+      return;
+    } else {
+      fail(ptr + "/type", "unknown shape type '" + type + "' (sphere, quad, box, disk, mesh, gltf)");
+    }
+    shape.material = materialFor(j, ptr);
+    scene_.shapes.push_back(std::move(shape));
+  }
+
+  // A glTF file placed in the scene; loaded once, then instanced by copying its shapes.
+  struct GltfContent {
+    std::vector<Shape> shapes;  // in glTF world space
+    bool hasCamera = false;
+    Camera camera;              // in glTF world space
+  };
+
+  void addGltf(const json& j, const std::string& ptr, const M44f& placement) {
+    const std::string path = existingFile(required(j, "file", ptr), ptr + "/file");
+    const bool takeCamera = boolean(j, "camera", ptr, false);
+    const int materialOverride = j.contains("material") ? materialFor(j, ptr) : -1;
+    auto cached = gltfCache_.find(path);
+    if (cached == gltfCache_.end()) {
+      GltfContent content;
+      const Camera sceneCamera = scene_.camera;
+      GltfImport imp;
+      std::vector<std::string> gltfWarnings;
+      try {
+        imp = appendGltf(scene_, path, M44f(), true, &gltfWarnings);
+      } catch (const SceneError& e) {
+        fail(ptr + "/file", e.what());
+      }
+      for (const auto& w : gltfWarnings) warn(source_ + ": " + ptr + "/file: " + w);
+      content.shapes.assign(scene_.shapes.begin() + imp.firstShape, scene_.shapes.end());
+      scene_.shapes.resize(imp.firstShape);
+      content.hasCamera = imp.cameraSet;
+      content.camera = scene_.camera;
+      scene_.camera = sceneCamera;
+      cached = gltfCache_.emplace(path, std::move(content)).first;
+    }
+    const GltfContent& content = cached->second;
+    if (takeCamera) {
+      if (!content.hasCamera) fail(ptr + "/camera", "'" + j["file"].get<std::string>() + "' has no camera");
+      // The file's camera lives in glTF world space: move it with the placement.
+      Camera cam = content.camera;
+      M44f m = cam.cameraToWorld * placement;
+      Imath::removeScaling(m, false);
+      cam.cameraToWorld = m;
+      scene_.camera = cam;
+      cameraFromGltf_ = true;
+    }
+    const std::string name = j.contains("name") ? string(j["name"], ptr + "/name") : "";
+    for (Shape s : content.shapes) {
+      s.objectToWorld = s.objectToWorld * placement;
+      if (materialOverride >= 0) s.material = materialOverride;
+      if (!name.empty()) s.name = name + "/" + s.name;
+      scene_.shapes.push_back(std::move(s));
+    }
+  }
+
+  void parseCamera(const json& j, const std::string& ptr) {
+    requireObject(j, ptr);
+    Camera cam;
+    const std::string type = j.contains("type") ? string(j["type"], ptr + "/type") : "perspective";
+    if (type == "perspective") {
+      checkKeys(j, ptr, {"type", "look_at", "matrix", "fov", "focal_length", "sensor_height", "aperture_radius",
+                         "focus_distance"});
+      cam.type = CameraType::Perspective;
+      if (j.contains("fov") && j.contains("focal_length")) fail(ptr, "give either 'fov' or 'focal_length', not both");
+      cam.fovY = number(j, "fov", ptr, cam.fovY, 0.01f, 179.0f);
+      if (j.contains("focal_length")) {
+        const float f = number(j["focal_length"], ptr + "/focal_length", 0.01f, 1e5f);
+        const float sensor = number(j, "sensor_height", ptr, 24.0f, 0.01f, 1e4f);  // mm, full-frame
+        cam.fovY = 2.0f * std::atan(0.5f * sensor / f) * 180.0f / kPi;
+      } else if (j.contains("sensor_height")) {
+        fail(ptr + "/sensor_height", "'sensor_height' needs 'focal_length'");
+      }
+      cam.lensRadius = number(j, "aperture_radius", ptr, 0.0f, 0.0f, 1e6f);
+    } else if (type == "orthographic") {
+      checkKeys(j, ptr, {"type", "look_at", "matrix", "height"});
+      cam.type = CameraType::Orthographic;
+      cam.orthoHeight = number(j, "height", ptr, cam.orthoHeight, 1e-6f, 1e9f);
+    } else {
+      fail(ptr + "/type", "unknown camera type '" + type + "' (perspective, orthographic)");
+    }
+    if (j.contains("look_at") == j.contains("matrix")) fail(ptr, "a camera needs exactly one of 'look_at' or 'matrix'");
+    float distance = 1.0f;
+    if (j.contains("look_at")) {
+      const json& l = j["look_at"];
+      const std::string lp = ptr + "/look_at";
+      requireObject(l, lp);
+      checkKeys(l, lp, {"from", "to", "up"});
+      const V3f from = vec3(required(l, "from", lp), lp + "/from");
+      const V3f to = vec3(required(l, "to", lp), lp + "/to");
+      const V3f up = l.contains("up") ? vec3(l["up"], lp + "/up") : V3f(0, 1, 0);
+      const V3f back = from - to;
+      if (!(back.length() > 1e-9f)) fail(lp + "/to", "'to' must differ from 'from'");
+      distance = back.length();
+      try {
+        cam.cameraToWorld = lookAt(from, to, up);
+      } catch (const std::invalid_argument&) {  // from != to was checked: up is the culprit
+        fail(lp + "/up", "'up' must not be parallel to the viewing direction");
+      }
+    } else {
+      M44f m = matrix(j["matrix"], ptr + "/matrix");
+      Imath::removeScaling(m, false);  // a camera frame must be orthonormal
+      cam.cameraToWorld = m;
+    }
+    cam.focusDistance = number(j, "focus_distance", ptr, distance, 1e-6f, 1e9f);
+    scene_.camera = cam;
+  }
+
+  std::string source_, baseDir_;
+  std::vector<std::string>* warnings_;
+  Scene scene_;
+  std::map<std::string, int> materialIndex_;
+  std::map<std::string, int> meshCache_;
+  std::map<std::string, GltfContent> gltfCache_;
+  int defaultMaterial_ = -1;
+  bool cameraFromGltf_ = false;
+};
+
+}  // namespace
+
+Scene parseJsonScene(const std::string& text, const std::string& source, const std::string& baseDir,
+                     std::vector<std::string>* warnings) {
+  return JsonSceneParser(source, baseDir, warnings).parse(text);
+}
+
+Scene loadJsonScene(const std::string& path, std::vector<std::string>* warnings) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (!in || fs::is_directory(path, ec)) throw SceneError(path + ": cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SceneError(path + ": read error");
+  return parseJsonScene(text.str(), path, fs::path(path).parent_path().string(), warnings);
+}
+
+}  // namespace gt::scene

@@ -1,0 +1,117 @@
+// The in-memory scene: what a scene file (or a glTF file, or the built-in default)
+// describes, as plain data. The scene layer builds it and validates it; the render
+// layer consumes it. Nothing here knows about Embree.
+#pragma once
+#include <Imath/ImathColor.h>
+#include <Imath/ImathMatrix.h>
+#include <Imath/ImathVec.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/triangle_mesh.h"
+
+namespace gt::scene {
+
+using Imath::C3f;
+using Imath::M44f;
+using Imath::V2f;
+using Imath::V3f;
+
+// An RGB float texture (base colour); sampled with bilinear filtering and repeat wrap.
+struct Texture {
+  std::string name;  // file path or glTF image name, for messages
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> pixels;  // linear RGB(A), row-major, top row first
+};
+
+enum class MaterialType : uint8_t {
+  Diffuse,     // Lambertian, albedo = baseColor
+  Conductor,   // rough metal, GGX; baseColor = F0 reflectance (Schlick), roughness
+  Plastic,     // diffuse base under a rough dielectric coat (GGX), ior
+  Dielectric,  // rough glass, GGX transmission, ior
+  Mirror,      // perfect specular reflection, tint baseColor
+  Glass,       // perfect specular reflection + refraction, ior
+  PbrMetalRough,  // glTF metallic-roughness: blend of Plastic-like and Conductor by metallic
+};
+
+struct Material {
+  std::string name;
+  MaterialType type = MaterialType::Diffuse;
+  C3f baseColor{0.8f, 0.8f, 0.8f};
+  float roughness = 0.5f;  // perceptual roughness; GGX alpha = roughness^2
+  float metallic = 0.0f;
+  float ior = 1.5f;
+  C3f emission{0.0f, 0.0f, 0.0f};  // radiance emitted by surfaces with this material
+  int baseColorTexture = -1;       // index into Scene::textures, or -1
+  // Named texture slots for procedural textures (a later issue): parameter name
+  // ("baseColor", "roughness", ...) -> slot name in Scene::textureSlots.
+  std::map<std::string, std::string> slots;
+};
+
+// One placed mesh. Instancing: several shapes may share a mesh index.
+struct Shape {
+  std::string name;
+  int mesh = -1;       // index into Scene::meshes
+  int material = -1;   // index into Scene::materials
+  M44f objectToWorld;  // identity by default
+  bool faceted = false;  // ignore vertex normals
+};
+
+enum class LightType : uint8_t { Point, Spot, Directional };
+
+// Delta lights. Area lights are shapes whose material has emission > 0.
+struct Light {
+  LightType type = LightType::Point;
+  V3f position{0, 0, 0};
+  V3f direction{0, 0, -1};   // spot and directional: direction the light travels
+  C3f intensity{1, 1, 1};    // point/spot: W/sr (radiant intensity); directional: irradiance
+  float spotAngle = 30.0f;   // degrees, half-angle of the cone
+  float spotFalloff = 5.0f;  // degrees of smooth falloff inside the cone edge
+};
+
+struct Environment {
+  C3f color{0, 0, 0};        // constant radiance (when no map)
+  std::string mapPath;       // equirectangular EXR/HDR, empty = none
+  float scale = 1.0f;
+  M44f rotation;             // world-to-map rotation
+  std::shared_ptr<Texture> map;  // loaded map
+};
+
+enum class CameraType : uint8_t { Perspective, Orthographic };
+
+struct Camera {
+  CameraType type = CameraType::Perspective;
+  M44f cameraToWorld;        // camera looks down -Z, +Y up (right-handed)
+  float fovY = 40.0f;        // degrees, vertical field of view (perspective)
+  float orthoHeight = 2.0f;  // world units covered vertically (orthographic)
+  float lensRadius = 0.0f;   // thin lens; 0 = pinhole
+  float focusDistance = 1.0f;
+};
+
+struct RenderSettings {
+  int width = 640, height = 480;
+  int spp = 16;
+  int maxDepth = 8;
+  uint32_t seed = 0;
+  int tileSize = 32;
+  float exposure = 0.0f;     // stops, for the PNG preview
+};
+
+struct Scene {
+  std::string source;        // file the scene came from, for messages
+  RenderSettings settings;
+  Camera camera;
+  std::vector<geom::TriangleMesh> meshes;
+  std::vector<Material> materials;
+  std::vector<Shape> shapes;
+  std::vector<Light> lights;
+  std::vector<Texture> textures;
+  Environment environment;
+  std::map<std::string, std::string> textureSlots;  // slot name -> raw JSON (later issue)
+};
+
+}  // namespace gt::scene

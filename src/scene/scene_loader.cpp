@@ -1,0 +1,153 @@
+// Scene entry points: dispatch on the file type, and the defaults (camera framing,
+// lighting) for files that are models rather than scenes.
+#include "scene/scene_loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "geometry/mesh_loader.h"
+#include "geometry/shapes.h"
+#include "scene/gltf_loader.h"
+
+namespace gt::scene {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+Imath::Box3f sceneBounds(const Scene& scene) {
+  Imath::Box3f box;
+  for (const Shape& s : scene.shapes) {
+    if (s.mesh < 0 || s.mesh >= int(scene.meshes.size())) continue;
+    for (const V3f& p : scene.meshes[s.mesh].positions) {
+      V3f w;
+      s.objectToWorld.multVecMatrix(p, w);
+      box.extendBy(w);
+    }
+  }
+  return box;
+}
+
+M44f lookAt(const V3f& from, const V3f& to, const V3f& up) {
+  const V3f back = from - to;
+  const V3f x = up.cross(back);
+  if (!(back.length() > 1e-9f) || !(x.length() > 1e-6f * back.length() * up.length()))
+    throw std::invalid_argument("lookAt: 'to' equals 'from' or 'up' is parallel to the view direction");
+  const V3f z = back.normalized(), xn = x.normalized(), y = z.cross(xn);
+  // Imath row vectors: the rows are the camera's axes in world space, then the eye.
+  return M44f(xn.x, xn.y, xn.z, 0, y.x, y.y, y.z, 0, z.x, z.y, z.z, 0, from.x, from.y, from.z, 1);
+}
+
+Camera frameBounds(const Imath::Box3f& bounds, float aspect, float fovY) {
+  Camera cam;
+  cam.fovY = fovY;
+  Imath::Box3f box = bounds;
+  if (box.isEmpty()) box = Imath::Box3f(V3f(-1.0f), V3f(1.0f));
+  const V3f center = box.center();
+  const V3f dir = V3f(0.55f, 0.45f, 0.75f).normalized();  // from the front-right, above
+  const V3f z = dir, x = V3f(0, 1, 0).cross(z).normalized(), y = z.cross(x);
+  // Closest distance along `dir` at which every box corner projects inside the frame:
+  // a corner at camera coordinates (cx, cy, cz) relative to the centre needs
+  // d >= cz + |cx| / tan(halfH) and d >= cz + |cy| / tan(halfV).
+  const float tanV = std::tan(0.5f * fovY * kPi / 180.0f);
+  const float tanH = tanV * std::max(aspect, 1e-3f);
+  float distance = 1e-4f;
+  for (int i = 0; i < 8; ++i) {
+    const V3f c(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z);
+    const V3f r = c - center;
+    const float cx = r.dot(x), cy = r.dot(y), cz = r.dot(z);
+    distance = std::max({distance, cz + std::abs(cx) / tanH, cz + std::abs(cy) / tanV});
+  }
+  distance *= 1.1f;  // a margin around the model
+  cam.cameraToWorld = lookAt(center + dir * distance, center, V3f(0, 1, 0));
+  cam.focusDistance = distance;
+  return cam;
+}
+
+void addDefaultLighting(Scene& scene) {
+  // A soft blue sky plus a warm sun from the upper left, so that a model framed by
+  // frameBounds (seen from the front-right) shows shading and a shadow.
+  scene.environment.color = C3f(0.32f, 0.36f, 0.45f);
+  scene.environment.scale = 1.0f;
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = V3f(0.55f, -1.0f, -0.35f).normalized();  // the direction the light travels
+  sun.intensity = C3f(3.0f, 2.8f, 2.5f);
+  scene.lights.push_back(sun);
+}
+
+void addDefaultGround(Scene& scene, const Imath::Box3f& bounds) {
+  if (bounds.isEmpty()) return;
+  const float radius = std::max(bounds.size().length(), 1e-3f);
+  Material m;
+  m.name = "default-ground";
+  m.baseColor = C3f(0.45f, 0.45f, 0.45f);
+  scene.materials.push_back(m);
+  geom::TriangleMesh disk = geom::makeDisk(25.0f * radius, 96);
+  disk.name = "default-ground";
+  scene.meshes.push_back(std::move(disk));
+  Shape s;
+  s.name = "default-ground";
+  s.mesh = int(scene.meshes.size()) - 1;
+  s.material = int(scene.materials.size()) - 1;
+  // The disk's +Z normal turned to +Y, just below the model so they do not overlap.
+  M44f rot, lift;
+  rot.setAxisAngle(V3f(1, 0, 0), -0.5f * 3.14159265358979323846f);
+  lift.setTranslation(V3f(bounds.center().x, bounds.min.y - 1e-3f * radius, bounds.center().z));
+  s.objectToWorld = rot * lift;
+  scene.shapes.push_back(s);
+}
+
+Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".json") return loadJsonScene(path, warnings);
+  const bool gltf = isGltfFileExtension(path);
+  if (!gltf && !geom::isMeshFileExtension(path))
+    throw SceneError(path + ": unknown scene file extension '" + ext +
+                     "' (expected .json, .gltf, .glb, .obj, .ply, .off or .stl)");
+  Scene scene;
+  scene.source = path;
+  bool haveCamera = false;
+  if (gltf) {
+    haveCamera = appendGltf(scene, path, M44f(), true, warnings).cameraSet;
+  } else {
+    try {
+      scene.meshes.push_back(geom::loadMesh(path, {}, warnings));
+    } catch (const geom::MeshError& e) {
+      throw SceneError(e.what());
+    }
+    Material m;
+    m.name = "default";
+    m.type = MaterialType::Plastic;
+    m.baseColor = C3f(0.7f, 0.7f, 0.7f);
+    m.roughness = 0.4f;
+    scene.materials.push_back(m);
+    Shape s;
+    s.name = std::filesystem::path(path).filename().string();
+    s.mesh = 0;
+    s.material = 0;
+    scene.shapes.push_back(s);
+  }
+  const Imath::Box3f bounds = sceneBounds(scene);
+  if (!haveCamera)
+    scene.camera = frameBounds(bounds, float(scene.settings.width) / float(scene.settings.height));
+  addDefaultLighting(scene);
+  addDefaultGround(scene, bounds);
+  return scene;
+}
+
+Scene defaultScene() {
+  return parseJsonScene(defaultSceneJson(), "<built-in default scene>", "");
+}
+
+}  // namespace gt::scene

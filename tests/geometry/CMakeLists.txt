@@ -1,0 +1,6 @@
+gt_add_test_suite(gt_geometry_tests
+  shapes_test.cpp
+  mesh_loader_test.cpp
+  mesh_robustness_test.cpp
+)
+target_link_libraries(gt_geometry_tests PRIVATE gt_geometry)
