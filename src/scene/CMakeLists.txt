@@ -8,5 +8,6 @@ add_library(gt_scene STATIC
 )
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_scene
-  PUBLIC gt_geometry Imath::Imath
+  PUBLIC gt_geometry gt_texture Imath::Imath
+  PRIVATE gt_config
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)

@@ -18,6 +18,7 @@
 #include "geometry/mesh_validate.h"
 #include "geometry/shapes.h"
 #include "scene/gltf_loader.h"
+#include "config/texture_json.h"
 #include "scene/scene_loader.h"
 #include "scene/texture_image.h"
 
@@ -283,7 +284,15 @@ class JsonSceneParser {
       if (it.key().empty()) fail(p, "slot name must not be empty");
       if (scene_.textureSlots.count(it.key())) fail(p, "slot '" + it.key() + "' is defined twice (textures and noises share names)");
       if (!it.value().is_object()) fail(p, std::string("expected an object, got ") + typeName(it.value()));
-      scene_.textureSlots[it.key()] = it.value().dump();
+      try {
+        scene_.textureSlots[it.key()] = config::parseTextureSlot(it.value(), p);
+      } catch (const config::ConfigError& e) {
+        // The message starts with the pointer; fail() puts the file in front of it.
+        std::string what = e.what();
+        const std::string lead = e.pointer() + ": ";
+        if (what.compare(0, lead.size(), lead) == 0) what = what.substr(lead.size());
+        fail(e.pointer(), what);
+      }
     }
   }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
+#include "texture/procedural_texture.h"
 
 namespace gt::scene {
 
@@ -47,8 +48,8 @@ struct Material {
   float ior = 1.5f;
   C3f emission{0.0f, 0.0f, 0.0f};  // radiance emitted by surfaces with this material
   int baseColorTexture = -1;       // index into Scene::textures, or -1
-  // Named texture slots for procedural textures (a later issue): parameter name
-  // ("baseColor", "roughness", ...) -> slot name in Scene::textureSlots.
+  // Procedural textures: parameter name ("baseColor", "roughness", "metallic",
+  // "emission", "bump") -> slot name in Scene::textureSlots.
   std::map<std::string, std::string> slots;
 };
 
@@ -111,7 +112,9 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<Texture> textures;
   Environment environment;
-  std::map<std::string, std::string> textureSlots;  // slot name -> raw JSON (later issue)
+  // Procedural texture slots (`textures` / `noises` in the JSON), parsed and validated:
+  // slot name -> description. Materials bind parameters to them (Material::slots).
+  std::map<std::string, tex::ProceduralTextureDesc> textureSlots;
 };
 
 }  // namespace gt::scene

@@ -116,7 +116,7 @@ TEST(JsonScene, CameraSettingsLightsAndSlots) {
   const Scene s = parseJsonScene(R"({
       "render": {"resolution": [320, 200], "spp": 4, "max_depth": 3, "seed": 9, "tile_size": 8, "exposure": -1.5},
       "camera": {"look_at": {"from": [0, 0, 10], "to": [0, 0, 0]}, "focal_length": 50, "aperture_radius": 0.1},
-      "noises": {"marble": {"kind": "gabor", "frequency": 4}},
+      "noises": {"marble": {"noise": {"type": "isotropic", "F0": 4, "a": 2}, "domain": "solid", "colormap": "marble"}},
       "materials": {"m": {"type": "pbr", "color": [0.5, 0.5, 0.5], "metallic": 0.2, "slots": {"color": "marble"}}},
       "environment": {"color": 0.5, "scale": 2, "rotation": 90},
       "lights": [
@@ -145,7 +145,8 @@ TEST(JsonScene, CameraSettingsLightsAndSlots) {
   // rotation 90 about +Y: the map's +X axis is world -Z, so world -Z maps to map +X.
   EXPECT_NEAR((applyDir(s.environment.rotation, V3f(0, 0, -1)) - V3f(1, 0, 0)).length(), 0.0f, 1e-6f);
   ASSERT_EQ(s.textureSlots.count("marble"), 1u);
-  EXPECT_NE(s.textureSlots.at("marble").find("\"frequency\":4"), std::string::npos);
+  EXPECT_EQ(s.textureSlots.at("marble").noise.domain, gt::tex::NoiseDomain::Solid);
+  EXPECT_FLOAT_EQ(s.textureSlots.at("marble").noise.noise.layers[0].band.F0min, 4.0f);
   EXPECT_EQ(s.materials.at(0).slots.at("baseColor"), "marble");
   EXPECT_EQ(s.materials.at(0).type, MaterialType::PbrMetalRough);
 }
@@ -358,5 +359,20 @@ TEST(SceneFiles, TorusMeshHasOutwardSmoothNormals) {
     const V3f ring = V3f(p.x, 0, p.z).normalized();
     const V3f exact = (p - ring).normalized();
     EXPECT_GT(m.normals[i].dot(exact), 0.99f) << "vertex " << i;
+  }
+}
+
+TEST(JsonScene, TextureSlotErrorsNameFileAndPointer) {
+  try {
+    parseJsonScene(R"({"textures": {"stone": {"noise": {"layers": [{"a": -1}]}}}})", "t.json", "");
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: /textures/stone/noise/layers/0/a: "), std::string::npos) << e.what();
+  }
+  try {
+    parseJsonScene(R"({"noises": {"n": {"noise": {}, "colormap": "plaid"}}})", "t.json", "");
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: /noises/n/colormap: "), std::string::npos) << e.what();
   }
 }
