@@ -2,13 +2,11 @@
 #   noise    - dependency-free Gabor noise (std C++ only)
 #   config   - JSON descriptions (nlohmann-json) of noises, later scenes
 #   imageio  - image files through OpenImageIO (atomic writes, FFT periodograms)
-#   geometry - triangle meshes: OpenMesh loaders, built-in shapes
-#   scene    - JSON scenes, glTF, the default scene (plain data, no Embree)
-#   texture  - colour maps and their prefiltered tables (std C++ only)
 add_subdirectory(noise)
 add_subdirectory(config)
 add_subdirectory(imageio)
 add_subdirectory(app)
-add_subdirectory(texture)
 add_subdirectory(geometry)
+add_subdirectory(render)
 add_subdirectory(scene)
+add_subdirectory(texture)

@@ -14,5 +14,6 @@ class CommandError : public std::runtime_error {
 };
 
 void addNoiseCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
 
 }  // namespace gt::app

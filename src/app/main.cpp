@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gabortrace - an offline path tracer for procedural Gabor noise"};
   app.require_subcommand(1);
   gt::app::addNoiseCommand(app);
+  gt::app::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@ add_library(gt_imageio STATIC
   imagebuf_convert.cpp
   periodogram.cpp
   compare.cpp
+  montage.cpp
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_imageio PUBLIC OpenImageIO::OpenImageIO)

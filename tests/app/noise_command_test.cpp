@@ -1,5 +1,7 @@
 // End-to-end tests of `gabortrace noise`: the binary is run as a user would run it.
 #include <gtest/gtest.h>
+
+#include "test_env.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -28,7 +30,7 @@ std::string slurp(const std::string& path) {
 }
 
 Result gabortrace(const gt::test::ScratchDir& dir, const std::string& args) {
-  const char* bin = std::getenv("GABORTRACE_BIN");
+  const char* bin = testEnv("GABORTRACE_BIN");
   if (!bin) throw std::runtime_error("GABORTRACE_BIN is not set");
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
   const std::string cmd = std::string("'") + bin + "' noise " + args + " >'" + out + "' 2>'" + err + "'";

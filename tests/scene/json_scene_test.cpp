@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "test_env.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -284,7 +286,7 @@ TEST_F(SceneOnDisk, MeshFileAsAWholeScene) {
 }
 
 TEST(SceneFiles, ExampleScenesLoad) {
-  const char* root = std::getenv("GABORTRACE_SOURCE_DIR");
+  const char* root = testEnv("GABORTRACE_SOURCE_DIR");
   const fs::path dir = fs::path(root ? root : GT_SOURCE_DIR) / "scenes";
   int count = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
@@ -343,7 +345,7 @@ TEST_F(SceneOnDisk, ImageFilesForEnvironmentAndMaterialTextures) {
 }
 
 TEST(SceneFiles, TorusMeshHasOutwardSmoothNormals) {
-  const char* root = std::getenv("GABORTRACE_SOURCE_DIR");
+  const char* root = testEnv("GABORTRACE_SOURCE_DIR");
   const fs::path file = fs::path(root ? root : GT_SOURCE_DIR) / "scenes/meshes/torus.obj";
   const Scene s = loadScene(file.string());
   ASSERT_EQ(s.meshes.size(), 2u);  // the torus and the default ground

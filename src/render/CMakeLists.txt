@@ -1,0 +1,18 @@
+# The renderer: Embree scene, cameras with ray differentials, materials, lights, the
+# path tracer, the film and the tile scheduler. Consumes gt::scene::Scene.
+add_library(gt_render STATIC
+  camera.cpp
+  surface_hit.cpp
+  embree_scene.cpp
+  ggx.cpp
+  bsdf.cpp
+  lights.cpp
+  distribution.cpp
+  texture.cpp
+  integrator.cpp
+  film.cpp
+  progress.cpp
+  renderer.cpp
+)
+target_include_directories(gt_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(gt_render PUBLIC embree TBB::tbb Imath::Imath gt_scene gt_geometry gt_imageio)

@@ -1,0 +1,82 @@
+// The scene as Embree sees it. One process-wide RTCDevice; one RTCScene per render.
+//
+// Instancing: every distinct mesh gets its own RTCScene (one triangle geometry, high
+// build quality, robust), and every shape is an Embree instance of its mesh's scene with
+// the shape's objectToWorld. We chose instances over flattening because Scene::shapes may
+// share meshes (instancing by transform): memory and build time then scale with the
+// unique geometry, not with the number of placements, at the cost of a small two-level
+// traversal overhead. Hit attributes are recomputed from the mesh data (vertices and
+// normals transformed to world space, then interpolated), so they do not depend on
+// Embree's conventions for instanced hits (whose Ng stays in object space).
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "render/ray.h"
+#include "render/render_error.h"
+#include "render/surface_hit.h"
+#include "scene/scene.h"
+
+namespace gt::render {
+
+// The one Embree device of the process (created on first use; errors throw RenderError).
+RTCDevice embreeDevice();
+
+// The raw hit of a ray: enough to rebuild a SurfaceHit.
+struct RayHit {
+  float t = 0.0f, u = 0.0f, v = 0.0f;
+  int shape = -1, prim = -1;
+};
+
+class EmbreeScene {
+ public:
+  explicit EmbreeScene(const scene::Scene& scene);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Closest hit with t in (tNear, tFar); false on a miss.
+  bool intersect(const Ray& ray, RayHit& hit, float tNear = 0.0f,
+                 float tFar = std::numeric_limits<float>::infinity()) const;
+  // Any hit with t in (tNear, tFar).
+  bool occluded(const V3f& o, const V3f& d, float tFar, float tNear = 0.0f) const;
+
+  // Geometry at a hit (no differentials: see computeDifferentials).
+  SurfaceHit surfaceHit(const Ray& ray, const RayHit& hit) const;
+
+  RTCScene handle() const { return top_; }
+  // Bounding sphere of the scene (for the power of distant lights).
+  V3f boundsCenter() const { return center_; }
+  float boundsRadius() const { return radius_; }
+
+  // World-space corners of triangle `prim` of `shape` (for area lights).
+  void worldTriangle(int shape, int prim, V3f& p0, V3f& p1, V3f& p2) const;
+  // The geometric normal at barycentrics (b1, b2) of that triangle, oriented as
+  // SurfaceHit::ng is (it defines the emitting side of area lights).
+  V3f orientedNormal(int shape, int prim, float b1, float b2) const;
+  int shapeCount() const { return int(placed_.size()); }
+  bool shapePresent(int shape) const { return placed_[shape].mesh != nullptr; }
+
+ private:
+  void build(const scene::Scene& scene);
+  void release();
+
+  struct Placed {
+    const geom::TriangleMesh* mesh = nullptr;
+    Imath::M44f toWorld, normalToWorld;
+    int material = -1;
+    bool faceted = false;
+    bool mirrored = false;  // negative determinant: winding normals flip
+  };
+  const scene::Scene& scene_;
+  std::vector<RTCScene> meshScenes_;
+  std::vector<Placed> placed_;  // by shape index
+  RTCScene top_ = nullptr;
+  V3f center_{0, 0, 0};
+  float radius_ = 1.0f;
+};
+
+}  // namespace gt::render

@@ -1,0 +1,117 @@
+#include "render/integrator.h"
+
+namespace gt::render {
+
+V3f offsetOrigin(const SurfaceHit& hit, const V3f& dir) {
+  // ~170 float ulps of the position's magnitude: well above the error of the
+  // barycentric hit point, small enough for centimetre-sized models in metres.
+  float scale = std::max({1.0f, std::abs(hit.p.x), std::abs(hit.p.y), std::abs(hit.p.z)});
+  float eps = 2e-5f * scale;
+  return hit.p + hit.ng * (dot(dir, hit.ng) > 0.0f ? eps : -eps);
+}
+
+SurfaceHit Integrator::hitRecord(const RayDifferential& ray, const RayHit& h) const {
+  SurfaceHit hit = embree_.surfaceHit(ray, h);
+  computeDifferentials(ray, hit);
+  if (!hit.exactDifferentials) {
+    // pbrt-v4's approximation after non-specular bounces: the footprint the point would
+    // have if the camera saw it directly. It ignores the spread the rough bounce adds
+    // (which would need path-space differentials) but keeps texture filtering sane.
+    camera_.approximateDpDxy(hit.p, hit.ng, hit.dpdx, hit.dpdy);
+    computeUvDerivatives(hit);
+  }
+  return hit;
+}
+
+PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
+  PathSample out;
+  C3f beta(1.0f);
+  float etaScale = 1.0f;   // product of eta^2 over refractions, so RR ignores 1/eta^2
+  bool specularBounce = false;
+  float prevPdf = 0.0f;
+  V3f prevP(0, 0, 0);
+  for (int depth = 0;; ++depth) {
+    RayHit rh;
+    if (!embree_.intersect(ray, rh)) {
+      if (lights_.hasEnvironment()) {
+        C3f Le = lights_.environment(ray.d);
+        float w = (depth == 0 || specularBounce) ? 1.0f
+                                                 : powerHeuristic(prevPdf, lights_.environmentPdf(ray.d));
+        out.L += mul(beta, Le) * w;
+      }
+      break;
+    }
+    SurfaceHit hit = hitRecord(ray, rh);
+    MaterialParams params = resolveMaterial(scene_, hit);
+    if (depth == 0) {
+      out.hit = true;
+      out.albedo = params.baseColor;
+      out.normal = hit.ns;
+      out.depth = hit.t * dot(ray.d, camera_.forward());
+      out.position = hit.p;
+      out.footprint = hit.footprint();
+    }
+    C3f Le = lights_.emitted(hit);
+    if (!isBlack(Le)) {
+      float w = (depth == 0 || specularBounce) ? 1.0f : powerHeuristic(prevPdf, lights_.areaPdf(prevP, hit));
+      out.L += mul(beta, Le) * w;
+    }
+    if (depth >= maxDepth_) break;
+
+    const V3f wo = -ray.d;
+    Bsdf bsdf(params, hit, wo);
+    if (!bsdf.isDelta()) {
+      auto addDirect = [&](const LightSample& ls) {
+        C3f f = bsdf.eval(wo, ls.wi) * std::abs(dot(ls.wi, hit.ns));
+        if (isBlack(f)) return;
+        V3f o = offsetOrigin(hit, ls.wi);
+        float tFar = std::isinf(ls.distance) ? ls.distance
+                                              : length(hit.p + ls.wi * ls.distance - o) * (1.0f - 1e-4f);
+        if (embree_.occluded(o, ls.wi, tFar)) return;
+        float w = ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, ls.wi));
+        out.L += mul(mul(beta, f), ls.Li) * (w / ls.pdf);
+      };
+      for (int k = 0; k < lights_.deltaLightCount(); ++k) {
+        LightSample ls;
+        if (lights_.sampleDeltaLight(k, hit.p, ls)) addDirect(ls);
+      }
+      LightSample ls;
+      float uSel = rng.uniform();
+      V2f uLight = rng.uniform2();
+      if (lights_.sample(hit.p, uSel, uLight, ls)) addDirect(ls);
+    }
+
+    BsdfSample bs;
+    float uLobe = rng.uniform();
+    V2f uDir = rng.uniform2();
+    if (!bsdf.sample(wo, uLobe, uDir, bs)) break;
+    beta = mul(beta, bs.f) * (std::abs(dot(bs.wi, hit.ns)) / bs.pdf);
+    if (!isFinite(beta)) break;
+    if (bs.transmission) etaScale *= sqr(bs.eta);
+    specularBounce = bs.specular;
+    prevPdf = bs.pdf;
+    prevP = hit.p;
+
+    V3f origin = offsetOrigin(hit, bs.wi);
+    if (bs.specular && ray.hasDifferentials) {
+      ray = bs.transmission ? refractDifferential(ray, hit, bs.wi, origin, bs.eta)
+                            : reflectDifferential(ray, hit, bs.wi, origin);
+    } else {
+      ray = RayDifferential{};
+      ray.o = origin;
+      ray.d = bs.wi;
+    }
+
+    // Russian roulette (pbrt-v4): survival probability from the throughput with the
+    // refraction scaling removed, after the first few bounces.
+    C3f rrBeta = beta * etaScale;
+    if (depth >= 2 && maxComponent(rrBeta) < 1.0f) {
+      float q = std::max(0.0f, 1.0f - maxComponent(rrBeta));
+      if (rng.uniform() < q) break;
+      beta /= (1.0f - q);
+    }
+  }
+  return out;
+}
+
+}  // namespace gt::render

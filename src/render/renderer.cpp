@@ -1,0 +1,119 @@
+#include "render/renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+
+#include "render/film.h"
+#include "render/progress.h"
+
+namespace gt::render {
+
+RenderOptions optionsFromScene(const scene::Scene& scene) {
+  RenderOptions o;
+  o.width = scene.settings.width;
+  o.height = scene.settings.height;
+  o.spp = scene.settings.spp;
+  o.maxDepth = scene.settings.maxDepth;
+  o.seed = scene.settings.seed;
+  o.tileSize = scene.settings.tileSize;
+  return o;
+}
+
+namespace {
+
+constexpr int kMaxDimension = 1 << 15;
+
+void validate(const RenderOptions& o) {
+  if (o.width <= 0 || o.height <= 0 || o.width > kMaxDimension || o.height > kMaxDimension)
+    throw RenderError("resolution " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                      " out of range (1.." + std::to_string(kMaxDimension) + ")");
+  if (o.spp <= 0 || o.spp > (1 << 20)) throw RenderError("spp must be in 1..1048576");
+  if (o.maxDepth < 0 || o.maxDepth > 1024) throw RenderError("max depth must be in 0..1024");
+  if (o.tileSize <= 0 || o.tileSize > 4096) throw RenderError("tile size must be in 1..4096");
+  if (o.threads < 0) throw RenderError("thread count must be >= 0");
+  if (!o.crop.empty() && (o.crop.x0 < 0 || o.crop.y0 < 0 || o.crop.x1 > o.width || o.crop.y1 > o.height))
+    throw RenderError("crop window outside the image");
+}
+
+}  // namespace
+
+RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
+  validate(options);
+  auto start = std::chrono::steady_clock::now();
+  PixelWindow win = options.crop.empty() ? PixelWindow{0, options.width, 0, options.height} : options.crop;
+  RenderResult result;
+  result.window = win;
+  std::atomic<uint64_t> rejected{0};
+
+  auto run = [&] {
+    EmbreeScene embree(scene);
+    LightSet lights(scene, embree);
+    Camera camera(scene.camera, options.width, options.height);
+    Integrator integrator(scene, embree, lights, camera, options.maxDepth);
+    Film film(win.x0, win.y0, win.x1, win.y1);
+
+    const int ts = options.tileSize;
+    const int tilesX = (film.width() + ts - 1) / ts, tilesY = (film.height() + ts - 1) / ts;
+    Progress progress(int64_t(tilesX) * tilesY, options.progress);
+    auto traceStart = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        int tx0 = win.x0 + (tile % tilesX) * ts, ty0 = win.y0 + (tile / tilesX) * ts;
+        int tx1 = std::min(tx0 + ts, win.x1), ty1 = std::min(ty0 + ts, win.y1);
+        uint64_t tileRejected = 0;
+        for (int y = ty0; y < ty1; ++y)
+          for (int x = tx0; x < tx1; ++x) {
+            PixelAccumulator acc;
+            for (int s = 0; s < options.spp; ++s) {
+              PixelSampler rng(x, y, s, options.spp, options.seed);
+              V2f film2 = V2f(float(x), float(y)) + rng.uniform2();
+              V2f lens = rng.uniform2();
+              acc.add(integrator.trace(camera.generateRay(film2, lens), rng));
+            }
+            tileRejected += uint64_t(acc.rejected);
+            film.setPixel(x, y, acc.mean());
+          }
+        rejected += tileRejected;
+        progress.advance();
+      }
+    });
+    result.traceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - traceStart).count();
+    progress.finish();
+    result.image = std::move(film.image());
+  };
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+  result.nonFiniteSamples = rejected.load();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void primaryVisibility(const EmbreeScene& scene, const Camera& camera, const PixelWindow& w,
+                       std::vector<float>& distances) {
+  distances.resize(std::size_t(w.x1 - w.x0) * std::size_t(w.y1 - w.y0));
+  std::size_t i = 0;
+  for (int y = w.y0; y < w.y1; ++y)
+    for (int x = w.x0; x < w.x1; ++x) {
+      RayDifferential ray = camera.generateRay(V2f(x + 0.5f, y + 0.5f), V2f(0.5f, 0.5f));
+      RayHit hit;
+      distances[i++] = scene.intersect(ray, hit) ? hit.t : std::numeric_limits<float>::infinity();
+    }
+}
+
+std::string writeOutputs(const RenderResult& result, const std::string& exrPath, float exposureStops) {
+  std::string pngPath = std::filesystem::path(exrPath).replace_extension(".png").string();
+  io::writeImage(exrPath, result.image);
+  io::writeImage(pngPath, previewImage(result.image, exposureStops));
+  return pngPath;
+}
+
+}  // namespace gt::render

@@ -1,0 +1,57 @@
+// Rendering a scene into a film: tiles scheduled with TBB, every pixel independent and
+// seeded by its own coordinates, so the result is bit-identical for any thread count,
+// tile size, tile order and crop. Entry point of the render layer.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imageio/image.h"
+#include "render/camera.h"
+#include "render/embree_scene.h"
+#include "scene/scene.h"
+
+namespace gt::render {
+
+struct PixelWindow {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // [x0,x1) x [y0,y1), full-image pixels
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+struct RenderOptions {
+  int width = 640, height = 480;
+  int spp = 16;
+  int maxDepth = 8;
+  uint32_t seed = 0;
+  int tileSize = 32;
+  int threads = 0;        // 0: all available
+  PixelWindow crop;       // empty: the full image
+  bool progress = true;   // progress bar on stderr (only if it is a terminal)
+};
+
+// The settings a scene asks for (resolution, spp, depth, seed, tile size).
+RenderOptions optionsFromScene(const scene::Scene& scene);
+
+struct RenderResult {
+  io::Image image;              // crop window size; channels: filmChannelNames()
+  PixelWindow window;           // which pixels of the full image it holds
+  uint64_t nonFiniteSamples = 0;  // NaN/Inf samples dropped before reaching the film
+  double seconds = 0;       // everything: scene build, tracing, film
+  double traceSeconds = 0;  // the tile loop alone (path tracing throughput)
+};
+
+// Throws RenderError on invalid options or scenes Embree rejects.
+RenderResult render(const scene::Scene& scene, const RenderOptions& options);
+
+// Primary visibility only (no shading): the distance to the first hit of each pixel
+// centre's camera ray (infinity on a miss), row-major over the window, on the calling
+// thread. What the renderer does before shading; the benchmark compares it with raw
+// rtcIntersect1 on the same rays.
+void primaryVisibility(const EmbreeScene& scene, const Camera& camera, const PixelWindow& window,
+                       std::vector<float>& distances);
+
+// Writes the multichannel EXR at exrPath and the sRGB PNG preview beside it (same
+// name, .png); both atomically through gt::io::writeImage. Returns the PNG path.
+std::string writeOutputs(const RenderResult& result, const std::string& exrPath, float exposureStops);
+
+}  // namespace gt::render

@@ -1,0 +1,13 @@
+gt_add_test_suite(gt_render_tests NEEDS_APP
+  furnace_test.cpp
+  area_light_test.cpp
+  differentials_test.cpp
+  determinism_test.cpp
+  sampling_test.cpp
+  regression_test.cpp
+  environment_test.cpp
+  robustness_test.cpp
+  render_command_test.cpp
+  surface_hit_test.cpp
+)
+target_link_libraries(gt_render_tests PRIVATE gt_render gt_geometry)
