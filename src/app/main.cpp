@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   gt::app::addNoiseCommand(app);
   gt::app::addRenderCommand(app);
+  gt::app::addStudyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_parse.h"
 #include "app/commands.h"
 #include "imageio/image.h"
 #include "render/film.h"
@@ -24,35 +25,11 @@ namespace {
 
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
-  std::string spp, maxDepth, threads, seed, res, crop, exposure;
+  std::string spp, maxDepth, threads, seed, res, crop, exposure, pixelSigma;
   bool quiet = false;
 };
 
 [[noreturn]] void fail(const std::string& message) { throw CommandError(message); }
-
-long parseInt(const std::string& flag, const std::string& text, long lo, long hi) {
-  const std::string usage =
-      flag + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'";
-  if (text.empty() || text.size() > 10 || text.find_first_not_of("0123456789") != std::string::npos) fail(usage);
-  const long long v = std::stoll(text);
-  if (v < lo || v > hi) fail(usage);
-  return long(v);
-}
-
-double parseReal(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
-    fail(flag + ": expected a finite number, got '" + text + "'");
-  return v;
-}
-
-void parseResolution(const std::string& text, int& w, int& h) {
-  const std::size_t x = text.find_first_of("xX");
-  if (x == std::string::npos) fail("--res: expected WxH (e.g. 640x480), got '" + text + "'");
-  w = int(parseInt("--res", text.substr(0, x), 1, 16384));
-  h = int(parseInt("--res", text.substr(x + 1), 1, 16384));
-}
 
 // pbrt's --cropwindow: fractions of the image, x0 < x1 and y0 < y1 in [0, 1]; the
 // pixels covered are [ceil(W x0), ceil(W x1)) x [ceil(H y0), ceil(H y1)).
@@ -102,8 +79,12 @@ void run(const RenderCommandOptions& o) {
   if (!o.maxDepth.empty()) ro.maxDepth = int(parseInt("--max-depth", o.maxDepth, 0, 1024));
   if (!o.seed.empty()) ro.seed = uint32_t(parseInt("--seed", o.seed, 0, 0x7FFFFFFF));
   if (!o.threads.empty()) ro.threads = int(parseInt("--threads", o.threads, 1, 1024));
-  if (!o.res.empty()) parseResolution(o.res, ro.width, ro.height);
+  if (!o.res.empty()) parseResolution("--res", o.res, ro.width, ro.height);
   if (!o.crop.empty()) ro.crop = parseCrop(o.crop, ro.width, ro.height);
+  if (!o.pixelSigma.empty()) {
+    ro.pixelFilterSigma = float(parseReal("--pixel-sigma", o.pixelSigma));
+    if (ro.pixelFilterSigma < 0.0f || ro.pixelFilterSigma > 16.0f) fail("--pixel-sigma: must lie in [0, 16] pixels (0: box)");
+  }
   float exposure = sc.settings.exposure;
   if (!o.exposure.empty()) exposure = float(parseReal("--exposure", o.exposure));
   ro.progress = !o.quiet;
@@ -153,6 +134,7 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--res", o->res, "resolution (default: the scene's)")->type_name("WxH");
   cmd->add_option("--crop", o->crop, "render only this window, given as fractions of the image (pbrt's --cropwindow)")->type_name("x0,x1,y0,y1");
   cmd->add_option("--exposure", o->exposure, "exposure of the PNG preview in stops (default: the scene's)")->type_name("EV");
+  cmd->add_option("--pixel-sigma", o->pixelSigma, "pixel filter: Gaussian of this sigma in pixels; 0 or omitted: box")->type_name("S");
   cmd->add_flag("--quiet", o->quiet, "no progress bar or summary");
   cmd->callback([o] { run(*o); });
 }

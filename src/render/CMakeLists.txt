@@ -13,6 +13,7 @@ add_library(gt_render STATIC
   film.cpp
   progress.cpp
   renderer.cpp
+  procedural_materials.cpp
 )
 target_include_directories(gt_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(gt_render PUBLIC embree TBB::tbb Imath::Imath gt_scene gt_geometry gt_imageio)
+target_link_libraries(gt_render PUBLIC embree TBB::tbb Imath::Imath gt_scene gt_geometry gt_imageio gt_texture)

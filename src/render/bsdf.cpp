@@ -1,5 +1,6 @@
 #include "render/bsdf.h"
 
+#include "render/procedural_materials.h"
 #include "render/texture.h"
 
 namespace gt::render {
@@ -17,6 +18,13 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   p.ior = m.ior > 0.0f ? m.ior : 1.5f;
   if (m.baseColorTexture >= 0 && m.baseColorTexture < int(scene.textures.size()))
     p.baseColor = mul(p.baseColor, sampleBilinear(scene.textures[m.baseColorTexture], hit.uv));
+  return p;
+}
+
+MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit) {
+  MaterialParams p = resolveMaterial(scene, hit);
+  if (procedural && hit.materialId >= 0 && hit.materialId < int(scene.materials.size()))
+    procedural->apply(scene.materials[hit.materialId], hit, p);
   return p;
 }
 

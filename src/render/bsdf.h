@@ -28,7 +28,11 @@ struct MaterialParams {
   float roughness = 0.5f, metallic = 0.0f, ior = 1.5f;
 };
 
+class ProceduralMaterials;
 MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit);
+// With procedural textures: their slots override the constants, and a bump slot tilts
+// the hit's shading normal.
+MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit);
 
 class Bsdf {
  public:

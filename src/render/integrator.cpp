@@ -42,7 +42,7 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
       break;
     }
     SurfaceHit hit = hitRecord(ray, rh);
-    MaterialParams params = resolveMaterial(scene_, hit);
+    MaterialParams params = resolveMaterial(scene_, procedural_, hit);
     if (depth == 0) {
       out.hit = true;
       out.albedo = params.baseColor;

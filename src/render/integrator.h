@@ -5,6 +5,7 @@
 #include "render/bsdf.h"
 #include "render/camera.h"
 #include "render/lights.h"
+#include "render/procedural_materials.h"
 #include "render/sampler.h"
 
 namespace gt::render {
@@ -22,9 +23,11 @@ struct PathSample {
 
 class Integrator {
  public:
+  // `procedural` (may be null): the scene's procedural textures.
   Integrator(const scene::Scene& scene, const EmbreeScene& embree, const LightSet& lights,
-             const Camera& camera, int maxDepth)
-      : scene_(scene), embree_(embree), lights_(lights), camera_(camera), maxDepth_(maxDepth) {}
+             const Camera& camera, int maxDepth, const ProceduralMaterials* procedural = nullptr)
+      : scene_(scene), embree_(embree), lights_(lights), camera_(camera), maxDepth_(maxDepth),
+        procedural_(procedural) {}
 
   PathSample trace(RayDifferential ray, PixelSampler& rng) const;
 
@@ -38,6 +41,7 @@ class Integrator {
   const LightSet& lights_;
   const Camera& camera_;
   int maxDepth_;
+  const ProceduralMaterials* procedural_;
 };
 
 // Offset of a spawned ray's origin along the geometric normal, to the side of `dir`:

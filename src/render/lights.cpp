@@ -1,12 +1,13 @@
 #include "render/lights.h"
 
 #include "imageio/image.h"
+#include "render/procedural_materials.h"
 #include "render/texture.h"
 
 namespace gt::render {
 
-LightSet::LightSet(const scene::Scene& scene, const EmbreeScene& embree)
-    : scene_(scene), embree_(embree), shapeToLight_(scene.shapes.size(), -1) {
+LightSet::LightSet(const scene::Scene& scene, const EmbreeScene& embree, const ProceduralMaterials* procedural)
+    : scene_(scene), embree_(embree), procedural_(procedural), shapeToLight_(scene.shapes.size(), -1) {
   sceneRadius_ = embree.boundsRadius();
   std::vector<float> power;
   for (std::size_t i = 0; i < scene.lights.size(); ++i)
@@ -170,6 +171,16 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
   float cosLight = -dot(out.wi, n);
   if (cosLight <= 0.0f) return false;  // one-sided: the back emits nothing
   out.Li = a.radiance;
+  const scene::Material& m = scene_.materials[scene_.shapes[a.shape].material];
+  if (procedural_ && procedural_->hasEmissionSlot(m)) {
+    // The emission texture at the sampled point; no footprint here, so unfiltered.
+    SurfaceHit h;
+    h.p = y;
+    h.ns = h.ng = n;
+    h.shapeId = a.shape;
+    h.meshId = scene_.shapes[a.shape].mesh;
+    out.Li = mul(out.Li, procedural_->emissionScale(m, procedural_->shadingPoint(h)));
+  }
   out.pdf = d2 / (cosLight * a.area);  // uniform by area over the whole shape
   out.delta = false;
   return std::isfinite(out.pdf);
@@ -178,7 +189,12 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
 C3f LightSet::emitted(const SurfaceHit& hit) const {
   if (hit.shapeId < 0 || !hit.frontFace) return C3f(0.0f);
   int li = shapeToLight_[hit.shapeId];
-  return li >= 0 ? areas_[kindIndex_[li]].radiance : C3f(0.0f);
+  if (li < 0) return C3f(0.0f);
+  C3f L = areas_[kindIndex_[li]].radiance;
+  const scene::Material& m = scene_.materials[scene_.shapes[hit.shapeId].material];
+  if (procedural_ && procedural_->hasEmissionSlot(m))
+    L = mul(L, procedural_->emissionScale(m, procedural_->shadingPoint(hit)));  // filtered by the hit's footprint
+  return L;
 }
 
 float LightSet::areaPdf(const V3f& from, const SurfaceHit& hit) const {

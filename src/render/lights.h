@@ -16,6 +16,10 @@
 #include "render/embree_scene.h"
 
 namespace gt::render {
+class ProceduralMaterials;
+}
+
+namespace gt::render {
 
 struct LightSample {
   C3f Li{0, 0, 0};       // radiance (area/environment) or irradiance-equivalent (delta)
@@ -27,7 +31,8 @@ struct LightSample {
 
 class LightSet {
  public:
-  LightSet(const scene::Scene& scene, const EmbreeScene& embree);
+  // `procedural` (may be null): emission slots scale the emitters' radiance per point.
+  LightSet(const scene::Scene& scene, const EmbreeScene& embree, const ProceduralMaterials* procedural = nullptr);
 
   bool empty() const { return kinds_.empty() && deltaLights_.empty(); }
   // Delta lights (point, spot, directional): sampled one by one, pdf 1.
@@ -63,6 +68,7 @@ class LightSet {
 
   const scene::Scene& scene_;
   const EmbreeScene& embree_;
+  const ProceduralMaterials* procedural_ = nullptr;
   std::vector<int> deltaLights_;   // indices into scene.lights
   std::vector<Kind> kinds_;
   std::vector<int> kindIndex_;      // index into areas_

@@ -36,8 +36,31 @@ void validate(const RenderOptions& o) {
   if (o.maxDepth < 0 || o.maxDepth > 1024) throw RenderError("max depth must be in 0..1024");
   if (o.tileSize <= 0 || o.tileSize > 4096) throw RenderError("tile size must be in 1..4096");
   if (o.threads < 0) throw RenderError("thread count must be >= 0");
+  if (!std::isfinite(o.pixelFilterSigma) || o.pixelFilterSigma < 0.0f || o.pixelFilterSigma > 16.0f)
+    throw RenderError("pixel filter sigma must be in [0, 16] pixels");
   if (!o.crop.empty() && (o.crop.x0 < 0 || o.crop.y0 < 0 || o.crop.x1 > o.width || o.crop.y1 > o.height))
     throw RenderError("crop window outside the image");
+}
+
+// With n samples per pixel each sample stands for about 1/n of the pixel, so its
+// differentials shrink by 1/sqrt(n) (pbrt-v4, floored at 1/8): filtered textures then
+// blur over a sample's share of the pixel, not over the pixel again for every sample.
+RayDifferential scaledDifferentials(RayDifferential ray, float s) {
+  if (!ray.hasDifferentials || s == 1.0f) return ray;
+  ray.rxOrigin = ray.o + (ray.rxOrigin - ray.o) * s;
+  ray.ryOrigin = ray.o + (ray.ryOrigin - ray.o) * s;
+  ray.rxDirection = ray.d + (ray.rxDirection - ray.d) * s;
+  ray.ryDirection = ray.d + (ray.ryDirection - ray.d) * s;
+  return ray;
+}
+
+// Where in its pixel a sample goes: uniform (box filter), or Gaussian by Box-Muller
+// (radius capped at 5.6 sigma by keeping u.x above 1e-7).
+V2f pixelOffset(const V2f& u, float sigma) {
+  if (!(sigma > 0.0f)) return u;
+  const float r = sigma * std::sqrt(-2.0f * std::log(std::max(u.x, 1e-7f)));
+  const float phi = 2.0f * kPi * u.y;
+  return {0.5f + r * std::cos(phi), 0.5f + r * std::sin(phi)};
 }
 
 }  // namespace
@@ -52,10 +75,12 @@ RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
 
   auto run = [&] {
     EmbreeScene embree(scene);
-    LightSet lights(scene, embree);
+    ProceduralMaterials procedural(scene);
+    LightSet lights(scene, embree, &procedural);
     Camera camera(scene.camera, options.width, options.height);
-    Integrator integrator(scene, embree, lights, camera, options.maxDepth);
+    Integrator integrator(scene, embree, lights, camera, options.maxDepth, &procedural);
     Film film(win.x0, win.y0, win.x1, win.y1);
+    const float diffScale = std::max(0.125f, 1.0f / std::sqrt(float(options.spp)));
 
     const int ts = options.tileSize;
     const int tilesX = (film.width() + ts - 1) / ts, tilesY = (film.height() + ts - 1) / ts;
@@ -71,9 +96,10 @@ RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
             PixelAccumulator acc;
             for (int s = 0; s < options.spp; ++s) {
               PixelSampler rng(x, y, s, options.spp, options.seed);
-              V2f film2 = V2f(float(x), float(y)) + rng.uniform2();
+              const V2f u = rng.uniform2();
+              V2f film2 = V2f(float(x), float(y)) + (options.jitter ? pixelOffset(u, options.pixelFilterSigma) : V2f(0.5f, 0.5f));
               V2f lens = rng.uniform2();
-              acc.add(integrator.trace(camera.generateRay(film2, lens), rng));
+              acc.add(integrator.trace(scaledDifferentials(camera.generateRay(film2, lens), diffScale), rng));
             }
             tileRejected += uint64_t(acc.rejected);
             film.setPixel(x, y, acc.mean());

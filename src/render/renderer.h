@@ -27,6 +27,14 @@ struct RenderOptions {
   int threads = 0;        // 0: all available
   PixelWindow crop;       // empty: the full image
   bool progress = true;   // progress bar on stderr (only if it is a terminal)
+  // false: every camera sample at the pixel centre instead of jittered over the pixel.
+  // With filtered textures at 1 spp the centre is the estimate of the pixel's filtered
+  // value; a jittered single sample adds the texture's variation within the pixel.
+  bool jitter = true;
+  // Pixel filter: 0 = box (samples uniform over the pixel); > 0 = a Gaussian of this
+  // standard deviation in pixels around the pixel centre, importance-sampled (samples
+  // drawn from it, equally weighted), the filter Eq. 17 of Lagae et al. assumes.
+  float pixelFilterSigma = 0.0f;
 };
 
 // The settings a scene asks for (resolution, spp, depth, seed, tile size).

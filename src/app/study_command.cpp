@@ -1,0 +1,239 @@
+// `gabortrace study filtering`: how well the anisotropic filtering of Sec. 5.2 does.
+// Renders one view (1) filtered at 1 spp, (2) unfiltered at 1, 4, 16, 64 spp, (3) an
+// unfiltered reference at high spp; writes every image, a CSV of RMSE / PSNR against the
+// reference and render time, a sweep of the filter width sigma, and a labelled montage
+// with error heat maps. docs/FILTERING.md reports what it found.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli_parse.h"
+#include "app/commands.h"
+#include "imageio/atomic_file.h"
+#include "imageio/compare.h"
+#include "imageio/image.h"
+#include "imageio/montage.h"
+#include "render/film.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "texture/colormap.h"
+
+namespace gt::app {
+
+namespace {
+
+// The built-in study scene: a large plane seen from a low camera pitched 30 degrees down
+// (fov 50), so the top rows meet it at 5 degrees: footprints grow and stretch ~11x
+// towards the top (the paper's Fig. 6), and no horizon or plane edge is in view (a
+// geometric edge would measure edge aliasing, not texture filtering). The plane emits its
+// texture and nothing lights it, so a pixel is exactly the filtered texture.
+const char* kTiltedPlane = R"({
+  "description": "filtering study: an emissive plane with anisotropic + isotropic surface noise, low camera",
+  "render": { "resolution": [320, 200], "spp": 1, "max_depth": 1 },
+  "camera": { "look_at": { "from": [0, 1.2, 0], "to": [0, 0, -2.0785] }, "fov": 50 },
+  "environment": { "color": 0 },
+  "textures": {
+    "stripes": {
+      "noise": { "layers": [
+        { "type": "anisotropic", "F0": 0.125, "omega0": 0.6, "a": 0.05, "impulses": 32 },
+        { "type": "isotropic", "F0": 0.2, "a": 0.08, "impulses": 32, "weight": 0.6 } ] },
+      "domain": "surface", "scale": 40, "direction": [1, 0, 0],
+      "colormap": { "stops": [[0, [0.02, 0.02, 0.05]], [0.5, [0.35, 0.3, 0.25]], [1, [1, 0.9, 0.7]]] } }
+  },
+  "materials": { "plane": { "type": "diffuse", "color": 0, "emission": 1, "slots": { "emission": "stripes" } } },
+  "shapes": [ { "type": "quad", "size": [200, 200], "material": "plane",
+                "transform": [ { "rotate": { "angle": -90, "axis": [1, 0, 0] } } ] } ]
+})";
+
+struct StudyOptions {
+  std::string scene, out = "study_filtering";
+  std::string referenceSpp = "1024", sppList = "1,4,16,64", sigmas = "0.25,0.35,0.5,0.7,1.0";
+  std::string res, threads, pixelSigma = "0.5";
+  bool quiet = false;
+};
+
+struct Run {
+  std::string name;
+  bool filtered = false;
+  float sigma = 0.0f;
+  int spp = 1;
+  double seconds = 0;
+  io::ImageDifference diff;
+  io::Image beauty;  // R, G, B
+};
+
+io::Image beautyOf(const render::RenderResult& r) {
+  io::Image b(r.image.width, r.image.height, {"R", "G", "B"});
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x)
+      for (int c = 0; c < 3; ++c) b.at(x, y, c) = r.image.at(x, y, c);
+  return b;
+}
+
+// The scene with every procedural texture filtered (at width sigma) or not.
+scene::Scene withFiltering(const scene::Scene& base, bool filter, float sigma) {
+  scene::Scene s = base;
+  for (auto& [name, desc] : s.textureSlots) {
+    desc.noise.filter = filter;
+    if (filter) desc.noise.filterWidth = sigma;
+  }
+  return s;
+}
+
+float toSrgb(float v) {
+  v = std::clamp(v, 0.0f, 1.0f);
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+io::Image display(const io::Image& linear) {
+  io::Image d = linear;
+  for (float& v : d.pixels) v = toSrgb(v);
+  return d;
+}
+
+// |image - reference| (mean over RGB) mapped through inferno, 0 .. `scale`.
+io::Image heatMap(const io::Image& img, const io::Image& ref, double scale) {
+  const tex::ColorMap map = tex::ColorMap::builtin("inferno");
+  io::Image h(img.width, img.height, {"R", "G", "B"});
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      double e = 0;
+      for (int c = 0; c < 3; ++c) e += std::abs(img.at(x, y, c) - ref.at(x, y, c)) / 3.0;
+      const tex::Rgb col = map.at(float(e / scale));
+      h.at(x, y, 0) = toSrgb(col.r), h.at(x, y, 1) = toSrgb(col.g), h.at(x, y, 2) = toSrgb(col.b);
+    }
+  return h;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void run(const StudyOptions& o) {
+  namespace fs = std::filesystem;
+  scene::Scene base;
+  const std::string sceneName = o.scene.empty() ? std::string("built-in tilted plane") : o.scene;
+  try {
+    base = o.scene.empty() ? scene::parseJsonScene(kTiltedPlane, "built-in tilted plane", ".") : scene::loadScene(o.scene);
+  } catch (const std::exception& e) {
+    throw CommandError(e.what());
+  }
+  if (base.textureSlots.empty())
+    throw CommandError(sceneName + ": has no procedural textures (textures/noises) to filter");
+
+  render::RenderOptions ro = render::optionsFromScene(base);
+  if (!o.res.empty()) parseResolution("--res", o.res, ro.width, ro.height);
+  if (!o.threads.empty()) ro.threads = int(parseInt("--threads", o.threads, 1, 1024));
+  ro.progress = false;
+  ro.pixelFilterSigma = float(parseReal("--pixel-sigma", o.pixelSigma));
+  if (ro.pixelFilterSigma < 0.0f || ro.pixelFilterSigma > 16.0f)
+    throw CommandError("--pixel-sigma: must lie in [0, 16] pixels (0: box filter)");
+  const int refSpp = int(parseInt("--reference-spp", o.referenceSpp, 1, 1 << 16));
+  const std::vector<int> spps = parseIntList("--spp", o.sppList, 1, 1 << 16);
+  std::vector<float> sigmas;
+  for (double s : parseRealList("--sigmas", o.sigmas)) {
+    if (!(s > 0.0 && s <= 16.0)) throw CommandError("--sigmas: each width must lie in (0, 16] pixels");
+    sigmas.push_back(float(s));
+  }
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (!fs::is_directory(o.out)) throw CommandError("--out: cannot create directory '" + o.out + "'");
+
+  std::optional<tbb::global_control> limit;
+  if (ro.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(ro.threads));
+
+  const float defaultSigma = base.textureSlots.begin()->second.noise.filterWidth;
+  auto renderOne = [&](const std::string& name, bool filtered, float sigma, int spp) {
+    render::RenderOptions r = ro;
+    r.spp = spp;
+    r.jitter = !(filtered && spp == 1);  // a filtered single sample belongs at the centre
+    if (!o.quiet) std::fprintf(stderr, "study: %s ...\n", name.c_str());
+    const render::RenderResult res = render::render(withFiltering(base, filtered, sigma), r);
+    render::writeOutputs(res, (fs::path(o.out) / (name + ".exr")).string(), 0.0f);
+    Run run{name, filtered, sigma, spp, res.seconds, {}, beautyOf(res)};
+    return run;
+  };
+
+  Run reference = renderOne("reference_" + std::to_string(refSpp) + "spp", false, 0.0f, refSpp);
+  std::vector<Run> runs;
+  runs.push_back(renderOne("filtered_1spp", true, defaultSigma, 1));
+  for (int spp : spps) runs.push_back(renderOne("unfiltered_" + std::to_string(spp) + "spp", false, 0.0f, spp));
+  std::vector<Run> sweep;
+  for (float s : sigmas) sweep.push_back(renderOne("filtered_1spp_sigma" + fmt("%.2f", s), true, s, 1));
+  for (Run* r : {&reference}) r->diff = io::compareImages(r->beauty, reference.beauty);
+  for (auto* list : {&runs, &sweep})
+    for (Run& r : *list) r.diff = io::compareImages(r.beauty, reference.beauty);
+
+  // CSV: one row per render.
+  std::ostringstream csv;
+  csv << "name,filtered,sigma,spp,seconds,rmse,psnr\n";
+  auto row = [&](const Run& r) {
+    csv << r.name << ',' << (r.filtered ? 1 : 0) << ',' << r.sigma << ',' << r.spp << ',' << r.seconds << ','
+        << r.diff.rmse << ',' << (std::isfinite(r.diff.psnr) ? r.diff.psnr : 999.0) << '\n';
+  };
+  row(reference);
+  for (const Run& r : runs) row(r);
+  for (const Run& r : sweep) row(r);
+  io::writeTextFile((fs::path(o.out) / "results.csv").string(), csv.str());
+
+  // Montage: filtered, unfiltered at each spp, reference; error maps below on one scale.
+  double scale = 0;
+  for (const Run& r : runs) scale = std::max(scale, 2.0 * r.diff.rmse);
+  std::vector<io::MontageTile> tiles;
+  std::vector<const Run*> shown;
+  for (const Run& r : runs) shown.push_back(&r);
+  shown.push_back(&reference);
+  for (const Run* r : shown)
+    tiles.push_back({display(r->beauty), r->name + "\n" + (r == &reference ? std::string("reference") : "RMSE " + fmt("%.4f", r->diff.rmse)) + "  " + fmt("%.2f s", r->seconds)});
+  for (const Run* r : shown)
+    tiles.push_back({heatMap(r->beauty, reference.beauty, scale > 0 ? scale : 1.0), "|error|\n0 .. " + fmt("%.3f", scale)});
+  io::writeImage((fs::path(o.out) / "montage.png").string(), io::montage(tiles, int(shown.size())));
+
+  const Run* best = &sweep.front();
+  for (const Run& r : sweep)
+    if (r.diff.rmse < best->diff.rmse) best = &r;
+  if (!o.quiet) {
+    std::printf("%-28s %8s %10s %8s\n", "render", "seconds", "RMSE", "PSNR");
+    for (const Run& r : runs) std::printf("%-28s %8.2f %10.5f %8.2f\n", r.name.c_str(), r.seconds, r.diff.rmse, r.diff.psnr);
+    for (const Run& r : sweep) std::printf("%-28s %8.2f %10.5f %8.2f\n", r.name.c_str(), r.seconds, r.diff.rmse, r.diff.psnr);
+    std::printf("reference: %d spp in %.2f s; best sigma %.2f (RMSE %.5f); results in %s\n", refSpp, reference.seconds,
+                best->sigma, best->diff.rmse, o.out.c_str());
+  }
+}
+
+}  // namespace
+
+void addStudyCommand(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Measurement studies");
+  study->require_subcommand(1);
+  auto o = std::make_shared<StudyOptions>();
+  CLI::App* cmd = study->add_subcommand(
+      "filtering",
+      "Compare anisotropically filtered noise at 1 spp with unfiltered noise at several spp against an unfiltered "
+      "high-spp reference; sweep the filter width; write images, results.csv and montage.png.");
+  cmd->add_option("scene", o->scene, "scene with procedural textures; omitted: the built-in tilted plane")->type_name("FILE");
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--reference-spp", o->referenceSpp, "samples per pixel of the reference")->capture_default_str();
+  cmd->add_option("--spp", o->sppList, "unfiltered sample counts, comma-separated")->capture_default_str();
+  cmd->add_option("--sigmas", o->sigmas, "filter widths (pixels) to sweep at 1 spp, comma-separated")->capture_default_str();
+  cmd->add_option("--pixel-sigma", o->pixelSigma,
+                  "pixel filter of the sampled renders: a Gaussian of this sigma (pixels), 0 = box")
+      ->capture_default_str();
+  cmd->add_option("--res", o->res, "resolution (default: the scene's)")->type_name("WxH");
+  cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->type_name("N");
+  cmd->add_flag("--quiet", o->quiet, "no progress or summary");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace gt::app

@@ -1,0 +1,96 @@
+#include "render/procedural_materials.h"
+
+#include "render/bsdf.h"
+
+namespace gt::render {
+namespace {
+
+gabor::Vec3 toVec(const V3f& v) { return {v.x, v.y, v.z}; }
+V3f fromVec(const gabor::Vec3& v) { return {v.x, v.y, v.z}; }
+C3f fromRgb(const tex::Rgb& c) { return {c.r, c.g, c.b}; }
+
+V3f dirTimes(const Imath::M44f& m, const V3f& v) {
+  V3f r;
+  m.multDirMatrix(v, r);
+  return r;
+}
+
+}  // namespace
+
+ProceduralMaterials::ProceduralMaterials(const scene::Scene& scene) : scene_(scene) {
+  for (const auto& [name, desc] : scene.textureSlots)
+    textures_.emplace(name, std::make_unique<tex::ProceduralTexture>(desc));
+  frames_.resize(scene.shapes.size());
+  for (std::size_t s = 0; s < scene.shapes.size(); ++s) {
+    const Imath::M44f& M = scene.shapes[s].objectToWorld;
+    ObjectFrame& f = frames_[s];
+    f.worldToObject = M.inverse();
+    f.normalToObject = M.transposed();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) f.gradientToWorld[3 * r + c] = f.worldToObject[r][c];
+  }
+}
+
+const tex::ProceduralTexture* ProceduralMaterials::slot(const scene::Material& m, const char* param) const {
+  auto it = m.slots.find(param);
+  if (it == m.slots.end()) return nullptr;
+  auto t = textures_.find(it->second);
+  return t == textures_.end() ? nullptr : t->second.get();
+}
+
+tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const {
+  tex::ShadingPoint sp;
+  sp.p = toVec(hit.p);
+  sp.n = toVec(hit.ns);
+  sp.dpdx = toVec(hit.dpdx);
+  sp.dpdy = toVec(hit.dpdy);
+  // A mesh tangent only when the mesh defines one (glTF TANGENT, or uvs): the frame's s
+  // is arbitrary otherwise, and DirectionField::MeshTangent falls back to the global one.
+  bool meshTangent = false;
+  if (hit.meshId >= 0 && hit.meshId < int(scene_.meshes.size()))
+    meshTangent = scene_.meshes[hit.meshId].hasTangents() || scene_.meshes[hit.meshId].hasUvs();
+  if (meshTangent) sp.tangent = toVec(hit.shading.s);
+  if (hit.shapeId >= 0 && hit.shapeId < int(frames_.size())) {
+    const ObjectFrame& f = frames_[hit.shapeId];
+    V3f po;
+    f.worldToObject.multVecMatrix(hit.p, po);
+    sp.pObject = toVec(po);
+    sp.nObject = toVec(normalize(dirTimes(f.normalToObject, hit.ns)));
+    sp.dpdxObject = toVec(dirTimes(f.worldToObject, hit.dpdx));
+    sp.dpdyObject = toVec(dirTimes(f.worldToObject, hit.dpdy));
+    if (meshTangent) sp.tangentObject = toVec(dirTimes(f.worldToObject, hit.shading.s));
+    std::copy(f.gradientToWorld, f.gradientToWorld + 9, sp.gradientToWorld);
+  } else {
+    sp.pObject = sp.p, sp.nObject = sp.n, sp.dpdxObject = sp.dpdx, sp.dpdyObject = sp.dpdy;
+    sp.tangentObject = sp.tangent;
+  }
+  return sp;
+}
+
+void ProceduralMaterials::apply(const scene::Material& m, SurfaceHit& hit, MaterialParams& p) const {
+  if (m.slots.empty()) return;
+  const tex::ShadingPoint sp = shadingPoint(hit);
+  if (const auto* t = slot(m, "bump")) {
+    const V3f n = fromVec(t->bumpedNormal(sp));
+    if (std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && dot(n, n) > 0.0f) {
+      hit.ns = n;
+      // Re-orthogonalise the shading frame around the tilted normal.
+      V3f s = hit.shading.s - n * dot(hit.shading.s, n);
+      if (!(dot(s, s) > 1e-12f)) s = std::abs(n.x) < 0.9f ? cross(V3f(1, 0, 0), n) : cross(V3f(0, 1, 0), n);
+      s = normalize(s);
+      hit.shading.n = n;
+      hit.shading.s = s;
+      hit.shading.t = cross(n, s);
+    }
+  }
+  if (const auto* t = slot(m, "baseColor")) p.baseColor = fromRgb(t->color(sp));
+  if (const auto* t = slot(m, "roughness")) p.roughness = std::clamp(t->scalar(sp), 0.0f, 1.0f);
+  if (const auto* t = slot(m, "metallic")) p.metallic = std::clamp(t->scalar(sp), 0.0f, 1.0f);
+}
+
+C3f ProceduralMaterials::emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const {
+  const auto* t = slot(m, "emission");
+  return t ? fromRgb(t->color(sp)) : C3f(1.0f);
+}
+
+}  // namespace gt::render

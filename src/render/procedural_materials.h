@@ -1,0 +1,54 @@
+// Procedural textures bound to material parameters (Scene::textureSlots, Material::slots):
+// at each hit the renderer builds the texture layer's ShadingPoint (world and object
+// space, the footprint from ray differentials) and reads colour, roughness, metallic,
+// emission and bump from the slots. Filtering and colour-map prefiltering happen in the
+// texture layer; this file only connects hits to it.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/math_util.h"
+#include "render/surface_hit.h"
+#include "scene/scene.h"
+#include "texture/procedural_texture.h"
+
+namespace gt::render {
+
+struct MaterialParams;
+
+class ProceduralMaterials {
+ public:
+  // Builds every slot's texture (throws std::invalid_argument / gabor::ParamError, which
+  // the scene loader has already ruled out for parsed scenes).
+  explicit ProceduralMaterials(const scene::Scene& scene);
+
+  bool empty() const { return textures_.empty(); }
+
+  // The texture layer's view of a hit.
+  tex::ShadingPoint shadingPoint(const SurfaceHit& hit) const;
+
+  // Colour, roughness and metallic from the material's slots; a bump slot tilts the
+  // shading normal (and frame) of `hit`.
+  void apply(const scene::Material& m, SurfaceHit& hit, MaterialParams& p) const;
+
+  // The emission slot's colour at a point (multiplies Material::emission); (1,1,1) when
+  // the material has none. `sp` may lack a footprint (light sampling: unfiltered).
+  C3f emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const;
+  bool hasEmissionSlot(const scene::Material& m) const { return m.slots.count("emission") > 0; }
+
+ private:
+  const tex::ProceduralTexture* slot(const scene::Material& m, const char* param) const;
+
+  struct ObjectFrame {
+    Imath::M44f worldToObject;   // points and directions (row-vector convention)
+    Imath::M44f normalToObject;  // normals: n_o = n_w M^T
+    float gradientToWorld[9];    // column-vector matrix: g_w = M3^-1 g_o
+  };
+  const scene::Scene& scene_;
+  std::map<std::string, std::unique_ptr<tex::ProceduralTexture>> textures_;
+  std::vector<ObjectFrame> frames_;  // per shape
+};
+
+}  // namespace gt::render
