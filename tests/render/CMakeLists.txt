@@ -9,5 +9,6 @@ gt_add_test_suite(gt_render_tests NEEDS_APP
   robustness_test.cpp
   render_command_test.cpp
   surface_hit_test.cpp
+  procedural_test.cpp
 )
 target_link_libraries(gt_render_tests PRIVATE gt_render gt_geometry)

@@ -1,0 +1,145 @@
+// Procedural textures in the renderer: surface noise is seamless across the shared
+// edges of a smoothly shaded mesh (and not across faceted ones, the paper's Fig. 5f),
+// object-space noise sticks to a moving shape, textured renders are deterministic across
+// thread counts, and bad texture fields fail with the file and pointer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/integrator.h"
+#include "render/procedural_materials.h"
+#include "scene/scene_loader.h"
+#include "test_scenes.h"
+
+namespace gt::render::test {
+namespace {
+
+tex::ProceduralTextureDesc surfaceNoise(float scale) {
+  tex::ProceduralTextureDesc d;
+  d.noise.noise.layers[0].band = gabor::Band::isotropic(0.0625f);
+  d.noise.scale = scale;
+  d.noise.filter = false;
+  d.stops = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
+  return d;
+}
+
+struct TexturedScene {
+  explicit TexturedScene(const scene::Scene& s)
+      : scene(s), embree(scene), procedural(scene), lights(scene, embree, &procedural), camera(scene.camera, 16, 16),
+        integrator(scene, embree, lights, camera, 2, &procedural) {}
+  // The noise value seen by a ray from the origin towards q.
+  float noiseTowards(const V3f& q) const {
+    RayDifferential r;
+    r.o = V3f(0, 0, 0);
+    r.d = normalize(q);
+    RayHit h;
+    if (!embree.intersect(r, h)) return NAN;
+    const SurfaceHit hit = integrator.hitRecord(r, h);
+    return tex::ProceduralTexture(scene.textureSlots.at("n")).noise().sample(procedural.shadingPoint(hit), false, false).value;
+  }
+  scene::Scene scene;
+  EmbreeScene embree;
+  ProceduralMaterials procedural;
+  LightSet lights;
+  Camera camera;
+  Integrator integrator;
+};
+
+scene::Scene sphereWithNoise(bool faceted) {
+  scene::Scene s;
+  s.textureSlots["n"] = surfaceNoise(40.0f);
+  int m = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f));
+  s.materials[m].slots["baseColor"] = "n";
+  // A coarse sphere (radius 2, 24 segments): its triangles are ~0.5 units wide, 20 noise
+  // units at scale 40, so an edge cuts through many kernels.
+  addShape(s, geom::makeSphere(2.0f, 24), m, Imath::M44f(), faceted);
+  return s;
+}
+
+}  // namespace
+
+// Points 1e-4 units either side of each of 200 shared edges: with interpolated normals
+// both sides see the same tangent plane (up to O(1e-4) changes), so the noise agrees to
+// ~|gradient| 1e-4; with face normals the tangent plane jumps at the edge and so does the
+// noise (Sec. 5.1: "a discontinuity in the surface normal results in a discontinuity").
+TEST(ProceduralMaterials, SurfaceNoiseHasNoSeamsAcrossSmoothEdges) {
+  const TexturedScene smooth(sphereWithNoise(false)), faceted(sphereWithNoise(true));
+  const geom::TriangleMesh& mesh = smooth.scene.meshes[0];
+  const double sigma = tex::NoiseTexture(smooth.scene.textureSlots.at("n").noise).sigma();
+  double worstSmooth = 0, worstFaceted = 0;
+  int edges = 0;
+  for (std::size_t t = 0; t + 1 < mesh.triangleCount() && edges < 200; t += 3) {
+    // The edge between vertices 0 and 1 of triangle t, and the triangle's own interior.
+    const V3f a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]];
+    const V3f c = mesh.positions[mesh.indices[3 * t + 2]];
+    const V3f mid = (a + b) * 0.5f;
+    const V3f inward = normalize((c - mid) - (b - a) * (dot(c - mid, b - a) / dot(b - a, b - a)));
+    if (length(b - a) < 1e-3f) continue;
+    const V3f q1 = mid + inward * 1e-4f, q2 = mid - inward * 1e-4f;  // this side, the neighbour's
+    const float s1 = smooth.noiseTowards(q1), s2 = smooth.noiseTowards(q2);
+    const float f1 = faceted.noiseTowards(q1), f2 = faceted.noiseTowards(q2);
+    if (std::isnan(s1) || std::isnan(s2) || std::isnan(f1) || std::isnan(f2)) continue;
+    worstSmooth = std::max(worstSmooth, double(std::abs(s1 - s2)));
+    worstFaceted = std::max(worstFaceted, double(std::abs(f1 - f2)));
+    ++edges;
+  }
+  ASSERT_GE(edges, 100);
+  // Gradient scale sigma 2 pi (F0 + a) x scale 40 ~ 30 sigma per unit: 2e-4 units move the
+  // noise by ~6e-3 sigma; the hard kernel cut-off can add K * 0.05 where an impulse
+  // crosses r: allow 0.06 sigma. Faceted edges jump by ~sigma.
+  EXPECT_LT(worstSmooth, 0.06 * sigma);
+  EXPECT_GT(worstFaceted, 0.5 * sigma);
+}
+
+TEST(ProceduralMaterials, ObjectSpaceNoiseMovesWithTheShape) {
+  auto sceneAt = [](float dx) {
+    scene::Scene s;
+    tex::ProceduralTextureDesc d = surfaceNoise(10.0f);
+    d.noise.space = tex::NoiseSpace::Object;
+    s.textureSlots["n"] = d;
+    int m = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f));
+    s.materials[m].slots["baseColor"] = "n";
+    addShape(s, geom::makeQuad(4, 4), m, translate(V3f(dx, 0, -3)));
+    return s;
+  };
+  const scene::Scene a = sceneAt(0.0f), b = sceneAt(0.7f);
+  const TexturedScene sa(a), sb(b);
+  for (int i = 0; i < 20; ++i) {
+    const float x = -1.0f + 0.1f * i;
+    // The same object point: at x in scene a, at x + 0.7 in scene b.
+    EXPECT_NEAR(sa.noiseTowards(V3f(x, 0.3f, -3)), sb.noiseTowards(V3f(x + 0.7f, 0.3f, -3)), 1e-4f);
+  }
+}
+
+TEST(ProceduralMaterials, TexturedRendersAreDeterministicAcrossThreads) {
+  scene::Scene s = sphereWithNoise(false);
+  s.textureSlots["n"].noise.filter = true;
+  s.camera.cameraToWorld = lookAt(V3f(0, 1, 7), V3f(0, 0, 0));
+  s.environment.color = C3f(1.0f);
+  RenderOptions o;
+  o.width = 48, o.height = 32, o.spp = 2, o.progress = false;
+  o.threads = 1;
+  const RenderResult one = render(s, o);
+  o.threads = 2;
+  o.tileSize = 7;
+  const RenderResult two = render(s, o);
+  ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
+  EXPECT_EQ(one.image.pixels, two.image.pixels);
+  // And the texture is there: the sphere's pixels vary.
+  float lo = 1e9f, hi = -1e9f;
+  for (int y = 8; y < 24; ++y)
+    for (int x = 18; x < 30; ++x) lo = std::min(lo, one.image.at(x, y, 3)), hi = std::max(hi, one.image.at(x, y, 3));
+  EXPECT_GT(hi - lo, 0.2f);  // albedo AOV (channel 3) spans the colour map
+}
+
+TEST(ProceduralMaterials, BadSlotsFailWithFileAndPointer) {
+  try {
+    scene::parseJsonScene(R"({"textures": {"t": {"noise": {"type": "sector", "F0": [0.2, 0.1], "omega0": [0, 1]}}}})",
+                          "x.json", ".");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json: /textures/t/noise/F0: range is empty"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace gt::render::test
