@@ -8,12 +8,16 @@
 #include <cmath>
 #include <limits>
 
+#include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/impulses.h"
 #include "noise/spectrum.h"
 
 namespace gabor {
 namespace {
+
+using detail::layerOffset;
+using detail::Sum8;
 
 constexpr float kTwoPi = 6.28318530717958648f;
 
@@ -51,21 +55,6 @@ struct LayerFrame {
       oy = twoPiCell * F0 * std::sin(w0);
     }
   }
-};
-
-// Deterministic summation: eight partial sums by index mod 8, combined pairwise. Both
-// evaluators add terms in this same order, so single and batch results are bit-equal.
-struct Sum8 {
-  float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  void add(unsigned index, float v) { p[index & 7u] += v; }
-  // Adds v[0..n) as add(i, v[i]) would, eight lanes at a time.
-  void addAll(const float* v, std::size_t n) {
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-      for (unsigned k = 0; k < 8; ++k) p[k] += v[i + k];
-    for (unsigned k = 0; i < n; ++i, ++k) p[k] += v[i];
-  }
-  float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
 };
 
 // One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
@@ -315,12 +304,6 @@ inline void cellOf(const Layer2D& L, float x, float y, int32_t& ci, int32_t& cj,
   lx = u - fu;
   ly = v - fv;
 }
-
-// Layer offsets o (Sec. 4) are derived from the user's seed by a bijective mixer rather
-// than used as given: with Eq. 16, offsets o and o + 1 make the same tile shifted by one
-// cell (and Morton seeds the same cells permuted), so seeds 1, 2, 3 would not be
-// independent realisations. Layer k mixes in k so layers are independent too.
-uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(seed + uint32_t(k) * 0x9E3779B9u); }
 
 // Single-point evaluation of one layer, culling during generation. Terms are summed in
 // the same (generation, mod-8) order as the batch path.

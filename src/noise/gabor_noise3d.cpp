@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
@@ -13,15 +14,10 @@
 namespace gabor {
 namespace {
 
+using detail::layerOffset;
+using detail::Sum8;
+
 constexpr float kTwoPi = 6.28318530717958648f;
-
-uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(seed + uint32_t(k) * 0x9E3779B9u); }
-
-struct Sum8 {
-  float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  void add(unsigned i, float v) { p[i & 7u] += v; }
-  float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
-};
 
 // Composite 8-point Gauss-Legendre on [0, R] (as in spectrum.cpp).
 template <class F>
@@ -129,14 +125,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
   }
   Vec3 n{}, t{}, b{};
   if constexpr (kMode == 2) {
-    n = normalize(s->n);
-    t = s->t - dot(s->t, n) * n;
-    if (!(length(t) > 1e-6f)) {
-      const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-      t = helper - dot(helper, n) * n;
-    }
-    t = normalize(t);
-    b = cross(n, t);
+    detail::tangentFrame(*s, n, t, b);
   }
   float total = 0.0f;
   Vec3 g{};
@@ -268,14 +257,8 @@ double sliceEnergy(double a, double F0, Vec3 d, Vec3 n, Vec3 t, Vec3 b, const Ja
 
 double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
-  const Vec3 n = normalize(s.n);
-  Vec3 t = s.t - dot(s.t, n) * n;
-  if (!(length(t) > 1e-6f)) {
-    const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    t = helper - dot(helper, n) * n;
-  }
-  t = normalize(t);
-  const Vec3 b = cross(n, t);
+  Vec3 n, t, b;
+  detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
   double v = 0.0;
   for (std::size_t k = 0; k < layers_.size(); ++k) {

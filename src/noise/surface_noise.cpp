@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
@@ -11,30 +12,11 @@
 namespace gabor {
 namespace {
 
+using detail::layerOffset;
+using detail::Sum8;
+using detail::tangentFrame;
+
 constexpr float kTwoPi = 6.28318530717958648f;
-
-// Same seed scrambling and layer offsets as the 2D noise (see seeding.h).
-uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(seed + uint32_t(k) * 0x9E3779B9u); }
-
-// An orthonormal frame (t, b) of the tangent plane with t as close to the given one as
-// possible; any frame when t is unusable (parallel to n, zero, NaN).
-void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
-  n = normalize(s.n);
-  t = s.t - dot(s.t, n) * n;
-  if (!(length(t) > 1e-6f) || !isFinite(t)) {
-    const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    t = helper - dot(helper, n) * n;
-  }
-  t = normalize(t);
-  b = cross(n, t);
-}
-
-// Eight partial sums by index mod 8, as in the 2D evaluator: deterministic order.
-struct Sum8 {
-  float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  void add(unsigned i, float v) { p[i & 7u] += v; }
-  float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
-};
 
 }  // namespace
 

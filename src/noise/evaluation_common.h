@@ -1,0 +1,48 @@
+// Small pieces shared by the 2D, surface and solid evaluators.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "noise/seeding.h"
+#include "noise/surface_noise.h"
+#include "noise/vec3.h"
+
+namespace gabor::detail {
+
+// Deterministic summation: eight partial sums by index mod 8, combined pairwise. Every
+// evaluator adds its terms in this order, so single-point and batch results are
+// bit-equal and the batch path can still add eight lanes at a time.
+struct Sum8 {
+  float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  void add(unsigned index, float v) { p[index & 7u] += v; }
+  // Adds v[0..n) as add(i, v[i]) would, eight lanes at a time.
+  void addAll(const float* v, std::size_t n) {
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+      for (unsigned k = 0; k < 8; ++k) p[k] += v[i + k];
+    for (unsigned k = 0; i < n; ++i, ++k) p[k] += v[i];
+  }
+  float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
+};
+
+// Layer offsets o (Sec. 4) derived from the user's seed by a bijective mixer rather than
+// used as given: with Eq. 16, offsets o and o + 1 make the same tile shifted by one
+// cell (and Morton seeds the same cells permuted), so seeds 1, 2, 3 would not be
+// independent realisations. Layer k mixes in k so layers are independent too.
+inline uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(seed + uint32_t(k) * 0x9E3779B9u); }
+
+// An orthonormal frame (t, b = n x t) of the tangent plane at s, with t as close to s.t
+// as possible; any frame when s.t is unusable (parallel to n, zero, NaN).
+inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
+  n = normalize(s.n);
+  t = s.t - dot(s.t, n) * n;
+  if (!(length(t) > 1e-6f) || !isFinite(t)) {
+    const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    t = helper - dot(helper, n) * n;
+  }
+  t = normalize(t);
+  b = cross(n, t);
+}
+
+}  // namespace gabor::detail
