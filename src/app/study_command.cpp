@@ -133,6 +133,8 @@ void run(const StudyOptions& o) {
     throw CommandError(sceneName + ": has no procedural textures (textures/noises) to filter");
 
   render::RenderOptions ro = render::optionsFromScene(base);
+  // The built-in plane only emits: camera hits are the whole image, so no bounces.
+  if (o.scene.empty()) ro.maxDepth = 0;
   if (!o.res.empty()) parseResolution("--res", o.res, ro.width, ro.height);
   if (!o.threads.empty()) ro.threads = int(parseInt("--threads", o.threads, 1, 1024));
   ro.progress = false;
