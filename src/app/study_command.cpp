@@ -79,12 +79,14 @@ io::Image beautyOf(const render::RenderResult& r) {
   return b;
 }
 
-// The scene with every procedural texture filtered (at width sigma) or not.
-scene::Scene withFiltering(const scene::Scene& base, bool filter, float sigma) {
+// The scene with every procedural texture filtered (at width sigma) or not, and its
+// colour map prefiltered (Hart et al.) or looked up at the filtered value.
+scene::Scene withFiltering(const scene::Scene& base, bool filter, float sigma, bool prefilter = true) {
   scene::Scene s = base;
   for (auto& [name, desc] : s.textureSlots) {
     desc.noise.filter = filter;
     if (filter) desc.noise.filterWidth = sigma;
+    desc.prefilter = prefilter;
   }
   return s;
 }
@@ -156,12 +158,12 @@ void run(const StudyOptions& o) {
   if (ro.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(ro.threads));
 
   const float defaultSigma = base.textureSlots.begin()->second.noise.filterWidth;
-  auto renderOne = [&](const std::string& name, bool filtered, float sigma, int spp) {
+  auto renderOne = [&](const std::string& name, bool filtered, float sigma, int spp, bool prefilter = true) {
     render::RenderOptions r = ro;
     r.spp = spp;
     r.jitter = !(filtered && spp == 1);  // a filtered single sample belongs at the centre
     if (!o.quiet) std::fprintf(stderr, "study: %s ...\n", name.c_str());
-    const render::RenderResult res = render::render(withFiltering(base, filtered, sigma), r);
+    const render::RenderResult res = render::render(withFiltering(base, filtered, sigma, prefilter), r);
     render::writeOutputs(res, (fs::path(o.out) / (name + ".exr")).string(), 0.0f);
     Run run{name, filtered, sigma, spp, res.seconds, {}, beautyOf(res)};
     return run;
@@ -170,12 +172,15 @@ void run(const StudyOptions& o) {
   Run reference = renderOne("reference_" + std::to_string(refSpp) + "spp", false, 0.0f, refSpp);
   std::vector<Run> runs;
   runs.push_back(renderOne("filtered_1spp", true, defaultSigma, 1));
+  // The same without colour-map prefiltering: the map of the filtered value.
+  Run plainMap = renderOne("filtered_1spp_no_prefilter", true, defaultSigma, 1, false);
   for (int spp : spps) runs.push_back(renderOne("unfiltered_" + std::to_string(spp) + "spp", false, 0.0f, spp));
   std::vector<Run> sweep;
   for (float s : sigmas) sweep.push_back(renderOne("filtered_1spp_sigma" + fmt("%.2f", s), true, s, 1));
   for (Run* r : {&reference}) r->diff = io::compareImages(r->beauty, reference.beauty);
   for (auto* list : {&runs, &sweep})
     for (Run& r : *list) r.diff = io::compareImages(r.beauty, reference.beauty);
+  plainMap.diff = io::compareImages(plainMap.beauty, reference.beauty);
 
   // CSV: one row per render.
   std::ostringstream csv;
@@ -186,6 +191,7 @@ void run(const StudyOptions& o) {
   };
   row(reference);
   for (const Run& r : runs) row(r);
+  row(plainMap);
   for (const Run& r : sweep) row(r);
   io::writeTextFile((fs::path(o.out) / "results.csv").string(), csv.str());
 
@@ -208,6 +214,7 @@ void run(const StudyOptions& o) {
   if (!o.quiet) {
     std::printf("%-28s %8s %10s %8s\n", "render", "seconds", "RMSE", "PSNR");
     for (const Run& r : runs) std::printf("%-28s %8.2f %10.5f %8.2f\n", r.name.c_str(), r.seconds, r.diff.rmse, r.diff.psnr);
+    std::printf("%-28s %8.2f %10.5f %8.2f\n", plainMap.name.c_str(), plainMap.seconds, plainMap.diff.rmse, plainMap.diff.psnr);
     for (const Run& r : sweep) std::printf("%-28s %8.2f %10.5f %8.2f\n", r.name.c_str(), r.seconds, r.diff.rmse, r.diff.psnr);
     std::printf("reference: %d spp in %.2f s; best sigma %.2f (RMSE %.5f); results in %s\n", refSpp, reference.seconds,
                 best->sigma, best->diff.rmse, o.out.c_str());

@@ -11,6 +11,11 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   MaterialParams p;
   if (hit.materialId < 0 || hit.materialId >= int(scene.materials.size())) return p;
   const scene::Material& m = scene.materials[hit.materialId];
+  if (m.type == MaterialType::Mix) {  // without textures: the first material
+    SurfaceHit first = hit;
+    first.materialId = m.mixA;
+    return resolveMaterial(scene, first);
+  }
   p.type = m.type;
   p.baseColor = m.baseColor;
   p.roughness = m.roughness;
@@ -21,10 +26,21 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   return p;
 }
 
-MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit) {
+MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit,
+                               float uMix) {
+  if (hit.materialId < 0 || hit.materialId >= int(scene.materials.size())) return resolveMaterial(scene, hit);
+  const scene::Material& m = scene.materials[hit.materialId];
+  if (m.type == MaterialType::Mix) {
+    const float mask = procedural ? procedural->mask(m, hit) : 0.5f;
+    SurfaceHit chosen = hit;
+    chosen.materialId = uMix < mask ? m.mixB : m.mixA;
+    MaterialParams p = resolveMaterial(scene, procedural, chosen);
+    hit.ns = chosen.ns;  // a bump of the chosen material
+    hit.shading = chosen.shading;
+    return p;
+  }
   MaterialParams p = resolveMaterial(scene, hit);
-  if (procedural && hit.materialId >= 0 && hit.materialId < int(scene.materials.size()))
-    procedural->apply(scene.materials[hit.materialId], hit, p);
+  if (procedural) procedural->apply(m, hit, p);
   return p;
 }
 
@@ -293,6 +309,8 @@ bool Bsdf::sample(const V3f& woW, float uLobe, const V2f& u, BsdfSample& out) co
       out.eta = eta;
       break;
     }
+    case MaterialType::Mix:  // resolveMaterial always picks one of the mix's materials
+      return false;
   }
   out.wi = toWorld(wi);
   out.f = eval(woW, out.wi);

@@ -32,7 +32,11 @@ class ProceduralMaterials;
 MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit);
 // With procedural textures: their slots override the constants, and a bump slot tilts
 // the hit's shading normal.
-MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit);
+// A mix material picks one of its two materials with the probability its mask gives,
+// using uMix (a uniform sample; only drawn for mixes): the average over samples is the
+// blend. hit.materialId is left as is.
+MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit,
+                               float uMix = 0.5f);
 
 class Bsdf {
  public:

@@ -42,7 +42,10 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
       break;
     }
     SurfaceHit hit = hitRecord(ray, rh);
-    MaterialParams params = resolveMaterial(scene_, procedural_, hit);
+    // A mix material draws one extra sample to choose between its two materials.
+    const bool mix = hit.materialId >= 0 && hit.materialId < int(scene_.materials.size()) &&
+                     scene_.materials[hit.materialId].type == scene::MaterialType::Mix;
+    MaterialParams params = resolveMaterial(scene_, procedural_, hit, mix ? rng.uniform() : 0.5f);
     if (depth == 0) {
       out.hit = true;
       out.albedo = params.baseColor;

@@ -88,6 +88,11 @@ void ProceduralMaterials::apply(const scene::Material& m, SurfaceHit& hit, Mater
   if (const auto* t = slot(m, "metallic")) p.metallic = std::clamp(t->scalar(sp), 0.0f, 1.0f);
 }
 
+float ProceduralMaterials::mask(const scene::Material& m, const SurfaceHit& hit) const {
+  const auto* t = slot(m, "mask");
+  return t ? std::clamp(t->scalar(shadingPoint(hit)), 0.0f, 1.0f) : 0.5f;
+}
+
 C3f ProceduralMaterials::emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const {
   const auto* t = slot(m, "emission");
   return t ? fromRgb(t->color(sp)) : C3f(1.0f);

@@ -37,6 +37,8 @@ class ProceduralMaterials {
   // the material has none. `sp` may lack a footprint (light sampling: unfiltered).
   C3f emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const;
   bool hasEmissionSlot(const scene::Material& m) const { return m.slots.count("emission") > 0; }
+  // The mask of a mix material at the hit, in [0, 1] (0.5 without a mask slot).
+  float mask(const scene::Material& m, const SurfaceHit& hit) const;
 
  private:
   const tex::ProceduralTexture* slot(const scene::Material& m, const char* param) const;

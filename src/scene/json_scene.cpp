@@ -304,6 +304,26 @@ class JsonSceneParser {
       materialIndex_[it.key()] = int(scene_.materials.size());
       scene_.materials.push_back(parseMaterial(it.key(), it.value(), p));
     }
+    // Mix materials name two others, possibly defined after them: resolve at the end.
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      Material& m = scene_.materials[materialIndex_.at(it.key())];
+      if (m.type != MaterialType::Mix) continue;
+      const std::string p = child(ptr, it.key());
+      if (!it.value().contains("materials")) fail(p + "/materials", "required for a mix: [\"a\", \"b\"]");
+      const json& names = it.value().at("materials");
+      if (!names.is_array() || names.size() != 2 || !names[0].is_string() || !names[1].is_string())
+        fail(p + "/materials", "must be [\"name of material a\", \"name of material b\"]");
+      int ids[2];
+      for (int k = 0; k < 2; ++k) {
+        const std::string pk = p + "/materials/" + std::to_string(k), name = names[k].get<std::string>();
+        auto found = materialIndex_.find(name);
+        if (found == materialIndex_.end()) fail(pk, "no material named '" + name + "'");
+        if (scene_.materials[found->second].type == MaterialType::Mix) fail(pk, "a mix cannot contain another mix");
+        ids[k] = found->second;
+      }
+      m.mixA = ids[0], m.mixB = ids[1];
+      if (!m.slots.count("mask")) fail(p + "/slots", "a mix needs a \"mask\" slot (a procedural texture, 0 = first material, 1 = second)");
+    }
   }
 
   Material parseMaterial(const std::string& name, const json& j, const std::string& ptr) {
@@ -320,11 +340,12 @@ class JsonSceneParser {
         {"mirror", {MaterialType::Mirror, {"color"}}},
         {"glass", {MaterialType::Glass, {"color", "ior"}}},
         {"pbr", {MaterialType::PbrMetalRough, {"color", "texture", "roughness", "metallic", "ior"}}},
+        {"mix", {MaterialType::Mix, {"materials"}}},
     };
     auto t = kTypes.find(type);
     if (t == kTypes.end())
       fail(ptr + "/type", "unknown material type '" + type +
-                              "' (diffuse, conductor, plastic, dielectric, mirror, glass, pbr)");
+                              "' (diffuse, conductor, plastic, dielectric, mirror, glass, pbr, mix)");
     m.type = t->second.first;
     std::vector<std::string> allowed = t->second.second;
     allowed.insert(allowed.end(), {"type", "emission", "slots"});
@@ -356,12 +377,12 @@ class JsonSceneParser {
       // JSON parameter name -> Material::slots key.
       static const std::map<std::string, std::string> kSlotParams = {
           {"color", "baseColor"}, {"roughness", "roughness"}, {"metallic", "metallic"},
-          {"emission", "emission"}, {"bump", "bump"}};
+          {"emission", "emission"}, {"bump", "bump"}, {"mask", "mask"}};
       for (auto it = s.begin(); it != s.end(); ++it) {
         const std::string p = child(ptr + "/slots", it.key());
         auto param = kSlotParams.find(it.key());
         if (param == kSlotParams.end())
-          fail(p, "unknown slot parameter '" + it.key() + "' (color, roughness, metallic, emission, bump)");
+          fail(p, "unknown slot parameter '" + it.key() + "' (color, roughness, metallic, emission, bump, mask)");
         const std::string slot = string(it.value(), p);
         if (!scene_.textureSlots.count(slot)) fail(p, "no texture or noise named '" + slot + "'");
         m.slots[param->second] = slot;

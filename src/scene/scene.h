@@ -37,6 +37,7 @@ enum class MaterialType : uint8_t {
   Mirror,      // perfect specular reflection, tint baseColor
   Glass,       // perfect specular reflection + refraction, ior
   PbrMetalRough,  // glTF metallic-roughness: blend of Plastic-like and Conductor by metallic
+  Mix,            // mixA where the "mask" slot is 0, mixB where it is 1 (chosen per sample)
 };
 
 struct Material {
@@ -48,8 +49,9 @@ struct Material {
   float ior = 1.5f;
   C3f emission{0.0f, 0.0f, 0.0f};  // radiance emitted by surfaces with this material
   int baseColorTexture = -1;       // index into Scene::textures, or -1
+  int mixA = -1, mixB = -1;        // Mix: the two materials (indices into Scene::materials)
   // Procedural textures: parameter name ("baseColor", "roughness", "metallic",
-  // "emission", "bump") -> slot name in Scene::textureSlots.
+  // "emission", "bump", "mask") -> slot name in Scene::textureSlots.
   std::map<std::string, std::string> slots;
 };
 

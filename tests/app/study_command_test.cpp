@@ -47,7 +47,8 @@ TEST(StudyCommand, FilteringStudyWritesResultsAndFilteringHelps) {
     for (auto& f : field) std::getline(ss, f, ',');
     rmse[field[0]] = std::stod(field[5]);
   }
-  ASSERT_EQ(rmse.size(), 1u + 1u + 2u + 2u);  // reference, filtered, 2 unfiltered, 2 sweep
+  ASSERT_EQ(rmse.size(), 1u + 2u + 2u + 2u);  // reference, filtered (with and without map
+                                             // prefiltering), 2 unfiltered, 2 sweep
   EXPECT_EQ(rmse.at("reference_32spp"), 0.0);
   // At 1 spp the unfiltered plane aliases at grazing angles; filtering removes most of
   // that error (measured ~10x at full size; demand 2x at this tiny size).

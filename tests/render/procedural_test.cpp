@@ -143,3 +143,67 @@ TEST(ProceduralMaterials, BadSlotsFailWithFileAndPointer) {
 }
 
 }  // namespace gt::render::test
+
+namespace gt::render::test {
+
+// A mix of a black and a white diffuse material by a noise mask: the albedo AOV follows
+// the mask, averaging to its mean over many samples; a constant mask of 0 or 1 selects
+// one material exactly.
+TEST(ProceduralMaterials, MixOfTwoMaterialsByANoiseMask) {
+  auto sceneWithMask = [](float lo, float hi) {
+    scene::Scene s;
+    tex::ProceduralTextureDesc mask = surfaceNoise(10.0f);
+    mask.stops = {{0, {lo, lo, lo}}, {1, {hi, hi, hi}}};
+    s.textureSlots["mask"] = mask;
+    const int black = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.0f));
+    const int white = addMaterial(s, scene::MaterialType::Diffuse, C3f(1.0f));
+    const int mix = addMaterial(s, scene::MaterialType::Mix, C3f(0.5f));
+    s.materials[mix].mixA = black, s.materials[mix].mixB = white;
+    s.materials[mix].slots["mask"] = "mask";
+    addShape(s, geom::makeQuad(8, 8), mix, translate(V3f(0, 0, -3)));
+    s.camera.cameraToWorld = Imath::M44f();
+    return s;
+  };
+  RenderOptions o;
+  o.width = 24, o.height = 24, o.spp = 256, o.progress = false, o.maxDepth = 1;
+  // Mask fixed at 1 (white) and 0 (black): exact at any spp.
+  RenderOptions few = o;
+  few.spp = 4;
+  EXPECT_EQ(render(sceneWithMask(1, 1), few).image.at(12, 12, 3), 1.0f);
+  EXPECT_EQ(render(sceneWithMask(0, 0), few).image.at(12, 12, 3), 0.0f);
+  // A noise mask: the pixel's albedo estimates the mask there (256 Bernoulli draws: sd
+  // <= 0.5 / 16 = 0.031); compare with the mask evaluated directly at the pixel centre.
+  const scene::Scene s = sceneWithMask(0, 1);
+  const RenderResult r = render(s, o);
+  const TexturedScene ts(s);
+  const Camera camera(s.camera, o.width, o.height);  // the render's camera
+  double worst = 0, spread = 0;
+  for (int y = 4; y < 20; y += 5)
+    for (int x = 4; x < 20; x += 5) {
+      RayDifferential ray = camera.generateRay(V2f(x + 0.5f, y + 0.5f), V2f(0.5f, 0.5f));
+      RayHit h;
+      ASSERT_TRUE(ts.embree.intersect(ray, h));
+      const SurfaceHit hit = ts.integrator.hitRecord(ray, h);
+      const float m = ts.procedural.mask(s.materials[2], hit);
+      worst = std::max(worst, double(std::abs(r.image.at(x, y, 3) - m)));
+      spread = std::max(spread, double(std::abs(m - 0.5f)));
+    }
+  EXPECT_GT(spread, 0.1);  // the mask does vary
+  // 5 sd of the Bernoulli average plus the mask's variation within the pixel (jitter).
+  EXPECT_LT(worst, 5 * 0.031 + 0.05);
+}
+
+TEST(ProceduralMaterials, MixNeedsTwoMaterialsAndAMask) {
+  auto error = [](const char* json) {
+    try {
+      scene::parseJsonScene(json, "m.json", ".");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(R"({"materials": {"m": {"type": "mix", "materials": ["a", "b"]}}})").find("m.json: /materials/m/materials/0: no material named 'a'"), std::string::npos);
+  EXPECT_NE(error(R"({"materials": {"a": {"type": "diffuse"}, "m": {"type": "mix", "materials": ["a", "a"]}}})").find("/materials/m/slots: a mix needs a \"mask\""), std::string::npos);
+}
+
+}  // namespace gt::render::test
