@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct Case {
   std::string name;
   NoiseParams params;
 };
+// gtest prints parameters in test listings: the name, not the struct's bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 NoiseParams make(EvalMode mode, Band band, bool window = false, bool stratified = false, float impulses = 64) {
   NoiseParams p;

@@ -35,6 +35,8 @@ struct MaterialCase {
   bool lossless;     // conserves energy exactly (no single-scattering microfacet loss)
   double lowerBound; // the least plausible albedo (microfacet models lose energy)
 };
+// gtest prints parameters in test listings: the name, not the struct's bytes.
+inline void PrintTo(const MaterialCase& c, std::ostream* os) { *os << c.name; }
 
 class FurnaceEnergy : public ::testing::TestWithParam<MaterialCase> {};
 

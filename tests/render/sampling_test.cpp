@@ -50,6 +50,8 @@ struct Case {
   float metallic;
   float cosTheta;  // of wo
 };
+// gtest prints parameters in test listings: the name, not the struct's bytes.
+inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class BsdfSampling : public ::testing::TestWithParam<Case> {};
 
