@@ -35,7 +35,9 @@ namespace {
 // (fov 50), so the top rows meet it at 5 degrees: footprints grow and stretch ~11x
 // towards the top (the paper's Fig. 6), and no horizon or plane edge is in view (a
 // geometric edge would measure edge aliasing, not texture filtering). The plane emits its
-// texture and nothing lights it, so a pixel is exactly the filtered texture.
+// texture and nothing lights it, so a pixel is exactly the filtered texture. Its colour
+// map is linear, so the study measures the noise's filtering (Sec. 5.2); a curved map
+// adds the error of the colour-map prefiltering (docs/FILTERING.md measures both).
 const char* kTiltedPlane = R"({
   "description": "filtering study: an emissive plane with anisotropic + isotropic surface noise, low camera",
   "render": { "resolution": [320, 200], "spp": 1, "max_depth": 1 },
@@ -47,7 +49,7 @@ const char* kTiltedPlane = R"({
         { "type": "anisotropic", "F0": 0.125, "omega0": 0.6, "a": 0.05, "impulses": 32 },
         { "type": "isotropic", "F0": 0.2, "a": 0.08, "impulses": 32, "weight": 0.6 } ] },
       "domain": "surface", "scale": 40, "direction": [1, 0, 0],
-      "colormap": { "stops": [[0, [0.02, 0.02, 0.05]], [0.5, [0.35, 0.3, 0.25]], [1, [1, 0.9, 0.7]]] } }
+      "colormap": { "stops": [[0, [0.02, 0.03, 0.08]], [1, [1, 0.9, 0.7]]] } }
   },
   "materials": { "plane": { "type": "diffuse", "color": 0, "emission": 1, "slots": { "emission": "stripes" } } },
   "shapes": [ { "type": "quad", "size": [200, 200], "material": "plane",
