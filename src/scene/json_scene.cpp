@@ -30,15 +30,8 @@ namespace fs = std::filesystem;
 
 constexpr float kPi = 3.14159265358979323846f;
 
-std::string escapePointerToken(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
+// JSON pointer tokens escape "~" and "/" (RFC 6901), as the noise specs do.
+std::string escapePointerToken(const std::string& key) { return config::pointerToken(key); }
 
 class JsonSceneParser {
  public:
