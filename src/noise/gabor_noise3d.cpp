@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <optional>
 #include <string>
 
 #include "noise/evaluation_common.h"
@@ -139,10 +139,10 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     const float pc[3] = {p.x * L.invCell, p.y * L.invCell, p.z * L.invCell};
     const int ci = int(std::floor(pc[0])), cj = int(std::floor(pc[1])), ck = int(std::floor(pc[2]));
     // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
-    std::unique_ptr<PixelFilter> filter;
+    std::optional<PixelFilter> filter;  // no heap allocation on the per-pixel path
     float ap2 = 0.0f;
     if constexpr (kMode == 2) {
-      filter = std::make_unique<PixelFilter>(L.a, *J, sigma);
+      filter.emplace(L.a, *J, sigma);
       if (filter->killsAll()) continue;
       ap2 = float(M_PI * filter->a() * filter->a());
     }
