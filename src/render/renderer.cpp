@@ -21,6 +21,7 @@ RenderOptions optionsFromScene(const scene::Scene& scene) {
   o.maxDepth = scene.settings.maxDepth;
   o.seed = scene.settings.seed;
   o.tileSize = scene.settings.tileSize;
+  o.pixelFilterSigma = scene.settings.pixelSigma;
   return o;
 }
 

@@ -249,7 +249,7 @@ class JsonSceneParser {
 
   void parseRender(const json& j, const std::string& ptr) {
     requireObject(j, ptr);
-    checkKeys(j, ptr, {"resolution", "spp", "max_depth", "seed", "tile_size", "exposure"});
+    checkKeys(j, ptr, {"resolution", "spp", "max_depth", "seed", "tile_size", "exposure", "pixel_sigma"});
     RenderSettings& s = scene_.settings;
     if (j.contains("resolution")) {
       const json& r = j["resolution"];
@@ -268,6 +268,7 @@ class JsonSceneParser {
     s.seed = uint32_t(integer(j, "seed", ptr, int(s.seed), 0, 0x7fffffff));
     s.tileSize = integer(j, "tile_size", ptr, s.tileSize, 1, 4096);
     s.exposure = number(j, "exposure", ptr, s.exposure, -30.0f, 30.0f);
+    s.pixelSigma = number(j, "pixel_sigma", ptr, s.pixelSigma, 0.0f, 16.0f);
   }
 
   void parseSlots(const json& j, const std::string& ptr) {

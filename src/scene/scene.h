@@ -102,6 +102,7 @@ struct RenderSettings {
   uint32_t seed = 0;
   int tileSize = 32;
   float exposure = 0.0f;     // stops, for the PNG preview
+  float pixelSigma = 0.0f;   // pixel filter: 0 = box, > 0 = Gaussian of this sigma (pixels)
 };
 
 struct Scene {

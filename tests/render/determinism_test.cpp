@@ -73,3 +73,30 @@ TEST(Determinism, CropEqualsTheSameWindowOfTheFullRender) {
 
 }  // namespace
 }  // namespace gt::render::test
+
+namespace gt::render::test {
+
+// The pixel filter: an emissive quad whose edge lies on a pixel boundary, seen by an
+// orthographic camera. With the box filter the pixels next to the edge are exactly lit
+// or dark; with a Gaussian of sigma 0.5 px a pixel whose centre is 0.5 px inside the edge
+// receives 1 - Phi(1) = 0.159 of its samples from across it.
+TEST(PixelFilter, GaussianSpreadsAnEdgeBoxDoesNot) {
+  scene::Scene s;
+  const int m = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.0f), 0.5f, 1.5f, C3f(1.0f));
+  addShape(s, geom::makeQuad(4, 4), m, translate(V3f(-2, 0, -1)));  // covers x in [-4, 0]
+  s.camera.type = scene::CameraType::Orthographic;
+  s.camera.orthoHeight = 2.0f;
+  RenderOptions o;
+  o.width = 16, o.height = 16, o.spp = 256, o.maxDepth = 0, o.progress = false;
+  const RenderResult box = render(s, o);
+  EXPECT_EQ(box.image.at(7, 8, 0), 1.0f);  // left of the edge (x = 0 is the boundary of pixels 7 and 8)
+  EXPECT_EQ(box.image.at(8, 8, 0), 0.0f);
+  o.pixelFilterSigma = 0.5f;
+  const RenderResult gauss = render(s, o);
+  // 256 stratified samples: binomial sd sqrt(0.16 0.84 / 256) = 0.023 at most; 0.05.
+  EXPECT_NEAR(gauss.image.at(7, 8, 0), 0.841f, 0.05f);
+  EXPECT_NEAR(gauss.image.at(8, 8, 0), 0.159f, 0.05f);
+  EXPECT_NEAR(gauss.image.at(2, 8, 0), 1.0f, 1e-6f);  // far from the edge: unchanged
+}
+
+}  // namespace gt::render::test

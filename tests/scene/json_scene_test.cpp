@@ -116,7 +116,7 @@ TEST(JsonScene, TransformsApplyInListedOrder) {
 
 TEST(JsonScene, CameraSettingsLightsAndSlots) {
   const Scene s = parseJsonScene(R"({
-      "render": {"resolution": [320, 200], "spp": 4, "max_depth": 3, "seed": 9, "tile_size": 8, "exposure": -1.5},
+      "render": {"resolution": [320, 200], "spp": 4, "max_depth": 3, "seed": 9, "tile_size": 8, "exposure": -1.5, "pixel_sigma": 0.5},
       "camera": {"look_at": {"from": [0, 0, 10], "to": [0, 0, 0]}, "focal_length": 50, "aperture_radius": 0.1},
       "noises": {"marble": {"noise": {"type": "isotropic", "F0": 4, "a": 2}, "domain": "solid", "colormap": "marble"}},
       "materials": {"m": {"type": "pbr", "color": [0.5, 0.5, 0.5], "metallic": 0.2, "slots": {"color": "marble"}}},
@@ -133,6 +133,7 @@ TEST(JsonScene, CameraSettingsLightsAndSlots) {
   EXPECT_EQ(s.settings.seed, 9u);
   EXPECT_EQ(s.settings.tileSize, 8);
   EXPECT_FLOAT_EQ(s.settings.exposure, -1.5f);
+  EXPECT_FLOAT_EQ(s.settings.pixelSigma, 0.5f);
   // 50 mm on a 24 mm sensor: 2 atan(12/50) = 26.99 degrees.
   EXPECT_NEAR(s.camera.fovY, 2.0 * std::atan(12.0 / 50.0) * 180.0 / M_PI, 1e-4);
   EXPECT_FLOAT_EQ(s.camera.lensRadius, 0.1f);
@@ -376,5 +377,14 @@ TEST(JsonScene, TextureSlotErrorsNameFileAndPointer) {
     FAIL() << "expected an error";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("t.json: /noises/n/colormap: "), std::string::npos) << e.what();
+  }
+}
+
+TEST(JsonScene, PixelSigmaOutOfRangeIsAnError) {
+  try {
+    parseJsonScene(R"({"render": {"pixel_sigma": -1}})", "p.json", "");
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("p.json: /render/pixel_sigma"), std::string::npos) << e.what();
   }
 }
