@@ -68,7 +68,8 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
     const json& v = j["space"];
     if (v == "world") d.noise.space = NoiseSpace::World;
     else if (v == "object") d.noise.space = NoiseSpace::Object;
-    else fail(at + "/space", "must be \"world\" or \"object\", got " + v.dump());
+    else if (v == "rest") d.noise.space = NoiseSpace::Rest;
+    else fail(at + "/space", "must be \"world\", \"object\" or \"rest\", got " + v.dump());
   }
   if (j.contains("scale")) {
     d.noise.scale = number(j["scale"], at + "/scale");

@@ -64,6 +64,26 @@ tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const
     sp.pObject = sp.p, sp.nObject = sp.n, sp.dpdxObject = sp.dpdx, sp.dpdyObject = sp.dpdy;
     sp.tangentObject = sp.tangent;
   }
+  if (hit.hasRest) {
+    // The hit triangle's world-to-rest map M carries the footprint and the tangent to the
+    // undeformed mesh; gradients come back by its transpose (f_world(x) = f_rest(M x)).
+    const float* M = hit.restFromWorld;
+    auto toRest = [M](const V3f& w) {
+      return gabor::Vec3{M[0] * w.x + M[1] * w.y + M[2] * w.z, M[3] * w.x + M[4] * w.y + M[5] * w.z,
+                         M[6] * w.x + M[7] * w.y + M[8] * w.z};
+    };
+    sp.pRest = toVec(hit.pRest);
+    sp.nRest = toVec(normalize(hit.nRest));
+    sp.dpdxRest = toRest(hit.dpdx);
+    sp.dpdyRest = toRest(hit.dpdy);
+    if (meshTangent) sp.tangentRest = toRest(hit.shading.s);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) sp.restGradientToWorld[3 * r + c] = M[3 * c + r];
+  } else {
+    sp.pRest = sp.pObject, sp.nRest = sp.nObject, sp.dpdxRest = sp.dpdxObject, sp.dpdyRest = sp.dpdyObject;
+    sp.tangentRest = sp.tangentObject;
+    std::copy(sp.gradientToWorld, sp.gradientToWorld + 9, sp.restGradientToWorld);
+  }
   return sp;
 }
 

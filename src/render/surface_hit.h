@@ -40,6 +40,19 @@ struct SurfaceHit {
   float dudx = 0, dvdx = 0, dudy = 0, dvdy = 0;
   bool exactDifferentials = false;
 
+  // Per-point colour (point clouds with colours): multiplies the material's base colour.
+  bool hasVertexColor = false;
+  V3f vertexColor{1, 1, 1};
+
+  // Rest pose of a deforming mesh (hasRest): the hit's position and unit normal on the
+  // undeformed mesh, in its object space, and the linear map taking world-space
+  // displacements at the hit to rest-space ones (the triangle's rest edges and normal
+  // times the inverse of its world edges and normal; row-major, r = M w). Rest-space
+  // noise reads these so texture sticks to the surface as it deforms.
+  bool hasRest = false;
+  V3f pRest{0, 0, 0}, nRest{0, 0, 0};
+  float restFromWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+
   // sqrt of the area of the parallelogram dp/dx x dp/dy: a length, one "pixel width".
   float footprint() const { return std::sqrt(length(cross(dpdx, dpdy))); }
 };

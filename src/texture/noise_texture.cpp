@@ -49,14 +49,16 @@ double NoiseTexture::sigma() const { return std::sqrt(variance()); }
 
 NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const {
   NoiseSample out;
-  const bool object = desc_.space == NoiseSpace::Object;
+  // The fields of the texture's space (world, object or rest).
+  const bool object = desc_.space == NoiseSpace::Object, rest = desc_.space == NoiseSpace::Rest;
+  auto pick = [&](const Vec3& w, const Vec3& o, const Vec3& r) { return rest ? r : object ? o : w; };
   const float s = desc_.scale;
-  const Vec3 p = s * (object ? sp.pObject : sp.p);
-  const Vec3 n = gabor::normalize(object ? sp.nObject : sp.n);
-  const gabor::Footprint fp{s * (object ? sp.dpdxObject : sp.dpdx), s * (object ? sp.dpdyObject : sp.dpdy)};
+  const Vec3 p = s * pick(sp.p, sp.pObject, sp.pRest);
+  const Vec3 n = gabor::normalize(pick(sp.n, sp.nObject, sp.nRest));
+  const gabor::Footprint fp{s * pick(sp.dpdx, sp.dpdxObject, sp.dpdxRest), s * pick(sp.dpdy, sp.dpdyObject, sp.dpdyRest)};
   const float sigma = desc_.filter ? desc_.filterWidth : 0.0f;
 
-  const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, object ? sp.tangentObject : sp.tangent)};
+  const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
   if (surface_) {
     out.value = sigma > 0.0f ? surface_->evaluateFiltered(q, fp, sigma) : surface_->evaluate(q);
     if (wantGradient) out.gradient = s * surface_->evaluateGrad(q).gradient;
@@ -72,8 +74,8 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
     if (wantRemoved && sigma > 0.0f)
       out.removedVariance = float(std::max(0.0, solid_->sliceVariance(q, {}, 0.0f) - solid_->sliceVariance(q, fp, sigma)));
   }
-  if (object && wantGradient) {
-    const float* M = sp.gradientToWorld;
+  if ((object || rest) && wantGradient) {
+    const float* M = rest ? sp.restGradientToWorld : sp.gradientToWorld;
     const Vec3 g = out.gradient;
     out.gradient = Vec3{M[0] * g.x + M[1] * g.y + M[2] * g.z, M[3] * g.x + M[4] * g.y + M[5] * g.z,
                         M[6] * g.x + M[7] * g.y + M[8] * g.z};

@@ -15,26 +15,34 @@ namespace gt::tex {
 
 using gabor::Vec3;
 
-// Everything a texture reads at a hit. Object-space fields are the world ones mapped by
-// the inverse of the shape's transform (normals by its transpose); for world-space
-// noise they may be left equal to the world ones.
+// Everything a texture reads at a hit, in three spaces. Object-space fields are the
+// world ones mapped by the inverse of the shape's transform (normals by its transpose).
+// Rest-space fields are the same point on the undeformed surface of a deforming mesh
+// (its rest pose, object space); for anything that does not deform they equal the
+// object ones. Fields of a space no texture uses may be left equal to the world ones.
 struct ShadingPoint {
   Vec3 p, n;            // world position, unit smooth shading normal
   Vec3 pObject, nObject;
+  Vec3 pRest, nRest;
   Vec3 tangent;         // unit tangent from the mesh (glTF TANGENT or dp/du), or zero
-  Vec3 tangentObject;
+  Vec3 tangentObject, tangentRest;
   Vec3 dpdx, dpdy;      // pixel footprint (ray differentials), world
   Vec3 dpdxObject, dpdyObject;
-  // Maps an object-space gradient (a covector) to world space: the inverse transpose
-  // of the shape's linear part, row-major. Identity for world-space use.
+  Vec3 dpdxRest, dpdyRest;
+  // Map an object-space (rest-space) gradient, a covector, to world space: the transpose
+  // of the world-to-object (world-to-rest) linear map, row-major. Identity for world use.
   float gradientToWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  float restGradientToWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 };
 
 enum class NoiseDomain : uint8_t {
   Surface,  // setup-free surface noise (Sec. 5.1)
   Solid,    // 3D noise, filtered on the tangent-plane slice
 };
-enum class NoiseSpace : uint8_t { World, Object };
+// World: the surface slides through fixed noise. Object: noise moves with the shape's
+// transform. Rest: noise is evaluated on the undeformed mesh, so it sticks to a
+// deforming surface (equal to Object for shapes that do not deform).
+enum class NoiseSpace : uint8_t { World, Object, Rest };
 enum class DirectionField : uint8_t {
   Global,       // a fixed direction projected onto the tangent plane
   MeshTangent,  // the mesh's tangents (glTF TANGENT, or from uvs); Global where absent

@@ -207,3 +207,42 @@ TEST(ProceduralMaterials, MixNeedsTwoMaterialsAndAMask) {
 }
 
 }  // namespace gt::render::test
+
+namespace gt::render::test {
+namespace {
+
+// A hit with a rest pose: the shading point's rest fields are the hit's rest position
+// and normal, the footprint mapped by restFromWorld, and the gradient map its transpose;
+// without one they fall back to the object-space fields.
+TEST(ProceduralMaterials, RestFieldsComeFromTheHitsRestPose) {
+  scene::Scene s;
+  s.shapes.push_back(scene::Shape{});
+  ProceduralMaterials procedural(s);
+  SurfaceHit hit;
+  hit.shapeId = 0;
+  hit.p = V3f(1, 2, 3);
+  hit.ns = V3f(0, 0, 1);
+  hit.dpdx = V3f(0.5f, 0, 0);
+  hit.dpdy = V3f(0, 0.25f, 0);
+  tex::ShadingPoint plain = procedural.shadingPoint(hit);
+  EXPECT_EQ(plain.pRest.x, 1.0f);
+  EXPECT_EQ(plain.dpdyRest.y, 0.25f);
+
+  hit.hasRest = true;
+  hit.pRest = V3f(-4, 5, 6);
+  hit.nRest = V3f(0, 2, 0);  // normalised on the way
+  const float M[9] = {0, 2, 0, 1, 0, 0, 0, 0, 3};  // r = M w
+  std::copy(M, M + 9, hit.restFromWorld);
+  tex::ShadingPoint sp = procedural.shadingPoint(hit);
+  EXPECT_EQ(sp.pRest.x, -4.0f);
+  EXPECT_FLOAT_EQ(sp.nRest.y, 1.0f);
+  EXPECT_FLOAT_EQ(sp.dpdxRest.x, 0.0f);  // M (0.5, 0, 0) = (0, 0.5, 0)
+  EXPECT_FLOAT_EQ(sp.dpdxRest.y, 0.5f);
+  EXPECT_FLOAT_EQ(sp.dpdyRest.x, 0.5f);  // M (0, 0.25, 0) = (0.5, 0, 0)
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(sp.restGradientToWorld[3 * r + c], M[3 * c + r]);
+  EXPECT_EQ(sp.pObject.x, 1.0f);  // the object fields still describe the deformed pose
+}
+
+}  // namespace
+}  // namespace gt::render::test

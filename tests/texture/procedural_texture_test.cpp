@@ -191,8 +191,61 @@ TEST(TextureJson, ParsesAndNamesBadFields) {
   EXPECT_EQ(pointerOf(R"({"colormap": "gray"})"), "/textures/t/noise");
   EXPECT_EQ(pointerOf(R"({"noise": {"a": -1}})"), "/textures/t/noise/a");
   EXPECT_EQ(pointerOf(R"({"noise": {}, "domain": "volume"})"), "/textures/t/domain");
+  EXPECT_EQ(pointerOf(R"({"noise": {}, "space": "skin"})"), "/textures/t/space");
+  EXPECT_EQ(parseTextureSlot(nlohmann::json::parse(R"({"noise": {}, "space": "rest"})"), "/t").noise.space,
+            NoiseSpace::Rest);
   EXPECT_EQ(pointerOf(R"({"noise": {}, "colormap": "plaid"})"), "/textures/t/colormap");
   EXPECT_EQ(pointerOf(R"({"noise": {}, "colormap": {"stops": [[0, [1,1,1]], [0.5, [0,0,0]]]}})"), "/textures/t/colormap/stops");
   EXPECT_EQ(pointerOf(R"({"noise": {}, "direction": [0, 0, 0]})"), "/textures/t/direction");
   EXPECT_EQ(pointerOf(R"({"noise": {}, "filter_width": -1})"), "/textures/t/filter_width");
+}
+
+// Rest space reads the undeformed surface only: moving the world and object fields (the
+// surface deforming) leaves the value unchanged, and a rest-space texture given rest
+// fields equal to another point's object fields matches the object-space texture there.
+// The bump gradient goes back to world space through restGradientToWorld.
+TEST(ProceduralTexture, RestSpaceIgnoresTheDeformedPose) {
+  ProceduralTextureDesc d;
+  d.noise = isoNoise(1.0f);
+  d.noise.space = NoiseSpace::Rest;
+  d.stops = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
+  d.bump = 0.5f;
+  const ProceduralTexture rest(d);
+  d.noise.space = NoiseSpace::Object;
+  const ProceduralTexture object(d);
+
+  ShadingPoint s;
+  s.pRest = {10, 20, 0};
+  s.nRest = {0, 0, 1};
+  s.dpdxRest = {0.3f, 0, 0};
+  s.dpdyRest = {0, 0.3f, 0};
+  s.p = s.pObject = {1, 2, 3};
+  s.n = s.nObject = gabor::normalize(Vec3{1, 1, 0});
+  ShadingPoint deformed = s;
+  deformed.p = deformed.pObject = {-7, 4, 9};
+  deformed.n = deformed.nObject = {0, 1, 0};
+  EXPECT_EQ(rest.color(s).r, rest.color(deformed).r);
+
+  ShadingPoint asObject;
+  asObject.p = {50, 50, 50};
+  asObject.pObject = s.pRest;
+  asObject.n = asObject.nObject = s.nRest;
+  asObject.dpdxObject = s.dpdxRest;
+  asObject.dpdyObject = s.dpdyRest;
+  EXPECT_EQ(rest.color(s).r, object.color(asObject).r);
+  EXPECT_NE(rest.color(s).r, object.color(s).r);  // object space reads the deformed pose
+
+  // A world frame rotated 90 degrees about z from the rest frame (world x = rest y):
+  // the bump's tilt rotates with it.
+  ShadingPoint rotated = s;
+  rotated.n = {0, 0, 1};
+  const float M[9] = {0, 1, 0, -1, 0, 0, 0, 0, 1};  // rest-to-world gradient map (transpose of world-to-rest)
+  std::copy(M, M + 9, rotated.restGradientToWorld);
+  ShadingPoint identity = s;
+  identity.n = {0, 0, 1};
+  const Vec3 a = rest.bumpedNormal(identity), b = rest.bumpedNormal(rotated);
+  EXPECT_LT(a.z, 1.0f - 1e-6f);
+  EXPECT_NEAR(b.x, a.y, 1e-5f);
+  EXPECT_NEAR(b.y, -a.x, 1e-5f);
+  EXPECT_NEAR(b.z, a.z, 1e-5f);
 }
