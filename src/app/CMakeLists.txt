@@ -4,6 +4,7 @@ add_library(gt_app STATIC
   noise_command.cpp
   render_command.cpp
   study_command.cpp
+  points_command.cpp
 )
 target_link_libraries(gt_app PUBLIC gt_noise gt_config gt_imageio gt_texture gt_render gt_scene CLI11::CLI11 TBB::tbb)
 

@@ -4,6 +4,10 @@ add_library(gt_geometry STATIC
   mesh_validate.cpp
   mesh_prescan.cpp
   mesh_loader.cpp
+  implicit_surface.cpp
+  implicit_tessellate.cpp
+  point_cloud_ply.cpp point_cloud_estimate.cpp point_cloud_loader.cpp point_cloud_sample.cpp
+  deformers.cpp
 )
 target_include_directories(gt_geometry PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(gt_geometry PUBLIC Imath::Imath PRIVATE OpenMeshCore)
+target_link_libraries(gt_geometry PUBLIC Imath::Imath PRIVATE OpenMeshCore TBB::tbb nanoflann::nanoflann)

@@ -4,6 +4,8 @@ add_library(gt_render STATIC
   camera.cpp
   surface_hit.cpp
   embree_scene.cpp
+  implicit_geometry.cpp
+  point_geometry.cpp
   ggx.cpp
   bsdf.cpp
   lights.cpp

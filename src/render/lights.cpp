@@ -18,6 +18,12 @@ LightSet::LightSet(const scene::Scene& scene, const EmbreeScene& embree, const P
       continue;
     C3f e = scene.materials[shape.material].emission;
     if (!(luminance(e) > 0.0f)) continue;
+    if (embree.shapeKind(s) != scene::ShapeKind::Mesh) {
+      // Implicit surfaces and point clouds have no triangles to sample: they emit when
+      // rays hit them (BSDF sampling alone, unbiased, noisier) but are not sampled by NEE.
+      unsampledEmission_[s] = e;
+      continue;
+    }
     AreaLight a;
     a.shape = s;
     a.radiance = e;
@@ -189,8 +195,14 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
 C3f LightSet::emitted(const SurfaceHit& hit) const {
   if (hit.shapeId < 0 || !hit.frontFace) return C3f(0.0f);
   int li = shapeToLight_[hit.shapeId];
-  if (li < 0) return C3f(0.0f);
-  C3f L = areas_[kindIndex_[li]].radiance;
+  C3f L(0.0f);
+  if (li >= 0) {
+    L = areas_[kindIndex_[li]].radiance;
+  } else {
+    auto it = unsampledEmission_.find(hit.shapeId);
+    if (it == unsampledEmission_.end()) return C3f(0.0f);
+    L = it->second;
+  }
   const scene::Material& m = scene_.materials[scene_.shapes[hit.shapeId].material];
   if (procedural_ && procedural_->hasEmissionSlot(m))
     L = mul(L, procedural_->emissionScale(m, procedural_->shadingPoint(hit)));  // filtered by the hit's footprint

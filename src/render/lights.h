@@ -9,6 +9,7 @@
 // of choosing among them) and ONE of the area lights and environment, chosen with the
 // environment and the group of area lights getting equal shares (see the constructor).
 #pragma once
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -74,6 +75,7 @@ class LightSet {
   std::vector<int> kindIndex_;      // index into areas_
   std::vector<AreaLight> areas_;
   std::vector<int> shapeToLight_;   // shape -> light index, -1
+  std::map<int, C3f> unsampledEmission_;  // emissive non-mesh shapes: hit, never sampled
   Distribution1D select_;
   int envIndex_ = -1;
   // Environment.

@@ -3,6 +3,10 @@ add_library(gt_scene STATIC
   texture_image.cpp
   gltf_loader.cpp
   json_scene.cpp
+  json_implicit.cpp
+  json_points.cpp
+  json_animation.cpp
+  animation.cpp
   scene_loader.cpp
   default_scene.cpp
 )

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "geometry/implicit_surface.h"
+#include "geometry/point_cloud.h"
 #include "geometry/triangle_mesh.h"
+#include "scene/animation.h"
 #include "texture/procedural_texture.h"
 
 namespace gt::scene {
@@ -55,10 +58,17 @@ struct Material {
   std::map<std::string, std::string> slots;
 };
 
-// One placed mesh. Instancing: several shapes may share a mesh index.
+// What a shape is made of: a triangle mesh, an implicit surface or a point cloud.
+enum class ShapeKind : uint8_t { Mesh, Implicit, Points };
+
+// One placed mesh, implicit surface or point cloud. Instancing: several shapes may share
+// a mesh (implicit, point cloud) index.
 struct Shape {
   std::string name;
-  int mesh = -1;       // index into Scene::meshes
+  ShapeKind kind = ShapeKind::Mesh;
+  int mesh = -1;       // index into Scene::meshes (kind Mesh)
+  int implicit = -1;   // index into Scene::implicits (kind Implicit)
+  int points = -1;     // index into Scene::pointClouds (kind Points)
   int material = -1;   // index into Scene::materials
   M44f objectToWorld;  // identity by default
   bool faceted = false;  // ignore vertex normals
@@ -110,6 +120,8 @@ struct Scene {
   RenderSettings settings;
   Camera camera;
   std::vector<geom::TriangleMesh> meshes;
+  std::vector<geom::ImplicitSurface> implicits;
+  std::vector<geom::PointCloud> pointClouds;
   std::vector<Material> materials;
   std::vector<Shape> shapes;
   std::vector<Light> lights;
@@ -118,6 +130,7 @@ struct Scene {
   // Procedural texture slots (`textures` / `noises` in the JSON), parsed and validated:
   // slot name -> description. Materials bind parameters to them (Material::slots).
   std::map<std::string, tex::ProceduralTextureDesc> textureSlots;
+  Animation animation;       // what changes per frame (present = false: a still)
 };
 
 }  // namespace gt::scene

@@ -27,12 +27,22 @@ std::string lowerExtension(const std::string& path) {
 
 Imath::Box3f sceneBounds(const Scene& scene) {
   Imath::Box3f box;
+  auto add = [&](const Shape& s, const V3f& p) {
+    V3f w;
+    s.objectToWorld.multVecMatrix(p, w);
+    box.extendBy(w);
+  };
   for (const Shape& s : scene.shapes) {
-    if (s.mesh < 0 || s.mesh >= int(scene.meshes.size())) continue;
-    for (const V3f& p : scene.meshes[s.mesh].positions) {
-      V3f w;
-      s.objectToWorld.multVecMatrix(p, w);
-      box.extendBy(w);
+    if (s.kind == ShapeKind::Mesh && s.mesh >= 0 && s.mesh < int(scene.meshes.size())) {
+      for (const V3f& p : scene.meshes[s.mesh].positions) add(s, p);
+    } else if (s.kind == ShapeKind::Implicit && s.implicit >= 0 && s.implicit < int(scene.implicits.size())) {
+      const Imath::Box3f b = scene.implicits[s.implicit].bounds();
+      if (b.isEmpty()) continue;
+      for (int c = 0; c < 8; ++c)
+        add(s, V3f(c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z));
+    } else if (s.kind == ShapeKind::Points && s.points >= 0 && s.points < int(scene.pointClouds.size())) {
+      const geom::PointCloud& pc = scene.pointClouds[s.points];
+      for (std::size_t i = 0; i < pc.size(); ++i) add(s, pc.positions[i]);
     }
   }
   return box;

@@ -10,5 +10,8 @@ gt_add_test_suite(gt_render_tests NEEDS_APP
   render_command_test.cpp
   surface_hit_test.cpp
   procedural_test.cpp
+  implicit_render_test.cpp
+  points_render_test.cpp
+  animation_render_test.cpp
 )
 target_link_libraries(gt_render_tests PRIVATE gt_render gt_geometry)

@@ -84,7 +84,9 @@ TEST_F(RenderCommand, ModelFilesRenderAsWholeScenes) {
         if (b0 > 2.0f * r0 && b0 > 0.2f) ++blue;
       }
     EXPECT_GT(covered, img.width * img.height / 20) << model;
-    if (std::string(model).find("gltf") != std::string::npos) EXPECT_GT(blue, 5) << "checker texture not applied";
+    if (std::string(model).find("gltf") != std::string::npos) {
+      EXPECT_GT(blue, 5) << "checker texture not applied";
+    }
   }
 }
 
@@ -125,6 +127,65 @@ TEST_F(RenderCommand, ErrorsExitNonZeroAndWriteNothing) {
   EXPECT_NE(r.err.find("/shapes/0"), std::string::npos) << r.err;
   // Nothing but the bad scene file itself.
   EXPECT_EQ(fileCount(), 1u);
+}
+
+// --frames: an image sequence named by the run of '#', the frame range checked before
+// anything is rendered, and the still of an animated scene being its first frame.
+TEST_F(RenderCommand, FramesWriteAnImageSequence) {
+  const fs::path scene = dir_ / "anim.json";
+  {
+    std::ofstream f(scene);
+    f << R"({"render": {"resolution": [16, 12], "spp": 1},
+             "shapes": [{"type": "sphere", "name": "ball", "segments": 12}],
+             "lights": [{"type": "point", "position": [0, 3, 3], "intensity": 10}],
+             "animation": {"frames": [3, 5], "tracks": [
+               {"type": "wave", "shape": "ball", "amplitude": 0.2, "wavelength": 1, "speed": 2}]}})";
+  }
+  const std::string sc = "'" + scene.string() + "'";
+  CommandRun r = run(sc + " --frames 8:10 --quiet -o '" + (dir_ / "out_###.exr").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"out_008.exr", "out_008.png", "out_009.exr", "out_009.png", "out_010.exr", "out_010.png"})
+    EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+  EXPECT_FALSE(fs::exists(dir_ / "out_011.exr"));
+  // One frame; frame 9 alone equals frame 9 of the sequence.
+  r = run(sc + " --frames 9 -o '" + (dir_ / "one_#.exr").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("frame 9 (1/1)"), std::string::npos) << r.err;  // progress per frame
+  const gt::io::Image a = gt::io::readImage((dir_ / "one_9.exr").string());
+  const gt::io::Image b = gt::io::readImage((dir_ / "out_009.exr").string());
+  EXPECT_EQ(a.pixels, b.pixels);
+  // '#' without --frames: the scene's own range [3, 5]; digits wider than the run are kept.
+  r = run(sc + " --quiet -o '" + (dir_ / "seq#.exr").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "seq3.exr") && fs::exists(dir_ / "seq5.exr") && !fs::exists(dir_ / "seq6.exr"));
+  // No '#', no --frames: a still of the first frame (3).
+  r = run(sc + " --quiet -o '" + (dir_ / "still.exr").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run(sc + " --frames 3 --quiet -o '" + (dir_ / "f#.exr").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(gt::io::readImage((dir_ / "still.exr").string()).pixels, gt::io::readImage((dir_ / "f3.exr").string()).pixels);
+  const gt::io::Image f5 = gt::io::readImage((dir_ / "seq5.exr").string());
+  EXPECT_NE(gt::io::readImage((dir_ / "f3.exr").string()).pixels, f5.pixels);  // it does animate
+
+  const std::size_t before = fileCount();
+  struct Bad {
+    std::string args, message;
+  } cases[] = {
+      {sc + " --frames 5:2 -o '" + (dir_ / "e_#.exr").string() + "'", "--frames: first frame 5 is after last frame 2"},
+      {sc + " --frames 1:x -o '" + (dir_ / "e_#.exr").string() + "'", "--frames"},
+      {sc + " --frames -1:3 -o '" + (dir_ / "e_#.exr").string() + "'", "--frames"},
+      {sc + " --frames 1:3 -o '" + (dir_ / "e.exr").string() + "'", "needs a run of '#'"},
+      {sc + " --frames 1:3 -o '" + (dir_ / "e_#_#.exr").string() + "'", "more than one run of '#'"},
+      {"--frames 1:3 -o '" + (dir_ / "e_#.exr").string() + "'", "default scene is not animated"},
+      {"-o '" + (dir_ / "e_#.exr").string() + "'", "is not animated"},
+  };
+  for (const Bad& c : cases) {
+    CommandRun e = run(c.args + " --quiet");
+    EXPECT_EQ(e.status, 1) << c.args;
+    EXPECT_NE(e.err.find("error: "), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find(c.message), std::string::npos) << c.args << ": " << e.err;
+  }
+  EXPECT_EQ(fileCount(), before);  // nothing written for any of them
 }
 
 }  // namespace

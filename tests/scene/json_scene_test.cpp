@@ -171,7 +171,7 @@ TEST(JsonScene, ErrorsNameFileAndJsonPointer) {
   expectError("{\"shapes\": [{\"type\": \"sphere\", \"radius\": -1}]}",
               "x.json: /shapes/0/radius: value -1 is out of range [1e-06, 1e+06]");
   expectError("{\"shapes\": [{\"type\": \"sphere\"}, {\"type\": \"cone\"}]}",
-              "x.json: /shapes/1/type: unknown shape type 'cone' (sphere, quad, box, disk, mesh, gltf)");
+              "x.json: /shapes/1/type: unknown shape type 'cone' (sphere, quad, box, disk, mesh, gltf, implicit, points)");
   expectError("{\"shapes\": [{\"type\": \"sphere\", \"radius\": \"big\"}]}",
               "x.json: /shapes/0/radius: expected a number, got string");
   expectError("{\"shapes\": [{\"type\": \"sphere\", \"colour\": 1}]}",
@@ -206,7 +206,7 @@ TEST(JsonScene, ErrorsNameFileAndJsonPointer) {
               "x.json: /lights/0/type: unknown light type 'area' (point, spot, directional; area lights are shapes with an emissive material)");
   expectError("{\"environment\": {\"map\": \"sky.exr\"}}", "x.json: /environment/map: cannot open 'sky.exr'");
   expectError("{\"rendr\": {}}",
-              "x.json: /rendr: unknown key 'rendr' (allowed: $schema, description, render, camera, environment, materials, textures, noises, lights, shapes)");
+              "x.json: /rendr: unknown key 'rendr' (allowed: $schema, description, render, camera, environment, materials, textures, noises, lights, shapes, animation)");
   expectError("[1, 2]", "x.json: /: expected an object, got array");
   expectError("{\"materials\": {\"m\": {\"type\": \"diffuse\"}, \"m\": {\"type\": \"mirror\"}}}",
               "x.json: /materials/m: duplicate key 'm'");
