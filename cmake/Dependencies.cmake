@@ -8,6 +8,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(TBB REQUIRED)
 find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
 find_package(OpenMesh REQUIRED)         # target `OpenMeshCore` (no namespace)
+find_package(nanoflann REQUIRED)       # target nanoflann::nanoflann (header-only kd-tree)
 find_package(TinyGLTF REQUIRED)         # target TinyGLTF::TinyGLTF (shared lib, no IMPLEMENTATION)
 
 # Debian's OpenImageIO targets list /usr/include/opencv4, which does not exist

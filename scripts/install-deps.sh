@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev
   libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
-  libopenmesh-dev libtinygltf-dev nlohmann-json3-dev
+  libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev
   fonts-dejavu-core
 )

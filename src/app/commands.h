@@ -16,5 +16,6 @@ class CommandError : public std::runtime_error {
 void addNoiseCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
+void addPointsCommand(CLI::App& app);
 
 }  // namespace gt::app

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   gt::app::addNoiseCommand(app);
   gt::app::addRenderCommand(app);
   gt::app::addStudyCommand(app);
+  gt::app::addPointsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

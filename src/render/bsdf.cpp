@@ -23,6 +23,8 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   p.ior = m.ior > 0.0f ? m.ior : 1.5f;
   if (m.baseColorTexture >= 0 && m.baseColorTexture < int(scene.textures.size()))
     p.baseColor = mul(p.baseColor, sampleBilinear(scene.textures[m.baseColorTexture], hit.uv));
+  if (hit.hasVertexColor)  // point colours tint the base colour
+    p.baseColor = mul(p.baseColor, scene::C3f(hit.vertexColor.x, hit.vertexColor.y, hit.vertexColor.z));
   return p;
 }
 
