@@ -17,6 +17,7 @@
 #include "imageio/image.h"
 #include "render/film.h"
 #include "render/renderer.h"
+#include "scene/animation.h"
 #include "scene/scene_loader.h"
 
 namespace gt::app {
@@ -25,7 +26,7 @@ namespace {
 
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
-  std::string spp, maxDepth, threads, seed, res, crop, exposure, pixelSigma;
+  std::string spp, maxDepth, threads, seed, res, crop, exposure, pixelSigma, frames;
   bool quiet = false;
 };
 
@@ -53,6 +54,46 @@ render::PixelWindow parseCrop(const std::string& text, int w, int h) {
   return win;
 }
 
+// The output name of a sequence: one run of '#' in the file name, replaced by the
+// zero-padded frame number (at least as many digits as there are #).
+struct FramePattern {
+  std::string prefix, suffix;
+  int width = 0;  // 0: no '#' in the name
+  std::string name(int frame) const {
+    std::string digits = std::to_string(frame);
+    if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), '0');
+    return prefix + digits + suffix;
+  }
+};
+
+FramePattern parsePattern(const std::string& output) {
+  FramePattern p;
+  const std::string file = std::filesystem::path(output).filename().string();
+  const std::size_t first = file.find('#');
+  if (first == std::string::npos) return p;
+  const std::size_t end = file.find_first_not_of('#', first);
+  const std::size_t runEnd = end == std::string::npos ? file.size() : end;
+  if (file.find('#', runEnd) != std::string::npos)
+    fail("-o: the output name '" + output + "' has more than one run of '#' (one run is the frame number)");
+  const std::size_t offset = output.size() - file.size();
+  p.prefix = output.substr(0, offset + first);
+  p.suffix = output.substr(offset + runEnd);
+  p.width = int(runEnd - first);
+  return p;
+}
+
+// --frames: "first:last" (inclusive) or one frame "n"; frame numbers 0..1000000.
+void parseFrames(const std::string& text, int& first, int& last) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos) {
+    first = last = int(parseInt("--frames", text, 0, 1000000));
+    return;
+  }
+  first = int(parseInt("--frames", text.substr(0, colon), 0, 1000000));
+  last = int(parseInt("--frames", text.substr(colon + 1), 0, 1000000));
+  if (first > last) fail("--frames: first frame " + std::to_string(first) + " is after last frame " + std::to_string(last));
+}
+
 void run(const RenderCommandOptions& o) {
   // Check the output before the (possibly long) render.
   std::filesystem::path out(o.output);
@@ -62,6 +103,14 @@ void run(const RenderCommandOptions& o) {
   std::filesystem::path dir = out.parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     fail("-o: directory '" + dir.string() + "' does not exist");
+
+  const FramePattern pattern = parsePattern(o.output);
+  int firstFrame = 0, lastFrame = 0;
+  if (!o.frames.empty()) {
+    parseFrames(o.frames, firstFrame, lastFrame);
+    if (pattern.width == 0)
+      fail("--frames: the output name needs a run of '#' for the frame number (e.g. out_####.exr), got '" + o.output + "'");
+  }
 
   scene::Scene sc;
   std::vector<std::string> warnings;
@@ -93,26 +142,69 @@ void run(const RenderCommandOptions& o) {
   std::optional<tbb::global_control> limit;
   if (ro.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(ro.threads));
 
-  render::RenderResult result;
-  try {
-    result = render::render(sc, ro);
-  } catch (const std::exception& e) {
-    fail((o.scene.empty() ? std::string("default scene") : o.scene) + ": " + e.what());
+  const std::string sceneName = o.scene.empty() ? std::string("default scene") : o.scene;
+  const bool animated = scene::isAnimated(sc);
+  const bool sequence = pattern.width > 0;
+  if (!o.frames.empty() && !animated) fail("--frames: " + sceneName + " is not animated");
+  if (sequence && o.frames.empty()) {
+    // '#' without --frames: the scene's own frame range.
+    if (!animated) fail("-o: '" + o.output + "' has a '#' frame number but " + sceneName + " is not animated (give a plain name)");
+    firstFrame = sc.animation.firstFrame;
+    lastFrame = sc.animation.lastFrame;
   }
-  std::string png;
-  try {
-    png = render::writeOutputs(result, o.output, exposure);
-  } catch (const std::exception& e) {
-    fail(e.what());
+
+  auto report = [&](const render::RenderResult& result, const std::string& exr, const std::string& png,
+                    const std::string& what) {
+    if (result.nonFiniteSamples > 0)
+      std::fprintf(stderr, "warning: %s%llu NaN/Inf samples were discarded\n", what.c_str(),
+                   (unsigned long long)result.nonFiniteSamples);
+    if (!o.quiet) {
+      double samples = double(result.image.width) * result.image.height * ro.spp;
+      std::fprintf(stderr, "%srendered %dx%d, %d spp in %.2f s (%.2f Msamples/s): %s, %s\n", what.c_str(),
+                   result.image.width, result.image.height, ro.spp, result.seconds, samples / result.seconds * 1e-6,
+                   exr.c_str(), png.c_str());
+    }
+  };
+  auto write = [&](const render::RenderResult& result, const std::string& exr) {
+    try {
+      return render::writeOutputs(result, exr, exposure);
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  };
+
+  if (!sequence) {
+    // A still of an animated scene shows its first frame.
+    render::RenderResult result;
+    try {
+      if (animated) scene::applyFrame(sc, sc.animation.timeOfFrame(float(sc.animation.firstFrame)));
+      result = render::render(sc, ro);
+    } catch (const std::exception& e) {
+      fail(sceneName + ": " + e.what());
+    }
+    report(result, o.output, write(result, o.output), "");
+    return;
   }
-  if (result.nonFiniteSamples > 0)
-    std::fprintf(stderr, "warning: %llu NaN/Inf samples were discarded\n",
-                 (unsigned long long)result.nonFiniteSamples);
-  if (!o.quiet) {
-    double samples = double(result.image.width) * result.image.height * ro.spp;
-    std::fprintf(stderr, "rendered %dx%d, %d spp in %.2f s (%.2f Msamples/s): %s, %s\n", result.image.width,
-                 result.image.height, ro.spp, result.seconds, samples / result.seconds * 1e-6, o.output.c_str(),
-                 png.c_str());
+
+  // One Embree scene for all frames, refitted as meshes deform.
+  const int count = lastFrame - firstFrame + 1;
+  std::unique_ptr<render::SequenceRenderer> frames;
+  try {
+    frames = std::make_unique<render::SequenceRenderer>(sc, ro);
+  } catch (const std::exception& e) {
+    fail(sceneName + ": " + e.what());
+  }
+  for (int f = firstFrame; f <= lastFrame; ++f) {
+    const std::string exr = pattern.name(f);
+    render::RenderResult result;
+    try {
+      result = frames->renderFrame(float(f));
+    } catch (const std::exception& e) {
+      fail(sceneName + ": frame " + std::to_string(f) + ": " + e.what());
+    }
+    const std::string png = write(result, exr);
+    report(result, exr, png,
+           "frame " + std::to_string(f) + " (" + std::to_string(f - firstFrame + 1) + "/" + std::to_string(count) + "): ");
   }
 }
 
@@ -135,6 +227,11 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--crop", o->crop, "render only this window, given as fractions of the image (pbrt's --cropwindow)")->type_name("x0,x1,y0,y1");
   cmd->add_option("--exposure", o->exposure, "exposure of the PNG preview in stops (default: the scene's)")->type_name("EV");
   cmd->add_option("--pixel-sigma", o->pixelSigma, "pixel filter: Gaussian of this sigma in pixels; 0 or omitted: box")->type_name("S");
+  cmd->add_option("--frames", o->frames,
+                  "render frames first..last (inclusive) of the scene's animation, or one frame n; the output name "
+                  "needs a run of # for the zero-padded frame number (out_####.exr). A # name without --frames "
+                  "renders the scene's own frame range")
+      ->type_name("FIRST:LAST");
   cmd->add_flag("--quiet", o->quiet, "no progress bar or summary");
   cmd->callback([o] { run(*o); });
 }

@@ -22,11 +22,17 @@ struct TriangleMesh {
   // bitangent = w * cross(normal, xyz) points towards decreasing v (image "up").
   std::vector<Imath::V4f> tangents;    // empty = none
   std::vector<uint32_t> indices;       // 3 per triangle, each < positions.size()
+  // Rest pose of a deforming mesh (animation): the undeformed positions and normals,
+  // which positions/normals are recomputed from every frame. Empty = not deforming.
+  // restNormals is empty when the mesh has no normals.
+  std::vector<Imath::V3f> restPositions;
+  std::vector<Imath::V3f> restNormals;
 
   std::size_t triangleCount() const { return indices.size() / 3; }
   bool hasNormals() const { return !normals.empty(); }
   bool hasUvs() const { return !uvs.empty(); }
   bool hasTangents() const { return !tangents.empty(); }
+  bool deforming() const { return !restPositions.empty(); }
 };
 
 }  // namespace gt::geom

@@ -1,5 +1,8 @@
 #include "render/embree_scene.h"
 
+#include "render/implicit_geometry.h"
+#include "render/point_geometry.h"
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -43,7 +46,7 @@ RTCDevice embreeDevice() {
   return device;
 }
 
-EmbreeScene::EmbreeScene(const scene::Scene& scene) : scene_(scene) {
+EmbreeScene::EmbreeScene(const scene::Scene& scene, RebuildMode mode) : scene_(scene), mode_(mode) {
   try {
     build(scene);
   } catch (...) {
@@ -60,6 +63,8 @@ void EmbreeScene::build(const scene::Scene& scene) {
     if (shape.mesh >= 0 && shape.mesh < meshCount) used[shape.mesh] = true;
 
   meshScenes_.assign(meshCount, nullptr);
+  meshGeometry_.assign(meshCount, nullptr);
+  meshVertices_.assign(meshCount, nullptr);
   for (int m = 0; m < meshCount; ++m) {
     const geom::TriangleMesh& mesh = scene.meshes[m];
     if (!used[m] || mesh.triangleCount() == 0) continue;
@@ -70,28 +75,43 @@ void EmbreeScene::build(const scene::Scene& scene) {
                           " vertices)");
     RTCScene s = rtcNewScene(device);
     meshScenes_[m] = s;  // owned from here on (released on error)
-    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+    // Deforming meshes under Refit: a refittable BVH (see the header). Everything else,
+    // and deforming meshes under Rebuild, as for stills.
+    const bool refit = mesh.deforming() && mode_ == RebuildMode::Refit;
+    rtcSetSceneFlags(s, refit ? RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC) : RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(s, refit ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcAttachGeometryByID(s, g, 0);  // the scene owns the geometry from here on
     rtcReleaseGeometry(g);
-    rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_HIGH);
+    meshGeometry_[m] = g;
+    rtcSetGeometryBuildQuality(g, refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_HIGH);
     // rtcSetNewGeometryBuffer pads the allocation as Embree's SIMD loads require.
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+    meshVertices_[m] = static_cast<float*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
     auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangleCount()));
     throwIfError(device, "allocating mesh '" + mesh.name + "'");
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-      v[3 * i + 0] = mesh.positions[i].x;
-      v[3 * i + 1] = mesh.positions[i].y;
-      v[3 * i + 2] = mesh.positions[i].z;
-    }
+    uploadVertices(m);
     std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
     rtcCommitGeometry(g);
     rtcCommitScene(s);
     throwIfError(device, "building mesh '" + mesh.name + "'");
   }
+
+  // Implicit surfaces and point clouds: one object scene each, instanced like meshes.
+  std::vector<bool> usedImplicit(scene.implicits.size(), false), usedPoints(scene.pointClouds.size(), false);
+  for (const auto& shape : scene.shapes) {
+    if (shape.kind == scene::ShapeKind::Implicit && shape.implicit >= 0 && shape.implicit < int(usedImplicit.size()))
+      usedImplicit[shape.implicit] = true;
+    if (shape.kind == scene::ShapeKind::Points && shape.points >= 0 && shape.points < int(usedPoints.size()))
+      usedPoints[shape.points] = true;
+  }
+  implicitScenes_.assign(scene.implicits.size(), nullptr);
+  for (std::size_t i = 0; i < scene.implicits.size(); ++i)
+    if (usedImplicit[i]) implicitScenes_[i] = newImplicitScene(device, scene.implicits[i]);
+  pointScenes_.assign(scene.pointClouds.size(), nullptr);
+  for (std::size_t i = 0; i < scene.pointClouds.size(); ++i)
+    if (usedPoints[i] && scene.pointClouds[i].size() > 0) pointScenes_[i] = newPointScene(device, scene.pointClouds[i]);
 
   top_ = rtcNewScene(device);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
@@ -99,25 +119,33 @@ void EmbreeScene::build(const scene::Scene& scene) {
   placed_.resize(scene.shapes.size());
   for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
     const scene::Shape& shape = scene.shapes[i];
-    if (shape.mesh < 0 || shape.mesh >= meshCount || !meshScenes_[shape.mesh]) continue;
-    const Imath::M44f& m = shape.objectToWorld;
-    bool finite = true;
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(m[r][c]);
-    if (!finite || m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f)
-      throw RenderError("shape '" + shape.name + "': transform is not a finite affine matrix");
-    float det = m.determinant();
-    if (!(std::abs(det) > 1e-30f))
-      throw RenderError("shape '" + shape.name + "': transform is singular (determinant 0)");
+    RTCScene object = nullptr;
     Placed& pl = placed_[i];
-    pl.mesh = &scene.meshes[shape.mesh];
-    pl.toWorld = shape.objectToWorld;
-    pl.normalToWorld = shape.objectToWorld.inverse().transposed();
-    pl.mirrored = det < 0.0f;
+    pl.kind = shape.kind;
+    switch (shape.kind) {
+      case scene::ShapeKind::Mesh:
+        if (shape.mesh < 0 || shape.mesh >= meshCount || !meshScenes_[shape.mesh]) continue;
+        object = meshScenes_[shape.mesh];
+        pl.mesh = &scene.meshes[shape.mesh];
+        break;
+      case scene::ShapeKind::Implicit:
+        if (shape.implicit < 0 || shape.implicit >= int(implicitScenes_.size()) || !implicitScenes_[shape.implicit])
+          continue;
+        object = implicitScenes_[shape.implicit];
+        pl.implicit = &scene.implicits[shape.implicit];
+        break;
+      case scene::ShapeKind::Points:
+        if (shape.points < 0 || shape.points >= int(pointScenes_.size()) || !pointScenes_[shape.points]) continue;
+        object = pointScenes_[shape.points];
+        pl.points = &scene.pointClouds[shape.points];
+        break;
+    }
+    place(pl, shape);
+    pl.present = true;
     pl.material = shape.material;
     pl.faceted = shape.faceted;
     RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(inst, meshScenes_[shape.mesh]);
+    rtcSetGeometryInstancedScene(inst, object);
     // Imath's row-vector M44f laid out row by row is the column-major 4x4 of the
     // column-vector transform Embree expects.
     rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &pl.toWorld[0][0]);
@@ -128,6 +156,36 @@ void EmbreeScene::build(const scene::Scene& scene) {
   rtcCommitScene(top_);
   throwIfError(device, "building the scene");
 
+  updateBounds();
+}
+
+void EmbreeScene::place(Placed& pl, const scene::Shape& shape) const {
+  const Imath::M44f& m = shape.objectToWorld;
+  bool finite = true;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(m[r][c]);
+  if (!finite || m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f)
+    throw RenderError("shape '" + shape.name + "': transform is not a finite affine matrix");
+  float det = m.determinant();
+  if (!(std::abs(det) > 1e-30f))
+    throw RenderError("shape '" + shape.name + "': transform is singular (determinant 0)");
+  pl.toWorld = shape.objectToWorld;
+  pl.worldToObject = shape.objectToWorld.inverse();
+  pl.normalToWorld = pl.worldToObject.transposed();
+  pl.mirrored = det < 0.0f;
+}
+
+void EmbreeScene::uploadVertices(int m) {
+  const geom::TriangleMesh& mesh = scene_.meshes[m];
+  float* v = meshVertices_[m];
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    v[3 * i + 0] = mesh.positions[i].x;
+    v[3 * i + 1] = mesh.positions[i].y;
+    v[3 * i + 2] = mesh.positions[i].z;
+  }
+}
+
+void EmbreeScene::updateBounds() {
   RTCBounds b;
   rtcGetSceneBounds(top_, &b);
   if (b.lower_x <= b.upper_x) {
@@ -137,15 +195,58 @@ void EmbreeScene::build(const scene::Scene& scene) {
   }
 }
 
+void EmbreeScene::update(const scene::Scene& scene) {
+  if (&scene != &scene_) throw RenderError("EmbreeScene::update: not the scene it was built from");
+  RTCDevice device = embreeDevice();
+  std::vector<bool> meshChanged(meshScenes_.size(), false), implicitChanged(implicitScenes_.size(), false);
+  for (std::size_t m = 0; m < meshScenes_.size(); ++m) {
+    const geom::TriangleMesh& mesh = scene.meshes[m];
+    if (!meshScenes_[m] || !mesh.deforming()) continue;
+    if (mesh.positions.size() != mesh.restPositions.size())
+      throw RenderError("mesh '" + mesh.name + "': vertex count changed while animating");
+    RTCGeometry g = meshGeometry_[m];
+    uploadVertices(int(m));  // in place: Embree's buffer keeps its size and address
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(g);
+    rtcCommitScene(meshScenes_[m]);  // Refit: refits the BVH; Rebuild: builds it anew
+    throwIfError(device, "updating mesh '" + mesh.name + "'");
+    meshChanged[m] = true;
+  }
+  for (std::size_t i = 0; i < implicitScenes_.size(); ++i)
+    if (implicitScenes_[i] && scene.implicits[i].animated()) {
+      updateImplicitScene(implicitScenes_[i]);
+      implicitChanged[i] = true;
+    }
+  for (std::size_t i = 0; i < placed_.size(); ++i) {
+    Placed& pl = placed_[i];
+    if (!pl.present) continue;
+    const scene::Shape& shape = scene.shapes[i];
+    const bool moved = shape.objectToWorld != pl.toWorld;
+    const bool objectChanged = (pl.kind == scene::ShapeKind::Mesh && meshChanged[shape.mesh]) ||
+                               (pl.kind == scene::ShapeKind::Implicit && implicitChanged[shape.implicit]);
+    if (!moved && !objectChanged) continue;
+    RTCGeometry inst = rtcGetGeometry(top_, unsigned(i));
+    if (moved) {
+      place(pl, shape);
+      rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &pl.toWorld[0][0]);
+    }
+    rtcCommitGeometry(inst);  // also when only the instanced scene changed: new bounds
+  }
+  rtcCommitScene(top_);
+  throwIfError(device, "updating the scene");
+  updateBounds();
+}
+
 EmbreeScene::~EmbreeScene() { release(); }
 
 void EmbreeScene::release() {
   if (top_) rtcReleaseScene(top_);
   top_ = nullptr;
-  for (RTCScene& s : meshScenes_) {
-    if (s) rtcReleaseScene(s);
-    s = nullptr;
-  }
+  for (auto* scenes : {&meshScenes_, &implicitScenes_, &pointScenes_})
+    for (RTCScene& s : *scenes) {
+      if (s) rtcReleaseScene(s);
+      s = nullptr;
+    }
 }
 
 bool EmbreeScene::intersect(const Ray& ray, RayHit& hit, float tNear, float tFar) const {
@@ -219,8 +320,65 @@ V3f EmbreeScene::orientedNormal(int shape, int prim, float b1, float b2) const {
   return ng;
 }
 
+namespace {
+
+// The rest pose at a hit on a deforming mesh (SurfaceHit::hasRest): rest position and
+// normal by the same barycentric interpolation as the deformed ones, and M = R W^-1 with
+// W = [e1 e2 n] the triangle's world edges and unit normal, R likewise at rest. W^-1 has
+// rows (e2 x n, n x e1, e1 x e2) / det W.
+void restAttributesImpl(const geom::TriangleMesh& mesh, bool faceted, const uint32_t* tri, float b0, float b1,
+                        float b2, const V3f& p0, const V3f& p1, const V3f& p2, SurfaceHit& s) {
+  const auto& rp = mesh.restPositions;
+  const V3f r0 = rp[tri[0]], r1 = rp[tri[1]], r2 = rp[tri[2]];
+  s.hasRest = true;
+  s.pRest = r0 * b0 + r1 * b1 + r2 * b2;
+  const V3f re1 = r1 - r0, re2 = r2 - r0;
+  V3f rn = cross(re1, re2);
+  rn = dot(rn, rn) > 0.0f ? normalize(rn) : V3f(0, 0, 1);
+  s.nRest = rn;
+  if (!mesh.restNormals.empty() && !faceted) {
+    const auto& n = mesh.restNormals;
+    const V3f ni = n[tri[0]] * b0 + n[tri[1]] * b1 + n[tri[2]] * b2;
+    if (dot(ni, ni) > 1e-20f) s.nRest = normalize(ni);
+  }
+  const V3f we1 = p1 - p0, we2 = p2 - p0;
+  V3f wn = cross(we1, we2);
+  const float len = length(wn);
+  if (!(len > 0.0f)) return;  // degenerate in this pose: identity (the default)
+  wn = wn / len;
+  const float det = dot(we1, cross(we2, wn));
+  if (!(std::abs(det) > 0.0f)) return;
+  const V3f rows[3] = {cross(we2, wn) / det, cross(wn, we1) / det, cross(we1, we2) / det};
+  const V3f cols[3] = {re1, re2, rn};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      float sum = 0.0f;
+      for (int k = 0; k < 3; ++k) sum += cols[k][i] * rows[k][j];
+      s.restFromWorld[3 * i + j] = sum;
+    }
+}
+
+}  // namespace
+
+void EmbreeScene::restAttributes(const Placed& pl, const uint32_t* tri, float b0, float b1, float b2, const V3f& p0,
+                                 const V3f& p1, const V3f& p2, SurfaceHit& s) const {
+  restAttributesImpl(*pl.mesh, pl.faceted, tri, b0, b1, b2, p0, p1, p2, s);
+}
+
 SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
   const Placed& pl = placed_[h.shape];
+  if (pl.kind != scene::ShapeKind::Mesh) {
+    SurfaceHit s;
+    s.t = h.t;
+    s.shapeId = h.shape;
+    s.primId = h.prim;
+    s.materialId = pl.material;
+    if (pl.kind == scene::ShapeKind::Implicit)
+      implicitSurfaceHit(*pl.implicit, ray, h, pl.toWorld, pl.worldToObject, pl.normalToWorld, s);
+    else
+      pointSurfaceHit(*pl.points, ray, h, pl.toWorld, pl.normalToWorld, s);
+    return s;
+  }
   const geom::TriangleMesh& mesh = *pl.mesh;
   const uint32_t* tri = &mesh.indices[3 * std::size_t(h.prim)];
   const float b1 = h.u, b2 = h.v, b0 = 1.0f - b1 - b2;
@@ -237,6 +395,8 @@ SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
   s.p = p0 * b0 + p1 * b1 + p2 * b2;
   V3f ng = normalize(cross(p1 - p0, p2 - p0));
   if (pl.mirrored) ng = -ng;
+
+  if (mesh.deforming()) restAttributes(pl, tri, b0, b1, b2, p0, p1, p2, s);
 
   // Parametrisation: mesh uvs, or barycentrics when there are none or they degenerate.
   V2f uv0(0, 0), uv1(1, 0), uv2(0, 1);

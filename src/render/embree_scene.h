@@ -8,6 +8,16 @@
 // traversal overhead. Hit attributes are recomputed from the mesh data (vertices and
 // normals transformed to world space, then interpolated), so they do not depend on
 // Embree's conventions for instanced hits (whose Ng stays in object space).
+//
+// Animation: the Scene is posed in place (scene::applyFrame) and update() brings the
+// Embree scene up to date without building it again: deforming meshes (those with rest
+// data) get their vertex buffer rewritten in place and their BVH refitted
+// (RTC_BUILD_QUALITY_REFIT, RTC_SCENE_FLAG_DYNAMIC; Embree honours the geometry quality
+// only under a LOW-quality scene, so those mesh scenes use LOW), moved shapes get a new
+// instance transform, animated implicit surfaces are re-committed; only the top-level
+// scene of instances is rebuilt. RebuildMode::Rebuild instead rebuilds the BVH of every
+// deforming mesh from scratch each update (the static meshes' HIGH quality), for
+// comparison (tests, bench/refit_bench.cpp).
 #pragma once
 #include <embree3/rtcore.h>
 
@@ -31,9 +41,11 @@ struct RayHit {
   int shape = -1, prim = -1;
 };
 
+enum class RebuildMode { Refit, Rebuild };
+
 class EmbreeScene {
  public:
-  explicit EmbreeScene(const scene::Scene& scene);
+  explicit EmbreeScene(const scene::Scene& scene, RebuildMode mode = RebuildMode::Refit);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -47,32 +59,56 @@ class EmbreeScene {
   // Geometry at a hit (no differentials: see computeDifferentials).
   SurfaceHit surfaceHit(const Ray& ray, const RayHit& hit) const;
 
+  // After `scene` (the object given to the constructor) was posed at another time:
+  // refits (or rebuilds, by mode) deforming meshes, re-places moved shapes, re-commits
+  // animated implicit surfaces. Mesh topology (vertex and index counts) must not change.
+  void update(const scene::Scene& scene);
+  RebuildMode rebuildMode() const { return mode_; }
+
   RTCScene handle() const { return top_; }
   // Bounding sphere of the scene (for the power of distant lights).
   V3f boundsCenter() const { return center_; }
   float boundsRadius() const { return radius_; }
 
-  // World-space corners of triangle `prim` of `shape` (for area lights).
+  // What shape `shape` is made of (a mesh, an implicit surface, a point cloud).
+  scene::ShapeKind shapeKind(int shape) const { return placed_[shape].kind; }
+
+  // World-space corners of triangle `prim` of mesh shape `shape` (for area lights).
   void worldTriangle(int shape, int prim, V3f& p0, V3f& p1, V3f& p2) const;
   // The geometric normal at barycentrics (b1, b2) of that triangle, oriented as
   // SurfaceHit::ng is (it defines the emitting side of area lights).
   V3f orientedNormal(int shape, int prim, float b1, float b2) const;
   int shapeCount() const { return int(placed_.size()); }
-  bool shapePresent(int shape) const { return placed_[shape].mesh != nullptr; }
+  bool shapePresent(int shape) const { return placed_[shape].present; }
 
  private:
   void build(const scene::Scene& scene);
   void release();
+  struct Placed;
+  void place(Placed& pl, const scene::Shape& shape) const;  // transforms, checked
+  void uploadVertices(int mesh);
+  void restAttributes(const Placed& pl, const uint32_t* tri, float b0, float b1, float b2, const V3f& p0,
+                      const V3f& p1, const V3f& p2, SurfaceHit& s) const;
+  void updateBounds();
 
   struct Placed {
-    const geom::TriangleMesh* mesh = nullptr;
-    Imath::M44f toWorld, normalToWorld;
+    bool present = false;
+    scene::ShapeKind kind = scene::ShapeKind::Mesh;
+    const geom::TriangleMesh* mesh = nullptr;        // kind Mesh
+    const geom::ImplicitSurface* implicit = nullptr;  // kind Implicit
+    const geom::PointCloud* points = nullptr;        // kind Points
+    Imath::M44f toWorld, worldToObject, normalToWorld;
     int material = -1;
     bool faceted = false;
     bool mirrored = false;  // negative determinant: winding normals flip
   };
   const scene::Scene& scene_;
-  std::vector<RTCScene> meshScenes_;
+  RebuildMode mode_ = RebuildMode::Refit;
+  std::vector<RTCScene> meshScenes_;      // by mesh index (null: unused or empty)
+  std::vector<RTCGeometry> meshGeometry_;  // by mesh index: the triangle geometry
+  std::vector<float*> meshVertices_;      // by mesh index: its vertex buffer (Embree's)
+  std::vector<RTCScene> implicitScenes_;  // by implicit index
+  std::vector<RTCScene> pointScenes_;     // by point-cloud index
   std::vector<Placed> placed_;  // by shape index
   RTCScene top_ = nullptr;
   V3f center_{0, 0, 0};

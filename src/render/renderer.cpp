@@ -66,7 +66,10 @@ V2f pixelOffset(const V2f& u, float sigma) {
 
 }  // namespace
 
-RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
+namespace {
+
+// The tile loop over `embree`; `build` (optional) makes the Embree scene inside the arena.
+RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, const RenderOptions& options) {
   validate(options);
   auto start = std::chrono::steady_clock::now();
   PixelWindow win = options.crop.empty() ? PixelWindow{0, options.width, 0, options.height} : options.crop;
@@ -75,7 +78,9 @@ RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
   std::atomic<uint64_t> rejected{0};
 
   auto run = [&] {
-    EmbreeScene embree(scene);
+    std::unique_ptr<EmbreeScene> own;
+    if (!prebuilt) own = std::make_unique<EmbreeScene>(scene);
+    const EmbreeScene& embree = prebuilt ? *prebuilt : *own;
     ProceduralMaterials procedural(scene);
     LightSet lights(scene, embree, &procedural);
     Camera camera(scene.camera, options.width, options.height);
@@ -122,6 +127,32 @@ RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
   result.nonFiniteSamples = rejected.load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+RenderResult render(const scene::Scene& scene, const RenderOptions& options) {
+  return renderImpl(scene, nullptr, options);
+}
+
+RenderResult render(const scene::Scene& scene, const EmbreeScene& embree, const RenderOptions& options) {
+  return renderImpl(scene, &embree, options);
+}
+
+SequenceRenderer::SequenceRenderer(scene::Scene& scene, const RenderOptions& options, RebuildMode mode)
+    : scene_(scene), options_(options), mode_(mode) {
+  validate(options);
+}
+
+SequenceRenderer::~SequenceRenderer() = default;
+
+RenderResult SequenceRenderer::renderFrame(float frame) {
+  const auto start = std::chrono::steady_clock::now();
+  scene::applyFrame(scene_, scene_.animation.timeOfFrame(frame));
+  if (!embree_) embree_ = std::make_unique<EmbreeScene>(scene_, mode_);
+  else embree_->update(scene_);
+  updateSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return render(scene_, *embree_, options_);
 }
 
 void primaryVisibility(const EmbreeScene& scene, const Camera& camera, const PixelWindow& w,

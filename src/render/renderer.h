@@ -3,6 +3,7 @@
 // tile size, tile order and crop. Entry point of the render layer.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,30 @@ struct RenderResult {
 
 // Throws RenderError on invalid options or scenes Embree rejects.
 RenderResult render(const scene::Scene& scene, const RenderOptions& options);
+
+// Renders `scene` with an Embree scene the caller built from it (and updated after
+// posing it): what image sequences use to keep one BVH across frames. `seconds`
+// excludes building `embree`.
+RenderResult render(const scene::Scene& scene, const EmbreeScene& embree, const RenderOptions& options);
+
+// Frames of an animated scene with one Embree scene reused across them: each frame poses
+// `scene` in place (scene::applyFrame), then builds the Embree scene (first frame) or
+// updates it (refit, or rebuild by `mode`), then renders. Frame k rendered here is the
+// image frame k rendered alone gives (tests/render/animation_render_test.cpp).
+class SequenceRenderer {
+ public:
+  SequenceRenderer(scene::Scene& scene, const RenderOptions& options, RebuildMode mode = RebuildMode::Refit);
+  ~SequenceRenderer();
+  RenderResult renderFrame(float frame);  // at time frame / fps
+  double lastUpdateSeconds() const { return updateSeconds_; }  // pose + BVH build/update
+
+ private:
+  scene::Scene& scene_;
+  RenderOptions options_;
+  RebuildMode mode_;
+  std::unique_ptr<EmbreeScene> embree_;
+  double updateSeconds_ = 0;
+};
 
 // Primary visibility only (no shading): the distance to the first hit of each pixel
 // centre's camera ray (infinity on a miss), row-major over the window, on the calling

@@ -51,6 +51,7 @@ class GltfReader {
     std::set<int> onPath;
     for (int r : roots) visit(r, placement, onPath, "/scenes/" + std::to_string(sceneIndex) + "/nodes");
     result.shapeCount = scene_.shapes.size() - result.firstShape;
+    importAnimations(placement);
     result.cameraSet = cameraSet_;
     result.worldBounds = bounds_;
     if (result.shapeCount == 0) fail("", "no triangle meshes in the scene");
@@ -312,6 +313,7 @@ class GltfReader {
       }
       for (const auto& w : meshWarnings) warn(w);
       result = int(scene_.meshes.size());
+      if (!prim.targets.empty()) readTargets(prim, m, mesh, pointer, result);
       scene_.meshes.push_back(std::move(mesh));
     }
     meshCache_[key] = result;
@@ -465,7 +467,215 @@ class GltfReader {
         toWorld.multVecMatrix(pos, w);
         bounds_.extendBy(w);
       }
+      shapeNodes_.push_back({int(scene_.shapes.size()), nodeIndex});
       scene_.shapes.push_back(std::move(shape));
+    }
+  }
+
+  // --- morph targets and animations -----------------------------------------------
+
+  struct Morph {
+    int gltfMesh = -1;
+    std::vector<std::vector<V3f>> positions, normals;  // deltas per target
+  };
+
+  void readTargets(const tinygltf::Primitive& prim, int gltfMesh, const geom::TriangleMesh& mesh,
+                   const std::string& pointer, int sceneMesh) {
+    Morph morph;
+    morph.gltfMesh = gltfMesh;
+    const size_t n = mesh.positions.size();
+    for (size_t k = 0; k < prim.targets.size(); ++k) {
+      const std::string tp = pointer + "/targets/" + std::to_string(k);
+      auto read = [&](const char* name, bool wanted) {
+        std::vector<V3f> out;
+        auto it = prim.targets[k].find(name);
+        if (it == prim.targets[k].end() || !wanted) return out;
+        const std::vector<float> v = readFloats(it->second, 3, tp + "/" + name);
+        if (v.size() / 3 != n)
+          fail(tp + "/" + name, "has " + std::to_string(v.size() / 3) + " elements for " + std::to_string(n) + " positions");
+        for (size_t i = 0; i < n; ++i) {
+          if (!std::isfinite(v[3 * i]) || !std::isfinite(v[3 * i + 1]) || !std::isfinite(v[3 * i + 2]))
+            fail(tp + "/" + name, "non-finite value at element " + std::to_string(i));
+          out.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        }
+        return out;
+      };
+      morph.positions.push_back(read("POSITION", true));
+      morph.normals.push_back(read("NORMAL", !mesh.normals.empty()));
+      if (prim.targets[k].count("TANGENT")) warn(tp + ": TANGENT morph deltas ignored");
+    }
+    morphs_[sceneMesh] = std::move(morph);
+  }
+
+  // Key times of a sampler: finite, strictly increasing.
+  std::vector<float> keyTimes(int accessorIndex, const std::string& pointer) {
+    std::vector<float> t = readFloats(accessorIndex, 1, pointer + "/input");
+    if (t.empty()) fail(pointer + "/input", "has no keys");
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (!std::isfinite(t[i])) fail(pointer + "/input", "non-finite key time");
+      if (i > 0 && !(t[i] > t[i - 1])) fail(pointer + "/input", "key times must be strictly increasing");
+    }
+    return t;
+  }
+
+  // The sampler's output as `comps`-vectors, one per key; CUBICSPLINE keeps the values
+  // (the middle of in-tangent, value, out-tangent) and is then interpolated linearly.
+  std::vector<float> keyValues(const tinygltf::AnimationSampler& sampler, size_t keys, int comps, size_t perKey,
+                               bool cubic, const std::string& pointer) {
+    std::vector<float> v = readFloats(sampler.output, comps, pointer + "/output");
+    const size_t per = perKey * size_t(comps), stride = cubic ? 3 : 1;
+    if (v.size() != keys * per * stride)
+      fail(pointer + "/output", "has " + std::to_string(v.size() / comps) + " elements, expected " +
+                                   std::to_string(keys * perKey * stride));
+    for (float x : v)
+      if (!std::isfinite(x)) fail(pointer + "/output", "non-finite value");
+    if (!cubic) return v;
+    std::vector<float> values;
+    for (size_t k = 0; k < keys; ++k) values.insert(values.end(), v.begin() + (3 * k + 1) * per, v.begin() + (3 * k + 2) * per);
+    return values;
+  }
+
+  void importAnimations(const M44f& placement) {
+    // Static morph weights (mesh "weights"): baked in unless animated below.
+    std::map<int, WeightTrack> weightTracks;  // by glTF mesh
+    std::vector<GltfNode> nodes(model_.nodes.size());
+    for (size_t i = 0; i < model_.nodes.size(); ++i) {
+      const tinygltf::Node& n = model_.nodes[i];
+      GltfNode& g = nodes[i];
+      for (int c : n.children)
+        if (c >= 0 && c < int(nodes.size())) nodes[c].parent = int(i);
+      g.hasMatrix = n.matrix.size() == 16;
+      g.matrix = localMatrix(n);
+      if (n.translation.size() == 3) g.translation = V3f(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]));
+      if (n.scale.size() == 3) g.scale = V3f(float(n.scale[0]), float(n.scale[1]), float(n.scale[2]));
+      if (n.rotation.size() == 4)
+        g.rotation = Imath::Quatf(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])).normalized();
+    }
+    bool transformsAnimated = false;
+    float duration = 0.0f;
+    for (size_t a = 0; a < model_.animations.size(); ++a) {
+      const tinygltf::Animation& anim = model_.animations[a];
+      for (size_t c = 0; c < anim.channels.size(); ++c) {
+        const tinygltf::AnimationChannel& ch = anim.channels[c];
+        const std::string cp = "/animations/" + std::to_string(a) + "/channels/" + std::to_string(c);
+        if (ch.sampler < 0 || ch.sampler >= int(anim.samplers.size()))
+          fail(cp + "/sampler", "sampler " + std::to_string(ch.sampler) + " does not exist");
+        if (ch.target_node < 0) continue;  // no target: ignored, as the spec says
+        if (ch.target_node >= int(nodes.size())) fail(cp + "/target/node", "node " + std::to_string(ch.target_node) + " does not exist");
+        const std::string sp = "/animations/" + std::to_string(a) + "/samplers/" + std::to_string(ch.sampler);
+        const tinygltf::AnimationSampler& sampler = anim.samplers[ch.sampler];
+        geom::Interpolation interp = geom::Interpolation::Linear;
+        const bool cubic = sampler.interpolation == "CUBICSPLINE";
+        if (sampler.interpolation == "STEP") interp = geom::Interpolation::Step;
+        else if (sampler.interpolation != "LINEAR" && !cubic)
+          fail(sp + "/interpolation", "unknown interpolation '" + sampler.interpolation + "'");
+        GltfNode& node = nodes[ch.target_node];
+        const std::string& path = ch.target_path;
+        if (path != "translation" && path != "rotation" && path != "scale" && path != "weights") {
+          warn(cp + ": target path '" + path + "' ignored");
+          continue;
+        }
+        if (path != "weights" && node.hasMatrix) {
+          warn(cp + ": node " + std::to_string(ch.target_node) + " has a matrix and cannot be animated; channel ignored");
+          continue;
+        }
+        const std::vector<float> times = keyTimes(sampler.input, sp);
+        duration = std::max(duration, times.back());
+        auto taken = [&](bool empty) {
+          if (!empty) warn(cp + ": node " + std::to_string(ch.target_node) + " " + path + " is already animated; channel ignored");
+          return !empty;
+        };
+        if (path == "translation" || path == "scale") {
+          geom::Track<V3f>& track = path == "translation" ? node.translationTrack : node.scaleTrack;
+          if (taken(track.empty())) continue;
+          const std::vector<float> v = keyValues(sampler, times.size(), 3, 1, cubic, sp);
+          track.times = times;
+          track.interpolation = interp;
+          for (size_t k = 0; k < times.size(); ++k) track.values.emplace_back(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+          transformsAnimated = true;
+        } else if (path == "rotation") {
+          if (taken(node.rotationTrack.empty())) continue;
+          const std::vector<float> v = keyValues(sampler, times.size(), 4, 1, cubic, sp);
+          node.rotationTrack.times = times;
+          node.rotationTrack.interpolation = interp;
+          for (size_t k = 0; k < times.size(); ++k) {
+            Imath::Quatf q(v[4 * k + 3], v[4 * k], v[4 * k + 1], v[4 * k + 2]);
+            if (!(q.length() > 1e-6f)) fail(sp + "/output", "zero rotation quaternion at key " + std::to_string(k));
+            node.rotationTrack.values.push_back(q.normalized());
+          }
+          transformsAnimated = true;
+        } else {
+          const int mesh = model_.nodes[ch.target_node].mesh;
+          if (mesh < 0 || mesh >= int(model_.meshes.size()) || model_.meshes[mesh].primitives.empty() ||
+              model_.meshes[mesh].primitives[0].targets.empty()) {
+            warn(cp + ": weights of a node without morph targets; channel ignored");
+            continue;
+          }
+          if (taken(!weightTracks.count(mesh))) continue;
+          const size_t count = model_.meshes[mesh].primitives[0].targets.size();
+          WeightTrack w;
+          w.times = times;
+          w.interpolation = interp;
+          w.values = keyValues(sampler, times.size(), 1, count, cubic, sp);
+          weightTracks[mesh] = std::move(w);
+        }
+      }
+    }
+
+    Animation& anim = scene_.animation;
+    for (auto& [sceneMesh, morph] : morphs_) {
+      geom::TriangleMesh& mesh = scene_.meshes[sceneMesh];
+      const tinygltf::Mesh& gm = model_.meshes[morph.gltfMesh];
+      std::vector<float> weights(morph.positions.size(), 0.0f);
+      for (size_t k = 0; k < weights.size() && k < gm.weights.size(); ++k) weights[k] = float(gm.weights[k]);
+      auto track = weightTracks.find(morph.gltfMesh);
+      if (track == weightTracks.end()) {
+        // Not animated: the default weights, applied once.
+        MeshDeformation d;
+        d.targetPositions = morph.positions;
+        d.targetNormals = morph.normals;
+        d.weights = weights;
+        bakeWeights(d, mesh);
+        continue;
+      }
+      if (track->second.values.size() != track->second.times.size() * weights.size())
+        fail("/meshes/" + std::to_string(morph.gltfMesh), "primitives have different numbers of morph targets");
+      mesh.restPositions = mesh.positions;
+      mesh.restNormals = mesh.normals;
+      MeshDeformation d;
+      d.mesh = sceneMesh;
+      d.targetPositions = std::move(morph.positions);
+      d.targetNormals = std::move(morph.normals);
+      d.weights = weights;
+      d.weightTrack = track->second;
+      anim.deformations.push_back(std::move(d));
+      anim.present = true;
+    }
+    if (transformsAnimated) {
+      GltfRig rig;
+      rig.nodes = std::move(nodes);
+      rig.placement = placement;
+      for (const auto& [shape, node] : shapeNodes_) rig.shapes.push_back({shape, node, M44f()});
+      anim.rigs.push_back(std::move(rig));
+      anim.present = true;
+    }
+    if (anim.present) {
+      anim.duration = std::max(anim.duration, duration);
+      anim.defaultRange();
+    }
+  }
+
+  // positions += sum w_k delta_k (normals likewise, renormalised): a still pose.
+  static void bakeWeights(const MeshDeformation& d, geom::TriangleMesh& mesh) {
+    for (size_t k = 0; k < d.weights.size(); ++k) {
+      const float w = d.weights[k];
+      if (w == 0.0f) continue;
+      for (size_t i = 0; i < d.targetPositions[k].size(); ++i) mesh.positions[i] += d.targetPositions[k][i] * w;
+      for (size_t i = 0; i < d.targetNormals[k].size(); ++i) mesh.normals[i] += d.targetNormals[k][i] * w;
+    }
+    for (V3f& n : mesh.normals) {
+      const float len = n.length();
+      if (len > 0.0f) n /= len;
     }
   }
 
@@ -477,6 +687,8 @@ class GltfReader {
   Imath::Box3f bounds_;
   std::map<std::pair<int, int>, int> meshCache_;
   std::map<int, int> materialCache_, textureCache_;
+  std::map<int, Morph> morphs_;                    // by scene mesh
+  std::vector<std::pair<int, int>> shapeNodes_;    // (scene shape, glTF node)
 };
 
 }  // namespace

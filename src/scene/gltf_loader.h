@@ -1,7 +1,10 @@
 // glTF 2.0 (.gltf and .glb) through tinygltf, appended to a Scene: the node
 // hierarchy with its transforms, every triangle primitive of every mesh (indexed or
 // not; accessors of every component type, strided, normalized or sparse), the first
-// camera, PBR metallic-roughness materials with base-colour textures.
+// camera, PBR metallic-roughness materials with base-colour textures, morph targets
+// (POSITION/NORMAL deltas; mesh "weights" baked in when not animated) and animations
+// (translation/rotation/scale/weights channels; LINEAR, STEP, CUBICSPLINE read as
+// LINEAR through its key values), which are added to Scene::animation.
 #pragma once
 #include <Imath/ImathBox.h>
 
