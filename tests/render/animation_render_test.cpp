@@ -8,6 +8,7 @@
 #include <string>
 
 #include "render/embree_scene.h"
+#include "render/procedural_materials.h"
 #include "render/renderer.h"
 #include "scene/animation.h"
 #include "scene/scene_loader.h"
@@ -175,6 +176,56 @@ TEST(AnimationRender, RigidShapeMovesWithoutRebuild) {
   EXPECT_EQ(hit.shape, 2);
   EXPECT_NEAR(hit.t, 2.0f - 0.4f - 0.15f, 1e-5f);
   EXPECT_THROW(embree.update(load()), RenderError);  // only the scene it was built from
+}
+
+}  // namespace
+}  // namespace gt::render
+
+namespace gt::render {
+namespace {
+
+// What rest data is for: at one point of the deforming blob (same triangle and
+// barycentrics) rest-space noise has the same value in every frame, bit for bit, while
+// world-space noise changes as the surface slides through it.
+TEST(AnimationRender, RestSpaceNoiseSticksToTheDeformingSurface) {
+  scene::Scene s = load();
+  tex::ProceduralTextureDesc d;
+  d.noise.noise.layers[0].band = gabor::Band::isotropic(0.0625f);
+  d.noise.scale = 40.0f;  // kernels ~0.05 across: the wave and twist move points by many of them
+  d.noise.filter = false;
+  d.stops = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
+  d.noise.space = tex::NoiseSpace::Rest;
+  const tex::ProceduralTexture rest(d);
+  d.noise.space = tex::NoiseSpace::World;
+  const tex::ProceduralTexture world(d);
+  const int blob = 1;
+  RayHit at;
+  at.shape = blob;
+  at.u = 0.2f;
+  at.v = 0.7f;
+  at.t = 1.0f;
+  Ray any;
+  any.o = V3f(0, 0, 5);
+  any.d = V3f(0, 0, -1);
+  scene::applyFrame(s, 0.0f);
+  EmbreeScene embree(s);
+  int worldChanged = 0;
+  for (int prim : {100, 900, 1700, 2500}) {
+    at.prim = prim;
+    float restValue[2], worldValue[2];
+    for (int k = 0; k < 2; ++k) {
+      scene::applyFrame(s, s.animation.timeOfFrame(k == 0 ? 1 : 7));
+      embree.update(s);
+      const ProceduralMaterials procedural(s);
+      const tex::ShadingPoint sp = procedural.shadingPoint(embree.surfaceHit(any, at));
+      restValue[k] = rest.noise().sample(sp, false, false).value;
+      worldValue[k] = world.noise().sample(sp, false, false).value;
+    }
+    EXPECT_EQ(restValue[0], restValue[1]) << "triangle " << prim;
+    // Values of order sigma; the point moved by many kernel widths between the frames.
+    if (std::abs(worldValue[0] - worldValue[1]) > 1e-3f * float(world.noise().sigma())) ++worldChanged;
+  }
+  EXPECT_GE(worldChanged, 3);
 }
 
 }  // namespace
