@@ -240,6 +240,7 @@ struct PlyElement {
   std::string name;
   size_t count = 0;
   std::vector<PlyProperty> properties;
+  size_t headerLine = 0;  // of its "element" line, for messages
 };
 
 // Reads one binary PLY scalar as a double (handles byte order).
@@ -259,6 +260,34 @@ double readPlyBinary(const unsigned char* p, const std::string& type, bool bigEn
   if (type == "uint" || type == "uint32") return as(uint32_t());
   if (type == "float" || type == "float32") return as(float());
   return as(double());
+}
+
+// Checks the declared element counts against the body size before anything loops over
+// them. An element without properties takes no bytes per item, so no size check can
+// bound its count: a loop over its items reads nothing (4e9 empty iterations hang),
+// and in ASCII the spec's "one line per item" would be empty lines, which the token
+// stream cannot see. No writer produces such elements with items, so they are refused.
+// Otherwise every item takes at least its scalars (a list: its count) in binary, or a
+// character and a separator per value in ASCII; the sum over all elements must fit.
+void checkPlyElementSizes(const std::string& path, const std::vector<PlyElement>& elements, bool ascii,
+                          size_t bodyBytes) {
+  // ASCII: the last value needs no separator after it.
+  size_t remaining = ascii ? bodyBytes + 1 : bodyBytes;
+  for (const PlyElement& e : elements) {
+    if (e.count == 0) continue;
+    if (e.properties.empty())
+      failAt(path, e.headerLine, "element '" + e.name + "' declares " + std::to_string(e.count) +
+                                     " item(s) but has no properties");
+    size_t minBytes = 0;
+    for (const PlyProperty& p : e.properties)
+      minBytes += ascii ? 2 : size_t(plyTypeSize(p.list() ? p.countType : p.type));
+    // Division, not multiplication: counts up to 2^63 would overflow.
+    if (e.count > remaining / minBytes)
+      failAt(path, e.headerLine, "header declares " + std::to_string(e.count) + " '" + e.name +
+                                     "' item(s) of at least " + std::to_string(minBytes) + " bytes each, but the file has " +
+                                     std::to_string(bodyBytes) + " bytes of data in all (truncated or corrupt header)");
+    remaining -= e.count * minBytes;
+  }
 }
 
 }  // namespace
@@ -302,7 +331,7 @@ FileCounts prescanPly(const std::string& path) {
     } else if (key == "element") {
       long n;
       if (toks.size() != 3 || !parseInt(toks[2], n) || n < 0) failAt(path, lineNo, "malformed element line '" + line + "'");
-      elements.push_back({toks[1], size_t(n), {}});
+      elements.push_back({toks[1], size_t(n), {}, lineNo});
     } else if (key == "property") {
       if (elements.empty()) failAt(path, lineNo, "property before any element");
       PlyProperty prop;
@@ -320,6 +349,8 @@ FileCounts prescanPly(const std::string& path) {
   }
   if (!ended) fail(path, "truncated header (no end_header)");
   if (format.empty()) fail(path, "header has no format line");
+  const bool ascii = format == "ascii";
+  checkPlyElementSizes(path, elements, ascii, data.size() - pos);
 
   const PlyElement* vertex = nullptr;
   const PlyElement* face = nullptr;
@@ -343,44 +374,52 @@ FileCounts prescanPly(const std::string& path) {
   counts.vertices = vertex->count;
   counts.faces = face ? face->count : 0;
 
-  const bool ascii = format == "ascii";
   const bool bigEndian = format == "binary_big_endian";
   // ASCII: the body as a token stream (elements need not be one per line).
   std::istringstream body(ascii ? std::string(data.begin() + pos, data.end()) : std::string());
-  auto value = [&](const std::string& type, const std::string& what) -> double {
+  // Every call consumes a token or the scalar's bytes, or fails at the end of the data,
+  // so the loops below cannot spin. The item's name is built only for a message.
+  const PlyElement* current = nullptr;
+  size_t item = 0;
+  auto what = [&] { return current->name + " " + std::to_string(item); };
+  auto value = [&](const std::string& type) -> double {
     if (ascii) {
       std::string tok;
-      if (!(body >> tok)) fail(path, "truncated: file ends in " + what);
+      if (!(body >> tok)) fail(path, "truncated: file ends in " + what());
       double v;
-      if (!parseNumber(tok, v)) fail(path, what + ": cannot parse '" + tok + "' as a number");
+      if (!parseNumber(tok, v)) fail(path, what() + ": cannot parse '" + tok + "' as a number");
       return v;
     }
     const size_t n = size_t(plyTypeSize(type));
-    if (pos + n > data.size()) fail(path, "truncated: file ends in " + what);
+    if (n > data.size() - pos) fail(path, "truncated: file ends in " + what());
     const double v = readPlyBinary(&data[pos], type, bigEndian);
     pos += n;
     return v;
   };
   for (const auto& e : elements) {
     const bool isVertex = &e == vertex, isFace = &e == face;
-    for (size_t item = 0; item < e.count; ++item) {
-      const std::string what = e.name + " " + std::to_string(item);
+    current = &e;
+    for (item = 0; item < e.count; ++item) {
       for (size_t pi = 0; pi < e.properties.size(); ++pi) {
         const PlyProperty& prop = e.properties[pi];
         if (!prop.list()) {
-          const double v = value(prop.type, what);
+          const double v = value(prop.type);
           if (isVertex && (int(pi) == coordIndex[0] || int(pi) == coordIndex[1] || int(pi) == coordIndex[2]) &&
               !std::isfinite(v))
             fail(path, "vertex " + std::to_string(item) + " has a non-finite coordinate");
           continue;
         }
-        const double n = value(prop.countType, what);
-        if (!(n >= 0) || n != std::floor(n) || n > 1e6) fail(path, what + ": invalid list length");
+        const double n = value(prop.countType);
+        if (!(n >= 0) || n != std::floor(n) || n > 1e6) fail(path, what() + ": invalid list length");
+        // Binary: a list longer than the rest of the file fails now, not after reading it.
+        if (!ascii && n * plyTypeSize(prop.type) > double(data.size() - pos))
+          fail(path, "truncated: " + what() + " lists " + std::to_string(size_t(n)) +
+                         " values but the file ends first");
         if (isFace && int(pi) == indexProp && n < 3)
           fail(path, "face " + std::to_string(item) + " has fewer than 3 vertices");
         std::set<double> seen;
         for (size_t k = 0; k < size_t(n); ++k) {
-          const double v = value(prop.type, what);
+          const double v = value(prop.type);
           if (isFace && int(pi) == indexProp) {
             if (!(v >= 0 && v < double(vertex->count) && v == std::floor(v)))
             {

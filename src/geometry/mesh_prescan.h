@@ -18,7 +18,9 @@ struct FileCounts {
 // Each throws MeshError ("<path>:<line>: ..." or "<path>: ...") on malformed input.
 FileCounts prescanObj(const std::string& path);
 FileCounts prescanOff(const std::string& path);  // ASCII OFF; binary OFF: header counts only
-FileCounts prescanPly(const std::string& path);  // header counts (ASCII and binary)
+// PLY (ASCII and binary): also refuses, before reading the body, elements with items but
+// no properties and counts the file is too small to hold (shared by the point-cloud reader).
+FileCounts prescanPly(const std::string& path);
 FileCounts prescanStl(const std::string& path);  // ASCII or binary (size-checked)
 
 }  // namespace gt::geom::detail
