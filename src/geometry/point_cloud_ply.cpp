@@ -90,44 +90,6 @@ float linearToSrgb(float c) {
   return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-// Rejects element counts the file cannot possibly hold before anything loops over them:
-// every item takes at least one byte (ASCII: a digit; binary: its scalars' sizes), so a
-// header declaring more items than the file has bytes is corrupt. Lines this does not
-// understand are left to the pre-scan, which reports them.
-void checkDeclaredCounts(const std::string& path, const std::vector<unsigned char>& data) {
-  struct Declared {
-    std::string name;
-    unsigned long long count = 0;
-    double minBytes = 0;  // per item
-  };
-  std::vector<Declared> elements;
-  bool binary = false;
-  size_t pos = 0;
-  while (pos < data.size()) {
-    size_t end = pos;
-    while (end < data.size() && data[end] != '\n') ++end;
-    std::istringstream ls(std::string(reinterpret_cast<const char*>(data.data()) + pos, end - pos));
-    pos = std::min(end + 1, data.size());
-    std::string key, a, b;
-    ls >> key;
-    if (key == "end_header") break;
-    if (key == "format") binary = (ls >> a) && a != "ascii";
-    if (key == "element" && (ls >> a >> b)) {
-      char* stop = nullptr;
-      const unsigned long long count = std::strtoull(b.c_str(), &stop, 10);
-      if (*stop == '\0') elements.push_back({a, count, 0.0});
-    }
-    // ASCII: a digit and a separator per value; binary: the scalar (a list: its count).
-    if (key == "property" && !elements.empty() && (ls >> a))
-      elements.back().minBytes += binary ? double(std::max<size_t>(1, sizeOf(typeOf(a == "list" && (ls >> b) ? b : a)))) : 2.0;
-  }
-  const double body = double(data.size() - pos) + 1.0;  // +1: the last ASCII value needs no separator
-  for (const Declared& e : elements)
-    if (double(e.count) * std::max(1.0, e.minBytes) > body)
-      fail(path, "header declares " + std::to_string(e.count) + " '" + e.name + "' element(s) but the file has only " +
-                     std::to_string(data.size() - pos) + " bytes of data (truncated or corrupt header)");
-}
-
 }  // namespace
 
 PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* warnings) {
@@ -137,8 +99,8 @@ PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* 
   if (!in) fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
   const std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.close();
-  checkDeclaredCounts(path, data);
-  // Validates the whole file: after this, the header is well formed, every declared
+  // Validates the whole file: after this, the header is well formed, the declared counts
+  // fit the file (checked before any loop, so absurd counts fail at once), every declared
   // value is present and x, y, z are finite.
   detail::prescanPly(path);
   size_t pos = 0;
