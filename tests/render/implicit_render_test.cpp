@@ -3,13 +3,19 @@
 // footprints, keyframed blobs moving in the Embree scene, and the scene syntax's errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "geometry/implicit_surface.h"
 #include "imageio/compare.h"
 #include "render/implicit_geometry.h"
 #include "render/integrator.h"
 #include "scene/scene_loader.h"
+#include "test_env.h"
 #include "test_scenes.h"
 
 namespace gt::render::test {
@@ -353,6 +359,79 @@ TEST(ImplicitParse, BadFieldsNameTheirPointer) {
   std::string deep = R"({"sphere": {"radius": 1}})";
   for (int i = 0; i < 80; ++i) deep = R"({"union": {"children": [)" + deep + "]}}";
   expectError(R"({"type": "implicit", "sdf": )" + deep + "}", "is nested deeper than 64 levels");
+}
+
+}  // namespace
+}  // namespace gt::render::test
+
+namespace gt::render::test {
+namespace {
+
+// Connected pieces of the inside (value < 0) of a surface, sampled on an n^3 grid over
+// its bounds (6-connected flood fill). A grid of 1/64 of the extent resolves necks down
+// to ~2 cells; the example's blobs are 10+ cells across.
+int insideComponents(const ImplicitSurface& s, int n) {
+  const Imath::Box3f b = s.bounds();
+  const V3f step = (b.max - b.min) / float(n);
+  std::vector<int> label(std::size_t(n) * n * n, -1);  // -1 outside, 0 inside unvisited, >0 component
+  auto at = [n](int x, int y, int z) { return (std::size_t(z) * n + y) * n + x; };
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        if (s.value(b.min + V3f((x + 0.5f) * step.x, (y + 0.5f) * step.y, (z + 0.5f) * step.z)) < 0.0f)
+          label[at(x, y, z)] = 0;
+  int components = 0;
+  std::vector<std::array<int, 3>> stack;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        if (label[at(x, y, z)] != 0) continue;
+        ++components;
+        stack.push_back({x, y, z});
+        label[at(x, y, z)] = components;
+        while (!stack.empty()) {
+          const auto c = stack.back();
+          stack.pop_back();
+          const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+          for (const auto& o : d) {
+            const int X = c[0] + o[0], Y = c[1] + o[1], Z = c[2] + o[2];
+            if (X < 0 || Y < 0 || Z < 0 || X >= n || Y >= n || Z >= n || label[at(X, Y, Z)] != 0) continue;
+            label[at(X, Y, Z)] = components;
+            stack.push_back({X, Y, Z});
+          }
+        }
+      }
+  return components;
+}
+
+// The metaball example does what it says (the paper's Fig. 1 right): over its frames the
+// blobs merge and split, so the number of separate pieces goes down and up again.
+TEST(ImplicitRender, MetaballExampleChangesTopologyOverItsFrames) {
+  const scene::Scene s =
+      scene::loadJsonScene(std::string(testEnv("GABORTRACE_SOURCE_DIR")) + "/scenes/metaballs.json");
+  ASSERT_EQ(s.implicits.size(), 1u);
+  ASSERT_TRUE(s.animation.present);
+  std::vector<int> pieces;
+  ImplicitSurface blobs = s.implicits[0];
+  for (int f = s.animation.firstFrame; f <= s.animation.lastFrame; f += 4) {
+    blobs.setTime(s.animation.timeOfFrame(float(f)));
+    pieces.push_back(insideComponents(blobs, 64));
+  }
+  int merges = 0, splits = 0;
+  for (std::size_t i = 1; i < pieces.size(); ++i) {
+    merges += pieces[i] < pieces[i - 1];
+    splits += pieces[i] > pieces[i - 1];
+  }
+  const int most = *std::max_element(pieces.begin(), pieces.end());
+  const int fewest = *std::min_element(pieces.begin(), pieces.end());
+  EXPECT_GE(most, 3);
+  EXPECT_LE(fewest, 2);
+  EXPECT_GE(merges, 1);
+  EXPECT_GE(splits, 1);
+  std::string trace;
+  for (int p : pieces) trace += std::to_string(p) + " ";
+  RecordProperty("pieces_every_4_frames", trace);
+  std::printf("metaball pieces every 4 frames: %s\n", trace.c_str());
 }
 
 }  // namespace
