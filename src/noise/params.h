@@ -47,7 +47,7 @@ struct LayerParams {
 };
 
 struct NoiseParams {
-  std::vector<LayerParams> layers{LayerParams{}};
+  std::vector<LayerParams> layers = std::vector<LayerParams>(1);  // one default layer (not an initializer list: GCC 12 warns falsely)
   EvalMode mode = EvalMode::Classic;
   uint32_t seed = 0;       // global seed offset o (Sec. 4); each layer derives its own
   uint32_t period = 0;     // periodic seeding with this many cells per tile (Eq. 16); 0 = off
