@@ -210,7 +210,9 @@ TEST(AnimationRender, RestSpaceNoiseSticksToTheDeformingSurface) {
   scene::applyFrame(s, 0.0f);
   EmbreeScene embree(s);
   int worldChanged = 0;
-  for (int prim : {100, 900, 1700, 2500}) {
+  const std::size_t triangles = s.meshes[s.shapes[blob].mesh].triangleCount();  // 2 x 48 x 24 = 2304
+  for (int prim : {100, 700, 1300, 1900}) {
+    ASSERT_LT(std::size_t(prim), triangles);
     at.prim = prim;
     float restValue[2], worldValue[2];
     for (int k = 0; k < 2; ++k) {
