@@ -536,8 +536,9 @@ class GltfReader {
   }
 
   void importAnimations(const M44f& placement) {
-    // Static morph weights (mesh "weights"): baked in unless animated below.
-    std::map<int, WeightTrack> weightTracks;  // by glTF mesh
+    // Morph weights are per node (glTF "weights" channels target nodes); static ones
+    // (node "weights", else mesh "weights") are baked in unless animated below.
+    std::map<int, WeightTrack> weightTracks;  // by glTF node
     std::vector<GltfNode> nodes(model_.nodes.size());
     for (size_t i = 0; i < model_.nodes.size(); ++i) {
       const tinygltf::Node& n = model_.nodes[i];
@@ -611,46 +612,19 @@ class GltfReader {
             warn(cp + ": weights of a node without morph targets; channel ignored");
             continue;
           }
-          if (taken(!weightTracks.count(mesh))) continue;
+          if (taken(!weightTracks.count(ch.target_node))) continue;
           const size_t count = model_.meshes[mesh].primitives[0].targets.size();
           WeightTrack w;
           w.times = times;
           w.interpolation = interp;
           w.values = keyValues(sampler, times.size(), 1, count, cubic, sp);
-          weightTracks[mesh] = std::move(w);
+          weightTracks[ch.target_node] = std::move(w);
         }
       }
     }
 
     Animation& anim = scene_.animation;
-    for (auto& [sceneMesh, morph] : morphs_) {
-      geom::TriangleMesh& mesh = scene_.meshes[sceneMesh];
-      const tinygltf::Mesh& gm = model_.meshes[morph.gltfMesh];
-      std::vector<float> weights(morph.positions.size(), 0.0f);
-      for (size_t k = 0; k < weights.size() && k < gm.weights.size(); ++k) weights[k] = float(gm.weights[k]);
-      auto track = weightTracks.find(morph.gltfMesh);
-      if (track == weightTracks.end()) {
-        // Not animated: the default weights, applied once.
-        MeshDeformation d;
-        d.targetPositions = morph.positions;
-        d.targetNormals = morph.normals;
-        d.weights = weights;
-        bakeWeights(d, mesh);
-        continue;
-      }
-      if (track->second.values.size() != track->second.times.size() * weights.size())
-        fail("/meshes/" + std::to_string(morph.gltfMesh), "primitives have different numbers of morph targets");
-      mesh.restPositions = mesh.positions;
-      mesh.restNormals = mesh.normals;
-      MeshDeformation d;
-      d.mesh = sceneMesh;
-      d.targetPositions = std::move(morph.positions);
-      d.targetNormals = std::move(morph.normals);
-      d.weights = weights;
-      d.weightTrack = track->second;
-      anim.deformations.push_back(std::move(d));
-      anim.present = true;
-    }
+    poseMorphs(weightTracks);
     if (transformsAnimated) {
       GltfRig rig;
       rig.nodes = std::move(nodes);
@@ -662,6 +636,69 @@ class GltfReader {
     if (anim.present) {
       anim.duration = std::max(anim.duration, duration);
       anim.defaultRange();
+    }
+  }
+
+  // Gives every node instance of a morphed mesh its own weights. The first node using a
+  // scene mesh keeps it; a later node with a different pose (its own weights channel, or
+  // other static weights) gets its own copy of the unposed mesh, as copy on deform does
+  // for JSON deformers. Nodes with equal static weights keep sharing one baked mesh.
+  void poseMorphs(const std::map<int, WeightTrack>& weightTracks) {
+    Animation& anim = scene_.animation;
+    std::map<int, geom::TriangleMesh> unposed;  // scene mesh -> before any bake
+    for (const auto& [sceneMesh, morph] : morphs_) unposed[sceneMesh] = scene_.meshes[sceneMesh];
+    struct Posed {
+      int base = -1, node = -1, mesh = -1;
+      std::vector<float> weights;
+      const WeightTrack* track = nullptr;
+    };
+    std::vector<Posed> posed;
+    for (const auto& [shapeIndex, nodeIndex] : shapeNodes_) {
+      const int base = scene_.shapes[shapeIndex].mesh;
+      auto found = morphs_.find(base);
+      if (found == morphs_.end()) continue;
+      const Morph& morph = found->second;
+      const tinygltf::Node& node = model_.nodes[nodeIndex];
+      const std::vector<double>& given = node.weights.empty() ? model_.meshes[morph.gltfMesh].weights : node.weights;
+      std::vector<float> weights(morph.positions.size(), 0.0f);
+      for (size_t k = 0; k < weights.size() && k < given.size(); ++k) weights[k] = float(given[k]);
+      auto t = weightTracks.find(nodeIndex);
+      const WeightTrack* track = t == weightTracks.end() ? nullptr : &t->second;
+      if (track && track->values.size() != track->times.size() * weights.size())
+        fail("/meshes/" + std::to_string(morph.gltfMesh), "primitives have different numbers of morph targets");
+      int target = -1;
+      bool baseUsed = false;
+      for (const Posed& p : posed) {
+        if (p.base != base) continue;
+        baseUsed = true;
+        if (p.node == nodeIndex || (!p.track && !track && p.weights == weights)) target = p.mesh;
+      }
+      if (target < 0) {
+        target = base;
+        if (baseUsed) {
+          geom::TriangleMesh copy = unposed[base];
+          copy.name += " (node " + std::to_string(nodeIndex) + ")";
+          target = int(scene_.meshes.size());
+          scene_.meshes.push_back(std::move(copy));
+        }
+        posed.push_back({base, nodeIndex, target, weights, track});
+        MeshDeformation d;
+        d.targetPositions = morph.positions;
+        d.targetNormals = morph.normals;
+        d.weights = weights;
+        geom::TriangleMesh& mesh = scene_.meshes[target];
+        if (!track) {
+          bakeWeights(d, mesh);  // not animated: the default weights, applied once
+        } else {
+          mesh.restPositions = mesh.positions;
+          mesh.restNormals = mesh.normals;
+          d.mesh = target;
+          d.weightTrack = *track;
+          anim.deformations.push_back(std::move(d));
+          anim.present = true;
+        }
+      }
+      scene_.shapes[shapeIndex].mesh = target;
     }
   }
 

@@ -2,7 +2,7 @@
 // hierarchy with its transforms, every triangle primitive of every mesh (indexed or
 // not; accessors of every component type, strided, normalized or sparse), the first
 // camera, PBR metallic-roughness materials with base-colour textures, morph targets
-// (POSITION/NORMAL deltas; mesh "weights" baked in when not animated) and animations
+// (POSITION/NORMAL deltas; node or mesh "weights" baked in when not animated) and animations
 // (translation/rotation/scale/weights channels; LINEAR, STEP, CUBICSPLINE read as
 // LINEAR through its key values), which are added to Scene::animation.
 #pragma once
@@ -25,7 +25,9 @@ struct GltfImport {
 
 // Loads `path` and appends meshes, materials (MaterialType::PbrMetalRough), textures
 // and one shape per (node, primitive) to `scene`; several nodes using one glTF mesh
-// share the scene meshes (instancing). Every node transform is followed by
+// share the scene meshes (instancing), except that a node posing a morphed mesh with
+// other weights (its own "weights" channel or node "weights") gets its own copy of
+// it. Every node transform is followed by
 // `placement` (object -> glTF world -> scene world). With `takeCamera`, the first
 // camera met in the node hierarchy becomes scene.camera (scale removed).
 // Throws SceneError("<path>: ...") naming the glTF element at fault

@@ -452,10 +452,16 @@ class JsonSceneParser : JsonReader {
   }
 
   // A glTF file placed in the scene; loaded once, then instanced by copying its shapes.
+  // Its animation is copied per placement: each placement gets its own node rig (the
+  // same channels under its own transform) and its own copy of every mesh with animated
+  // morph weights, so every placement animates (other meshes stay shared).
   struct GltfContent {
     std::vector<Shape> shapes;  // in glTF world space
     bool hasCamera = false;
     Camera camera;              // in glTF world space
+    int firstShape = 0;         // scene index of shapes[0] in the first placement
+    std::vector<GltfRig> rigs;  // as the loader added them (shape indices of the first placement)
+    std::vector<MeshDeformation> morphs;  // the file's animated morphs (first placement's meshes)
   };
 
   void addGltf(const json& j, const std::string& ptr, const M44f& placement) {
@@ -468,6 +474,8 @@ class JsonSceneParser : JsonReader {
       const Camera sceneCamera = scene_.camera;
       GltfImport imp;
       std::vector<std::string> gltfWarnings;
+      const std::size_t rigsBefore = scene_.animation.rigs.size();
+      const std::size_t morphsBefore = scene_.animation.deformations.size();
       try {
         imp = appendGltf(scene_, path, M44f(), true, &gltfWarnings);
       } catch (const SceneError& e) {
@@ -479,7 +487,15 @@ class JsonSceneParser : JsonReader {
       content.hasCamera = imp.cameraSet;
       content.camera = scene_.camera;
       scene_.camera = sceneCamera;
+      content.firstShape = int(imp.firstShape);
+      Animation& anim = scene_.animation;
+      // The file was loaded unplaced; its rigs are placed by this shape's transform.
+      for (std::size_t r = rigsBefore; r < anim.rigs.size(); ++r) anim.rigs[r].placement = placement;
+      content.rigs.assign(anim.rigs.begin() + long(rigsBefore), anim.rigs.end());
+      content.morphs.assign(anim.deformations.begin() + long(morphsBefore), anim.deformations.end());
       cached = gltfCache_.emplace(path, std::move(content)).first;
+    } else {
+      instanceGltfAnimation(cached->second, placement, ptr);
     }
     const GltfContent& content = cached->second;
     if (takeCamera) {
@@ -497,7 +513,32 @@ class JsonSceneParser : JsonReader {
       s.objectToWorld = s.objectToWorld * placement;
       if (materialOverride >= 0) s.material = materialOverride;
       if (!name.empty()) s.name = name + "/" + s.name;
+      if (auto copy = morphCopies_.find(s.mesh); s.kind == ShapeKind::Mesh && copy != morphCopies_.end())
+        s.mesh = copy->second;
       scene_.shapes.push_back(std::move(s));
+    }
+    morphCopies_.clear();
+  }
+
+  // A further placement of an animated file (its shapes are about to be appended):
+  // copies the file's rigs, re-bound to the new shapes, and its morph-animated meshes
+  // with their deformations; morphCopies_ tells the shapes which mesh copy to use.
+  void instanceGltfAnimation(const GltfContent& content, const M44f& placement, const std::string& ptr) {
+    Animation& anim = scene_.animation;
+    const int offset = int(scene_.shapes.size()) - content.firstShape;
+    for (GltfRig rig : content.rigs) {
+      rig.placement = placement;
+      for (auto& b : rig.shapes) b.shape += offset;
+      anim.rigs.push_back(std::move(rig));
+    }
+    for (MeshDeformation d : content.morphs) {
+      geom::TriangleMesh copy = scene_.meshes[d.mesh];
+      copy.name += " (" + ptr + ")";
+      scene_.meshes.push_back(std::move(copy));
+      const int fresh = int(scene_.meshes.size()) - 1;
+      morphCopies_[d.mesh] = fresh;
+      d.mesh = fresh;
+      anim.deformations.push_back(std::move(d));
     }
   }
 
@@ -557,6 +598,7 @@ class JsonSceneParser : JsonReader {
   std::map<std::string, int> materialIndex_;
   std::map<std::string, int> meshCache_;
   std::map<std::string, GltfContent> gltfCache_;
+  std::map<int, int> morphCopies_;  // during addGltf: the file's morphed mesh -> this placement's copy
   int defaultMaterial_ = -1;
   float fps_ = Animation{}.fps;
   bool cameraFromGltf_ = false;

@@ -2,10 +2,12 @@
 // formulas and normals, copy on deform, and applyFrame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "geometry/deformers.h"
@@ -362,6 +364,91 @@ TEST(GltfAnimation, InAJsonSceneWithPlacementAndFrames) {
   // Without "frames": from the file's duration at the JSON fps.
   const std::string noFrames = R"({"shapes": [{"type": "gltf", "file": ")" + morphSheet() + R"("}], "animation": {"fps": 10}})";
   EXPECT_EQ(parseJsonScene(noFrames, "x.json", "").animation.lastFrame, 20);
+}
+
+TEST(GltfAnimation, EveryPlacementOfAFileAnimates) {
+  // morph_sheet.gltf placed twice: each placement gets the node channels under its own
+  // transform and its own morph weights, so relative to its placement each moves alike.
+  const std::string text = R"({"shapes": [
+      {"type": "gltf", "name": "a", "file": ")" + morphSheet() + R"(", "transform": [{"translate": [3, 0, 0]}]},
+      {"type": "gltf", "name": "b", "file": ")" + morphSheet() + R"(", "transform": [{"translate": [0, -2, 4]}]}]})";
+  Scene s = parseJsonScene(text, "x.json", "");
+  ASSERT_EQ(s.shapes.size(), 2u);
+  ASSERT_NE(s.shapes[0].mesh, s.shapes[1].mesh);  // each placement deforms its own copy
+  const V3f offset[2] = {V3f(3, 0, 0), V3f(0, -2, 4)};
+  auto relative = [&](int k) {
+    std::vector<V3f> out;
+    for (const V3f& p : s.meshes[s.shapes[k].mesh].positions) out.push_back(apply(s.shapes[k].objectToWorld, p) - offset[k]);
+    return out;
+  };
+  const std::vector<V3f> rest = s.meshes[s.shapes[0].mesh].restPositions;
+  std::vector<V3f> previous;
+  for (float t : {0.5f, 1.5f}) {
+    applyFrame(s, t);
+    const std::vector<V3f> a = relative(0), b = relative(1);
+    ASSERT_EQ(a.size(), rest.size());
+    ASSERT_EQ(b.size(), rest.size());
+    // The file's pose (make_morph_gltf.py): lift w 0.1 (x + 1), rotate 45 degrees * t
+    // about z, then the STEP translation. Tolerance: float rounding of values ~5.
+    const float w = t <= 1.0f ? t : 2.0f - t, angle = 0.25f * kPi * t, tx = t < 1.0f ? 0.0f : 0.5f;
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      const V3f expected(tx + rest[i].x * std::cos(angle) - rest[i].y * std::sin(angle),
+                         rest[i].x * std::sin(angle) + rest[i].y * std::cos(angle), w * 0.1f * (rest[i].x + 1.0f));
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(a[i][c], b[i][c], 1e-5f) << "t " << t << " vertex " << i;
+        EXPECT_NEAR(a[i][c], expected[c], 1e-5f) << "t " << t << " vertex " << i;
+      }
+    }
+    if (!previous.empty()) {
+      float moved = 0.0f;
+      for (std::size_t i = 0; i < a.size(); ++i) moved = std::max(moved, (a[i] - previous[i]).length());
+      EXPECT_GT(moved, 0.5f);  // 45 degrees more turn on a unit-sized sheet
+    }
+    previous = a;
+  }
+}
+
+TEST(GltfAnimation, EachNodeOfASharedMeshPosesItsOwnWeights) {
+  // morph_sheet.gltf with its mesh on more nodes: "ramp" with its own weights channel
+  // (weight = t, the weight sampler's times as values), "still" with node weights 0.5,
+  // "rest" and "rest2" with the mesh's default weights (0): the two share one mesh.
+  std::ifstream in(morphSheet());
+  nlohmann::json g = nlohmann::json::parse(in);
+  g["nodes"].push_back({{"name", "ramp"}, {"mesh", 0}, {"translation", {0, 0, 3}}});
+  g["nodes"].push_back({{"name", "still"}, {"mesh", 0}, {"weights", {0.5}}});
+  g["nodes"].push_back({{"name", "rest"}, {"mesh", 0}});
+  g["nodes"].push_back({{"name", "rest2"}, {"mesh", 0}});
+  g["scenes"][0]["nodes"] = {0, 1, 2, 3, 4};
+  nlohmann::json& anim = g["animations"][0];
+  const int times = anim["samplers"][0]["input"].get<int>();
+  anim["samplers"].push_back({{"input", times}, {"output", times}, {"interpolation", "LINEAR"}});
+  anim["channels"].push_back({{"sampler", 3}, {"target", {{"node", 1}, {"path", "weights"}}}});
+  const std::string path = testing::TempDir() + "/morph_nodes.gltf";
+  std::ofstream(path) << g.dump();
+  std::vector<std::string> warnings;
+  Scene s = loadScene(path, &warnings);
+  for (const auto& w : warnings) EXPECT_EQ(w.find("already animated"), std::string::npos) << w;
+  auto shape = [&](const std::string& name) -> const Shape& {
+    for (const Shape& sh : s.shapes)
+      if (sh.name == name) return sh;
+    ADD_FAILURE() << "no shape " << name;
+    return s.shapes[0];
+  };
+  EXPECT_EQ(shape("rest").mesh, shape("rest2").mesh);  // same static pose: still instanced
+  const std::set<int> meshes = {shape("sheet").mesh, shape("ramp").mesh, shape("still").mesh, shape("rest").mesh};
+  EXPECT_EQ(meshes.size(), 4u);
+  for (float t : {0.5f, 1.5f}) {
+    applyFrame(s, t);
+    const struct {
+      const char* name;
+      float weight;
+    } expected[] = {{"sheet", t <= 1.0f ? t : 2.0f - t}, {"ramp", t}, {"still", 0.5f}, {"rest", 0.0f}};
+    for (const auto& e : expected) {
+      const auto& mesh = s.meshes[shape(e.name).mesh];
+      for (const V3f& p : mesh.positions)  // the sheet's rest z is 0: z is the lift alone
+        EXPECT_NEAR(p.z, e.weight * 0.1f * (p.x + 1.0f), 1e-6f) << e.name << " t " << t;
+    }
+  }
 }
 
 TEST(GltfAnimation, BadSamplersNameTheirPointer) {
