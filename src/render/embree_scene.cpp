@@ -16,25 +16,14 @@ namespace {
 thread_local std::string lastEmbreeMessage;
 void embreeError(void*, RTCError, const char* message) { lastEmbreeMessage = message ? message : ""; }
 
-void throwIfError(RTCDevice device, const std::string& what) {
+}  // namespace
+
+void throwIfEmbreeError(RTCDevice device, const std::string& what) {
   RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE)
     throw RenderError("embree: " + what + " failed (error " + std::to_string(int(err)) +
                       (lastEmbreeMessage.empty() ? "" : ": " + lastEmbreeMessage) + ")");
 }
-
-// Shape transforms are affine: skip Imath's projective divide (hit records are hot).
-inline V3f xformPoint(const Imath::M44f& m, const V3f& p) {
-  return {p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
-          p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
-          p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]};
-}
-inline V3f xformDir(const Imath::M44f& m, const V3f& d) {
-  return {d.x * m[0][0] + d.y * m[1][0] + d.z * m[2][0], d.x * m[0][1] + d.y * m[1][1] + d.z * m[2][1],
-          d.x * m[0][2] + d.y * m[1][2] + d.z * m[2][2]};
-}
-
-}  // namespace
 
 RTCDevice embreeDevice() {
   static RTCDevice device = [] {
@@ -90,12 +79,12 @@ void EmbreeScene::build(const scene::Scene& scene) {
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
     auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangleCount()));
-    throwIfError(device, "allocating mesh '" + mesh.name + "'");
+    throwIfEmbreeError(device, "allocating mesh '" + mesh.name + "'");
     uploadVertices(m);
     std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
     rtcCommitGeometry(g);
     rtcCommitScene(s);
-    throwIfError(device, "building mesh '" + mesh.name + "'");
+    throwIfEmbreeError(device, "building mesh '" + mesh.name + "'");
   }
 
   // Implicit surfaces and point clouds: one object scene each, instanced like meshes.
@@ -154,7 +143,7 @@ void EmbreeScene::build(const scene::Scene& scene) {
     rtcReleaseGeometry(inst);
   }
   rtcCommitScene(top_);
-  throwIfError(device, "building the scene");
+  throwIfEmbreeError(device, "building the scene");
 
   updateBounds();
 }
@@ -209,7 +198,7 @@ void EmbreeScene::update(const scene::Scene& scene) {
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(g);
     rtcCommitScene(meshScenes_[m]);  // Refit: refits the BVH; Rebuild: builds it anew
-    throwIfError(device, "updating mesh '" + mesh.name + "'");
+    throwIfEmbreeError(device, "updating mesh '" + mesh.name + "'");
     meshChanged[m] = true;
   }
   for (std::size_t i = 0; i < implicitScenes_.size(); ++i)
@@ -233,7 +222,7 @@ void EmbreeScene::update(const scene::Scene& scene) {
     rtcCommitGeometry(inst);  // also when only the instanced scene changed: new bounds
   }
   rtcCommitScene(top_);
-  throwIfError(device, "updating the scene");
+  throwIfEmbreeError(device, "updating the scene");
   updateBounds();
 }
 

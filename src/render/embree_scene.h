@@ -23,6 +23,7 @@
 
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "render/ray.h"
@@ -34,6 +35,10 @@ namespace gt::render {
 
 // The one Embree device of the process (created on first use; errors throw RenderError).
 RTCDevice embreeDevice();
+
+// Throws RenderError "embree: <what> failed (error N: Embree's message)" if the device
+// has an error pending (rtcGetDeviceError clears it).
+void throwIfEmbreeError(RTCDevice device, const std::string& what);
 
 // The raw hit of a ray: enough to rebuild a SurfaceHit.
 struct RayHit {

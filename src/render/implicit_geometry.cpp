@@ -12,16 +12,6 @@ namespace gt::render {
 
 namespace {
 
-inline V3f xformPoint(const Imath::M44f& m, const V3f& p) {
-  return {p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
-          p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
-          p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]};
-}
-inline V3f xformDir(const Imath::M44f& m, const V3f& d) {
-  return {d.x * m[0][0] + d.y * m[1][0] + d.z * m[2][0], d.x * m[0][1] + d.y * m[1][1] + d.z * m[2][1],
-          d.x * m[0][2] + d.y * m[1][2] + d.z * m[2][2]};
-}
-
 void boundsFunction(const RTCBoundsFunctionArguments* args) {
   const auto* surface = static_cast<const geom::ImplicitSurface*>(args->geometryUserPtr);
   const Imath::Box3f b = surface->bounds();
@@ -69,11 +59,6 @@ void occludedFunction(const RTCOccludedFunctionNArguments* args) {
   }
 }
 
-void check(RTCDevice device, const std::string& what) {
-  const RTCError err = rtcGetDeviceError(device);
-  if (err != RTC_ERROR_NONE) throw RenderError("embree: " + what + " failed (error " + std::to_string(int(err)) + ")");
-}
-
 }  // namespace
 
 RTCScene newImplicitScene(RTCDevice device, const geom::ImplicitSurface& surface) {
@@ -101,7 +86,7 @@ RTCScene newImplicitScene(RTCDevice device, const geom::ImplicitSurface& surface
   rtcReleaseGeometry(g);
   rtcCommitScene(scene);
   try {
-    check(device, "building implicit surface '" + surface.name + "'");
+    throwIfEmbreeError(device, "building implicit surface '" + surface.name + "'");
   } catch (...) {
     rtcReleaseScene(scene);
     throw;

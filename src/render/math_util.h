@@ -2,6 +2,7 @@
 // refraction, hemisphere sampling, MIS weights.
 #pragma once
 #include <Imath/ImathColor.h>
+#include <Imath/ImathMatrix.h>
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
@@ -16,6 +17,18 @@ using Imath::V3f;
 
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
+
+// Shape transforms are affine (Imath row-vector matrices): skip Imath's projective divide
+// (hit records are hot). xformDir applies the linear part only.
+inline V3f xformPoint(const Imath::M44f& m, const V3f& p) {
+  return {p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
+          p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
+          p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]};
+}
+inline V3f xformDir(const Imath::M44f& m, const V3f& d) {
+  return {d.x * m[0][0] + d.y * m[1][0] + d.z * m[2][0], d.x * m[0][1] + d.y * m[1][1] + d.z * m[2][1],
+          d.x * m[0][2] + d.y * m[1][2] + d.z * m[2][2]};
+}
 
 inline float dot(const V3f& a, const V3f& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline V3f cross(const V3f& a, const V3f& b) {

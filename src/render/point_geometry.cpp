@@ -32,18 +32,6 @@ void ignoreOwnSurface(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-inline V3f xformDir(const Imath::M44f& m, const V3f& d) {
-  return {d.x * m[0][0] + d.y * m[1][0] + d.z * m[2][0], d.x * m[0][1] + d.y * m[1][1] + d.z * m[2][1],
-          d.x * m[0][2] + d.y * m[1][2] + d.z * m[2][2]};
-}
-
-void check(RTCDevice device, const geom::PointCloud& cloud, const std::string& what) {
-  const RTCError err = rtcGetDeviceError(device);
-  if (err != RTC_ERROR_NONE)
-    throw RenderError("point cloud '" + cloud.name + "': embree: " + what + " failed (error " +
-                      std::to_string(int(err)) + ")");
-}
-
 }  // namespace
 
 RTCScene newPointScene(RTCDevice device, const geom::PointCloud& cloud) {
@@ -66,14 +54,14 @@ RTCScene newPointScene(RTCDevice device, const geom::PointCloud& cloud) {
     rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
-    check(device, cloud, "creating the disc geometry");
+    throwIfEmbreeError(device, "creating the disc geometry of point cloud '" + cloud.name + "'");
     rtcAttachGeometryByID(scene, g, 0);  // the scene owns the geometry from here on
     rtcReleaseGeometry(g);
     auto* v = static_cast<float*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), n));
     auto* nb = static_cast<float*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n));
-    check(device, cloud, "allocating " + std::to_string(n) + " points");
+    throwIfEmbreeError(device, "allocating " + std::to_string(n) + " points of point cloud '" + cloud.name + "'");
     for (std::size_t i = 0; i < n; ++i) {
       const V3f& p = cloud.positions[i];
       const V3f nrm = normalize(cloud.normals[i]);
@@ -88,7 +76,7 @@ RTCScene newPointScene(RTCDevice device, const geom::PointCloud& cloud) {
     }
     rtcCommitGeometry(g);
     rtcCommitScene(scene);
-    check(device, cloud, "building the disc scene");
+    throwIfEmbreeError(device, "building the disc scene of point cloud '" + cloud.name + "'");
   } catch (...) {
     rtcReleaseScene(scene);
     throw;

@@ -9,12 +9,6 @@ gabor::Vec3 toVec(const V3f& v) { return {v.x, v.y, v.z}; }
 V3f fromVec(const gabor::Vec3& v) { return {v.x, v.y, v.z}; }
 C3f fromRgb(const tex::Rgb& c) { return {c.r, c.g, c.b}; }
 
-V3f dirTimes(const Imath::M44f& m, const V3f& v) {
-  V3f r;
-  m.multDirMatrix(v, r);
-  return r;
-}
-
 }  // namespace
 
 ProceduralMaterials::ProceduralMaterials(const scene::Scene& scene) : scene_(scene) {
@@ -55,10 +49,10 @@ tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const
     V3f po;
     f.worldToObject.multVecMatrix(hit.p, po);
     sp.pObject = toVec(po);
-    sp.nObject = toVec(normalize(dirTimes(f.normalToObject, hit.ns)));
-    sp.dpdxObject = toVec(dirTimes(f.worldToObject, hit.dpdx));
-    sp.dpdyObject = toVec(dirTimes(f.worldToObject, hit.dpdy));
-    if (meshTangent) sp.tangentObject = toVec(dirTimes(f.worldToObject, hit.shading.s));
+    sp.nObject = toVec(normalize(xformDir(f.normalToObject, hit.ns)));
+    sp.dpdxObject = toVec(xformDir(f.worldToObject, hit.dpdx));
+    sp.dpdyObject = toVec(xformDir(f.worldToObject, hit.dpdy));
+    if (meshTangent) sp.tangentObject = toVec(xformDir(f.worldToObject, hit.shading.s));
     std::copy(f.gradientToWorld, f.gradientToWorld + 9, sp.gradientToWorld);
   } else {
     sp.pObject = sp.p, sp.nObject = sp.n, sp.dpdxObject = sp.dpdx, sp.dpdyObject = sp.dpdy;
