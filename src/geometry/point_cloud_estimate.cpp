@@ -3,26 +3,15 @@
 #include <Imath/ImathMatrix.h>
 #include <Imath/ImathMatrixAlgo.h>
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <queue>
 
+#include "geometry/point_kdtree.h"
+
 namespace gt::geom {
 namespace {
-
-// nanoflann's dataset interface over a vector of positions.
-struct PositionSet {
-  const std::vector<Imath::V3f>& p;
-  size_t kdtree_get_point_count() const { return p.size(); }
-  float kdtree_get_pt(size_t i, size_t dim) const { return p[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PositionSet>, PositionSet, 3,
-                                                   uint32_t>;
 
 // The k nearest other points of every point (self excluded), row i = neighbours of i.
 struct Neighbours {
@@ -36,7 +25,7 @@ Neighbours nearest(const std::vector<Imath::V3f>& positions, int k) {
   nb.k = std::max(0, std::min<int>(k, int(positions.size()) - 1));
   if (nb.k == 0) return nb;
   PositionSet set{positions};
-  KdTree tree(3, set, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  PositionKdTree tree(3, set, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   const size_t n = positions.size(), q = size_t(nb.k) + 1;
   nb.index.resize(n * size_t(nb.k));

@@ -1,10 +1,10 @@
 #include "geometry/point_cloud_sample.h"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "geometry/point_kdtree.h"
 
 namespace gt::geom {
 namespace {
@@ -22,14 +22,6 @@ double uniform01(uint64_t& state) { return double(splitmix64(state) >> 11) * 0x1
 
 PointCloud stratifiedSamples(const TriangleMesh& mesh, std::size_t count, uint64_t seed, double& area);
 
-struct PositionSet {
-  const std::vector<Imath::V3f>& p;
-  size_t kdtree_get_point_count() const { return p.size(); }
-  float kdtree_get_pt(size_t i, size_t dim) const { return p[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-
 // Weighted sample elimination (Yuksel 2015): of the candidates, repeatedly drop the one
 // most crowded by its neighbours within 2 r_max (weight sum of (1 - d / 2 r_max)^8),
 // until `count` remain. r_max = sqrt(A / (2 sqrt(3) count)) is the disc radius of the
@@ -41,8 +33,7 @@ PointCloud eliminate(const PointCloud& candidates, std::size_t count, double are
   // Yuksel's lower bound on distances, so close pairs do not dominate the weights.
   const float rmin = reach * float(1.0 - std::pow(double(count) / double(m), 1.5)) * 0.65f;
   PositionSet set{candidates.positions};
-  nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PositionSet>, PositionSet, 3, uint32_t> tree(
-      3, set, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  PositionKdTree tree(3, set, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   // Neighbour lists, flattened (~15 per candidate at 4 candidates per point); distances
   // are recomputed from the positions when weights are updated.
