@@ -17,20 +17,14 @@ Imath::M44f rotateY(float radians) {
   return m;
 }
 
-struct Fixture {
-  explicit Fixture(const scene::Scene& s, int w, int h)
-      : scene(s), embree(scene), lights(scene, embree), camera(scene.camera, w, h),
-        integrator(scene, embree, lights, camera, 8) {}
+// The shared Tracer, expecting every ray to hit.
+struct Fixture : Tracer {
+  Fixture(const scene::Scene& s, int w, int h) : Tracer(s, w, h, 8) {}
   SurfaceHit hit(const RayDifferential& r) const {
-    RayHit rh;
-    EXPECT_TRUE(embree.intersect(r, rh));
-    return integrator.hitRecord(r, rh);
+    SurfaceHit out;
+    EXPECT_TRUE(trace(r, out));
+    return out;
   }
-  scene::Scene scene;
-  EmbreeScene embree;
-  LightSet lights;
-  Camera camera;
-  Integrator integrator;
 };
 
 void expectVecNear(const V3f& a, const V3f& b, float tol, const char* what) {

@@ -90,27 +90,10 @@ TEST(ImplicitRender, ImplicitSphereMatchesFinelyTessellatedMeshSphere) {
   EXPECT_GT(lit, 1500);
 }
 
-struct Tracer {
-  explicit Tracer(const scene::Scene& s)
-      : scene(s), embree(scene), lights(scene, embree), camera(scene.camera, 64, 64),
-        integrator(scene, embree, lights, camera, 4) {}
-  bool trace(const RayDifferential& r, SurfaceHit& out) const {
-    RayHit h;
-    if (!embree.intersect(r, h)) return false;
-    out = integrator.hitRecord(r, h);
-    return true;
-  }
-  scene::Scene scene;
-  EmbreeScene embree;
-  LightSet lights;
-  Camera camera;
-  Integrator integrator;
-};
-
 TEST(ImplicitRender, HitRecordUnderNonUniformScaleHasTheEllipsoidNormalAndCurvature) {
   scene::Scene s = litSphere(true);
   const V3f radii(1.0f, 0.8f, 1.2f), centre(0.1f, 0, 0);
-  Tracer t(s);
+  Tracer t(s, 64, 64);
   int hits = 0;
   for (int py = 4; py < 64; py += 6)
     for (int px = 4; px < 64; px += 6) {
@@ -151,7 +134,7 @@ TEST(ImplicitRender, SphereCurvatureIsOneOverTheRadius) {
   const int m = addMaterial(s, scene::MaterialType::Mirror, C3f(1.0f));
   addImplicit(s, ImplicitSurface::makeSdf("ball", {SdfNode::sphere(0.5f)}), m, scale(V3f(3.0f)));  // R = 1.5
   s.camera.cameraToWorld = lookAt(V3f(0, 0, 6), V3f(0, 0, 0));
-  Tracer t(s);
+  Tracer t(s, 64, 64);
   for (float x : {-0.8f, 0.0f, 0.6f}) {
     RayDifferential r;
     r.o = V3f(x, 0.3f, 6.0f);
@@ -199,7 +182,7 @@ TEST(ImplicitRender, SurfaceNoiseOnImplicitSurfacesIsFiniteWithFootprints) {
   // Camera rays at both surfaces: exact differentials and a positive, finite footprint
   // (the noise filter's input); for the mirror metaballs, the reflected differentials
   // (through dndu/dndv) are finite too.
-  Tracer t(s);
+  Tracer t(s, 64, 64);
   int hits[2] = {0, 0};
   for (int py = 0; py < 64; py += 3)
     for (int px = 0; px < 64; px += 3) {

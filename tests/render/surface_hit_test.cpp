@@ -10,26 +10,6 @@
 namespace gt::render::test {
 namespace {
 
-struct Tracer {
-  explicit Tracer(const scene::Scene& s)
-      : scene(s), embree(scene), lights(scene, embree), camera(scene.camera, 16, 16),
-        integrator(scene, embree, lights, camera, 4) {}
-  bool trace(const V3f& o, const V3f& d, SurfaceHit& out) const {
-    RayDifferential r;
-    r.o = o;
-    r.d = normalize(d);
-    RayHit h;
-    if (!embree.intersect(r, h)) return false;
-    out = integrator.hitRecord(r, h);
-    return true;
-  }
-  scene::Scene scene;
-  EmbreeScene embree;
-  LightSet lights;
-  Camera camera;
-  Integrator integrator;
-};
-
 void expectOrthonormal(const Frame& f) {
   EXPECT_NEAR(length(f.s), 1.0f, 1e-5f);
   EXPECT_NEAR(length(f.t), 1.0f, 1e-5f);
@@ -56,7 +36,7 @@ TEST(SurfaceHit, InstancesOfOneMeshWithSmoothFacetedScaledAndMirroredPlacements)
   place(scale(V3f(2, 1, 1)) * translate(V3f(0, 5, 0)), false);            // 2: ellipsoid
   place(scale(V3f(-1, 1, 1)) * translate(V3f(0, -5, 0)), false);          // 3: mirrored
   ASSERT_EQ(s.meshes.size(), 1u);
-  Tracer t(s);
+  Tracer t(s, 16, 16);
 
   const V3f dir(0, 0, -1);
   SurfaceHit h;
@@ -106,7 +86,7 @@ TEST(SurfaceHit, MeshWithoutUvsGetsAnArbitraryOrthonormalFrame) {
   tri.positions = {V3f(-1, -1, 0), V3f(1, -1, 0), V3f(0, 1, 0)};
   tri.indices = {0, 1, 2};
   addShape(s, tri, addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f)), Imath::M44f());
-  Tracer t(s);
+  Tracer t(s, 16, 16);
   SurfaceHit h;
   ASSERT_TRUE(t.trace(V3f(0.1f, 0, 3), V3f(0, 0, -1), h));
   EXPECT_FALSE(h.hasUv);

@@ -7,11 +7,40 @@
 #include <vector>
 
 #include "geometry/shapes.h"
+#include "render/integrator.h"
+#include "render/lights.h"
 #include "render/math_util.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
 namespace gt::render::test {
+
+// A scene ready for tracing single rays through the renderer's hit path: the Embree scene,
+// lights and a camera of a w x h film, and the integrator whose hitRecord fills the
+// SurfaceHit (with differentials) exactly as rendering does.
+struct Tracer {
+  Tracer(const scene::Scene& s, int w, int h, int maxDepth = 4)
+      : scene(s), embree(scene), lights(scene, embree), camera(scene.camera, w, h),
+        integrator(scene, embree, lights, camera, maxDepth) {}
+  bool trace(const RayDifferential& r, SurfaceHit& out) const {
+    RayHit h;
+    if (!embree.intersect(r, h)) return false;
+    out = integrator.hitRecord(r, h);
+    return true;
+  }
+  // A ray without differentials from o along d (normalised here).
+  bool trace(const V3f& o, const V3f& d, SurfaceHit& out) const {
+    RayDifferential r;
+    r.o = o;
+    r.d = normalize(d);
+    return trace(r, out);
+  }
+  scene::Scene scene;
+  EmbreeScene embree;
+  LightSet lights;
+  Camera camera;
+  Integrator integrator;
+};
 
 // Camera-to-world for a camera at `eye` looking at `target` (camera looks down -Z, +Y up).
 inline Imath::M44f lookAt(const V3f& eye, const V3f& target, const V3f& up = V3f(0, 1, 0)) {
