@@ -7,7 +7,8 @@
 namespace gt::render {
 
 LightSet::LightSet(const scene::Scene& scene, const EmbreeScene& embree, const ProceduralMaterials* procedural)
-    : scene_(scene), embree_(embree), procedural_(procedural), shapeToLight_(scene.shapes.size(), -1) {
+    : scene_(scene), embree_(embree), procedural_(procedural), shapeToLight_(scene.shapes.size(), -1),
+      unsampledEmission_(scene.shapes.size(), C3f(0.0f)) {
   sceneRadius_ = embree.boundsRadius();
   std::vector<float> power;
   for (std::size_t i = 0; i < scene.lights.size(); ++i)
@@ -199,9 +200,8 @@ C3f LightSet::emitted(const SurfaceHit& hit) const {
   if (li >= 0) {
     L = areas_[kindIndex_[li]].radiance;
   } else {
-    auto it = unsampledEmission_.find(hit.shapeId);
-    if (it == unsampledEmission_.end()) return C3f(0.0f);
-    L = it->second;
+    L = unsampledEmission_[hit.shapeId];
+    if (isBlack(L)) return L;
   }
   const scene::Material& m = scene_.materials[scene_.shapes[hit.shapeId].material];
   if (procedural_ && procedural_->hasEmissionSlot(m))

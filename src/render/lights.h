@@ -9,7 +9,6 @@
 // of choosing among them) and ONE of the area lights and environment, chosen with the
 // environment and the group of area lights getting equal shares (see the constructor).
 #pragma once
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -75,7 +74,7 @@ class LightSet {
   std::vector<int> kindIndex_;      // index into areas_
   std::vector<AreaLight> areas_;
   std::vector<int> shapeToLight_;   // shape -> light index, -1
-  std::map<int, C3f> unsampledEmission_;  // emissive non-mesh shapes: hit, never sampled
+  std::vector<C3f> unsampledEmission_;  // by shape: emissive non-mesh shapes (hit, never sampled)
   Distribution1D select_;
   int envIndex_ = -1;
   // Environment.

@@ -68,7 +68,7 @@ V2f pixelOffset(const V2f& u, float sigma) {
 
 namespace {
 
-// The tile loop over `embree`; `build` (optional) makes the Embree scene inside the arena.
+// The tile loop; without `prebuilt` the Embree scene is built inside the task arena.
 RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, const RenderOptions& options) {
   validate(options);
   auto start = std::chrono::steady_clock::now();
