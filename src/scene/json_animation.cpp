@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "scene/json_keys.h"
 #include "scene/json_sections.h"
 
 namespace gt::scene {
@@ -68,22 +69,9 @@ class AnimationParser {
     return found;
   }
 
-  geom::Interpolation interpolation(const json& obj, const std::string& ptr) {
-    if (!obj.contains("interpolation")) return geom::Interpolation::Linear;
-    const std::string ip = JsonReader::child(ptr, "interpolation");
-    const std::string s = r_.string(obj["interpolation"], ip);
-    if (s == "linear") return geom::Interpolation::Linear;
-    if (s == "step") return geom::Interpolation::Step;
-    r_.fail(ip, "unknown interpolation '" + s + "' (linear, step)");
-  }
-
-  // A key's "frame": finite, strictly after the previous key's.
+  // A key's "frame": finite, strictly after the previous key's; extends the duration.
   float keyTime(const json& j, const std::string& ptr, std::vector<float>& times) {
-    const float frame = r_.number(j, ptr, -1e6f, 1e6f);
-    const float t = frame / fps_;
-    if (!times.empty() && !(t > times.back()))
-      r_.fail(ptr, "key frames must be strictly increasing (frame " + std::to_string(frame) + " does not follow the previous key)");
-    times.push_back(t);
+    const float t = parseKeyFrame(r_, j, ptr, fps_, times);
     maxTime_ = std::max(maxTime_, t);
     return t;
   }
@@ -104,7 +92,7 @@ class AnimationParser {
     r_.checkKeys(j, ptr, {"type", "shape", "interpolation", "keys"});
     TransformTrack track;
     track.shape = shapeByName(j, ptr);
-    const geom::Interpolation interp = interpolation(j, ptr);
+    const geom::Interpolation interp = parseInterpolation(r_, j, ptr);
     track.translation.interpolation = track.rotation.interpolation = track.scale.interpolation = interp;
     const std::string kp = JsonReader::child(ptr, "keys");
     const json& keys = r_.required(j, "keys", ptr);
@@ -167,18 +155,11 @@ class AnimationParser {
     }
     if (!j.is_object()) r_.fail(p, std::string("expected a number or {\"keys\": [[frame, value], ...]}, got ") + j.type_name());
     r_.checkKeys(j, p, {"keys", "interpolation"});
-    track.interpolation = interpolation(j, p);
-    const std::string kp = p + "/keys";
-    const json& keys = r_.required(j, "keys", p);
-    r_.requireArray(keys, kp);
-    if (keys.empty()) r_.fail(kp, "needs at least one key");
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::string ki = kp + "/" + std::to_string(i);
-      const json& k = keys[i];
-      if (!k.is_array() || k.size() != 2) r_.fail(ki, "expected [frame, value]");
-      keyTime(k[0], ki + "/0", track.times);
-      track.values.push_back(r_.number(k[1], ki + "/1", lo, hi) * scale);
-    }
+    const geom::Interpolation interp = parseInterpolation(r_, j, p);
+    track = parseKeyArray<float>(r_, r_.required(j, "keys", p), p + "/keys", fps_,
+                                 [&](const json& v, const std::string& vp) { return r_.number(v, vp, lo, hi) * scale; });
+    track.interpolation = interp;
+    maxTime_ = std::max(maxTime_, track.times.back());
   }
 
   void parseDeformer(const json& j, const std::string& ptr, const std::string& type) {

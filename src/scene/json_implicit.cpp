@@ -2,6 +2,7 @@
 // ("metaballs"); syntax in docs/SCENE_FORMAT.md (section "Implicit surfaces").
 #include <stdexcept>
 
+#include "scene/json_keys.h"
 #include "scene/json_sections.h"
 
 namespace gt::scene {
@@ -12,7 +13,7 @@ using json = nlohmann::json;
 using geom::SdfNode;
 
 constexpr float kMinSize = 1e-6f, kMaxSize = 1e6f;  // lengths: positive, bounded
-constexpr int kMaxDepth = 64, kMaxNodes = 10000, kMaxBalls = 10000, kMaxKeys = 100000;
+constexpr int kMaxDepth = 64, kMaxNodes = 10000, kMaxBalls = 10000;
 
 struct SdfParser {
   const JsonReader& r;
@@ -97,25 +98,6 @@ struct SdfParser {
   }
 };
 
-// [[frame, value], ...] with strictly increasing frames (fractional allowed), stored in
-// seconds (frame / fps) as the scene's animation tracks are.
-template <class T, class Read>
-geom::Track<T> parseTrack(const JsonReader& r, const json& j, const std::string& ptr, float fps, Read read) {
-  r.requireArray(j, ptr);
-  if (j.empty()) r.fail(ptr, "needs at least one key [frame, value]");
-  if (j.size() > std::size_t(kMaxKeys)) r.fail(ptr, "more than " + std::to_string(kMaxKeys) + " keys");
-  geom::Track<T> track;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const std::string kp = ptr + "/" + std::to_string(i);
-    if (!j[i].is_array() || j[i].size() != 2) r.fail(kp, "expected a key [frame, value]");
-    const float t = r.number(j[i][0], kp + "/0", -1e6f, 1e6f) / fps;
-    if (!track.times.empty() && !(t > track.times.back())) r.fail(kp + "/0", "key frames must increase strictly");
-    track.times.push_back(t);
-    track.values.push_back(read(j[i][1], kp + "/1"));
-  }
-  return track;
-}
-
 geom::ImplicitSurface parseMetaballs(const JsonReader& r, const json& m, const std::string& ptr, const std::string& name,
                                      float fps) {
   r.requireObject(m, ptr);
@@ -145,22 +127,15 @@ geom::ImplicitSurface parseMetaballs(const JsonReader& r, const json& m, const s
       const json& keys = b["keys"];
       r.requireObject(keys, kp);
       r.checkKeys(keys, kp, {"center", "radius", "interpolation"});
-      auto interp = geom::Interpolation::Linear;
-      if (keys.contains("interpolation")) {
-        const std::string s = r.string(keys["interpolation"], kp + "/interpolation");
-        if (s == "step")
-          interp = geom::Interpolation::Step;
-        else if (s != "linear")
-          r.fail(kp + "/interpolation", "unknown interpolation '" + s + "' (linear, step)");
-      }
+      const geom::Interpolation interp = parseInterpolation(r, keys, kp);
       if (!keys.contains("center") && !keys.contains("radius")) r.fail(kp, "needs \"center\" and/or \"radius\" keys");
       if (keys.contains("center"))
-        ball.centerKeys = parseTrack<Imath::V3f>(r, keys["center"], kp + "/center", fps, [&](const json& v, const std::string& p) {
+        ball.centerKeys = parseKeyArray<Imath::V3f>(r, keys["center"], kp + "/center", fps, [&](const json& v, const std::string& p) {
           const auto x = r.numbers(v, p, 3, -kMaxSize, kMaxSize);
           return Imath::V3f(x[0], x[1], x[2]);
         });
       if (keys.contains("radius"))
-        ball.radiusKeys = parseTrack<float>(r, keys["radius"], kp + "/radius", fps,
+        ball.radiusKeys = parseKeyArray<float>(r, keys["radius"], kp + "/radius", fps,
                                             [&](const json& v, const std::string& p) { return r.number(v, p, kMinSize, kMaxSize); });
       ball.centerKeys.interpolation = ball.radiusKeys.interpolation = interp;
     }

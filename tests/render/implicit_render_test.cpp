@@ -329,7 +329,7 @@ TEST(ImplicitParse, BadFieldsNameTheirPointer) {
               "/shapes/0/metaballs/balls: at least one ball must have a positive strength");
   expectError(R"({"type": "implicit", "metaballs": {"balls": [{"center": [0, 0, 0], "radius": 1,
                  "keys": {"center": [[1, [0, 0, 0]], [1, [1, 0, 0]]]}}]}})",
-              "/shapes/0/metaballs/balls/0/keys/center/1/0: key frames must increase strictly");
+              "/shapes/0/metaballs/balls/0/keys/center/1/0: key frames must be strictly increasing");
   expectError(R"({"type": "implicit", "metaballs": {"balls": [{"center": [0, 0, 0], "radius": 1,
                  "keys": {"radius": [[0, 1], [1, -2]]}}]}})",
               "/shapes/0/metaballs/balls/0/keys/radius/1/1: value -2 is out of range");
@@ -337,7 +337,7 @@ TEST(ImplicitParse, BadFieldsNameTheirPointer) {
                  "keys": {"radius": [[0, 1]], "interpolation": "cubic"}}]}})",
               "/shapes/0/metaballs/balls/0/keys/interpolation: unknown interpolation 'cubic'");
   expectError(R"({"type": "implicit", "metaballs": {"balls": [{"center": [0, 0, 0], "radius": 1, "keys": {"center": [0, 1]}}]}})",
-              "/shapes/0/metaballs/balls/0/keys/center/0: expected a key [frame, value]");
+              "/shapes/0/metaballs/balls/0/keys/center/0: expected [frame, value]");
   // Nesting bombs stop at a depth limit instead of overflowing the stack.
   std::string deep = R"({"sphere": {"radius": 1}})";
   for (int i = 0; i < 80; ++i) deep = R"({"union": {"children": [)" + deep + "]}}";
