@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "geometry/mesh_error.h"
+#include "geometry/ply_scalar.h"
 
 namespace gt::geom::detail {
 namespace {
@@ -223,18 +224,10 @@ FileCounts prescanOff(const std::string& path) {
 
 namespace {
 
-// PLY scalar types and their sizes; both the classic and the sized names.
-int plyTypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
-}
-
 struct PlyProperty {
-  std::string name, type, countType;  // countType non-empty for lists
-  bool list() const { return !countType.empty(); }
+  std::string name;
+  PlyType type = PlyType::Invalid, countType = PlyType::Invalid;  // countType valid for lists
+  bool list() const { return countType != PlyType::Invalid; }
 };
 struct PlyElement {
   std::string name;
@@ -242,25 +235,6 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
   size_t headerLine = 0;  // of its "element" line, for messages
 };
-
-// Reads one binary PLY scalar as a double (handles byte order).
-double readPlyBinary(const unsigned char* p, const std::string& type, bool bigEndian) {
-  unsigned char b[8];
-  const int n = plyTypeSize(type);
-  for (int i = 0; i < n; ++i) b[i] = bigEndian ? p[n - 1 - i] : p[i];
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return double(v);
-  };
-  if (type == "char" || type == "int8") return as(int8_t());
-  if (type == "uchar" || type == "uint8") return as(uint8_t());
-  if (type == "short" || type == "int16") return as(int16_t());
-  if (type == "ushort" || type == "uint16") return as(uint16_t());
-  if (type == "int" || type == "int32") return as(int32_t());
-  if (type == "uint" || type == "uint32") return as(uint32_t());
-  if (type == "float" || type == "float32") return as(float());
-  return as(double());
-}
 
 // Checks the declared element counts against the body size before anything loops over
 // them. An element without properties takes no bytes per item, so no size check can
@@ -280,7 +254,7 @@ void checkPlyElementSizes(const std::string& path, const std::vector<PlyElement>
                                      " item(s) but has no properties");
     size_t minBytes = 0;
     for (const PlyProperty& p : e.properties)
-      minBytes += ascii ? 2 : size_t(plyTypeSize(p.list() ? p.countType : p.type));
+      minBytes += ascii ? 2 : plyTypeSize(p.list() ? p.countType : p.type);
     // Division, not multiplication: counts up to 2^63 would overflow.
     if (e.count > remaining / minBytes)
       failAt(path, e.headerLine, "header declares " + std::to_string(e.count) + " '" + e.name +
@@ -335,10 +309,10 @@ FileCounts prescanPly(const std::string& path) {
     } else if (key == "property") {
       if (elements.empty()) failAt(path, lineNo, "property before any element");
       PlyProperty prop;
-      if (toks.size() == 5 && toks[1] == "list" && plyTypeSize(toks[2]) && plyTypeSize(toks[3])) {
-        prop = {toks[4], toks[3], toks[2]};
-      } else if (toks.size() == 3 && plyTypeSize(toks[1])) {
-        prop = {toks[2], toks[1], ""};
+      if (toks.size() == 5 && toks[1] == "list" && plyTypeSize(plyType(toks[2])) && plyTypeSize(plyType(toks[3]))) {
+        prop = {toks[4], plyType(toks[3]), plyType(toks[2])};
+      } else if (toks.size() == 3 && plyTypeSize(plyType(toks[1]))) {
+        prop = {toks[2], plyType(toks[1]), PlyType::Invalid};
       } else {
         failAt(path, lineNo, "malformed property line '" + line + "'");
       }
@@ -382,7 +356,7 @@ FileCounts prescanPly(const std::string& path) {
   const PlyElement* current = nullptr;
   size_t item = 0;
   auto what = [&] { return current->name + " " + std::to_string(item); };
-  auto value = [&](const std::string& type) -> double {
+  auto value = [&](PlyType type) -> double {
     if (ascii) {
       std::string tok;
       if (!(body >> tok)) fail(path, "truncated: file ends in " + what());
@@ -390,9 +364,9 @@ FileCounts prescanPly(const std::string& path) {
       if (!parseNumber(tok, v)) fail(path, what() + ": cannot parse '" + tok + "' as a number");
       return v;
     }
-    const size_t n = size_t(plyTypeSize(type));
+    const size_t n = plyTypeSize(type);
     if (n > data.size() - pos) fail(path, "truncated: file ends in " + what());
-    const double v = readPlyBinary(&data[pos], type, bigEndian);
+    const double v = readPlyScalar(&data[pos], type, bigEndian);
     pos += n;
     return v;
   };
@@ -412,7 +386,7 @@ FileCounts prescanPly(const std::string& path) {
         const double n = value(prop.countType);
         if (!(n >= 0) || n != std::floor(n) || n > 1e6) fail(path, what() + ": invalid list length");
         // Binary: a list longer than the rest of the file fails now, not after reading it.
-        if (!ascii && n * plyTypeSize(prop.type) > double(data.size() - pos))
+        if (!ascii && n * double(plyTypeSize(prop.type)) > double(data.size() - pos))
           fail(path, "truncated: " + what() + " lists " + std::to_string(size_t(n)) +
                          " values but the file ends first");
         if (isFace && int(pi) == indexProp && n < 3)

@@ -12,71 +12,34 @@
 #include <sstream>
 
 #include "geometry/mesh_prescan.h"
+#include "geometry/ply_scalar.h"
 
 namespace gt::geom {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw MeshError(path + ": " + what); }
 
-enum class Type { I8, U8, I16, U16, I32, U32, F32, F64, Invalid };
+using detail::PlyType;
+using detail::plyType;
+using detail::plyTypeSize;
 
-Type typeOf(const std::string& t) {
-  if (t == "char" || t == "int8") return Type::I8;
-  if (t == "uchar" || t == "uint8") return Type::U8;
-  if (t == "short" || t == "int16") return Type::I16;
-  if (t == "ushort" || t == "uint16") return Type::U16;
-  if (t == "int" || t == "int32") return Type::I32;
-  if (t == "uint" || t == "uint32") return Type::U32;
-  if (t == "float" || t == "float32") return Type::F32;
-  if (t == "double" || t == "float64") return Type::F64;
-  return Type::Invalid;
-}
-size_t sizeOf(Type t) {
-  switch (t) {
-    case Type::I8: case Type::U8: return 1;
-    case Type::I16: case Type::U16: return 2;
-    case Type::I32: case Type::U32: case Type::F32: return 4;
-    case Type::F64: return 8;
-    default: return 0;
-  }
-}
 // Largest value of an unsigned/signed integer type: colours are normalised by it.
-double integerMax(Type t) {
+double integerMax(PlyType t) {
   switch (t) {
-    case Type::I8: return 127.0;
-    case Type::U8: return 255.0;
-    case Type::I16: return 32767.0;
-    case Type::U16: return 65535.0;
-    case Type::I32: return 2147483647.0;
-    case Type::U32: return 4294967295.0;
+    case PlyType::I8: return 127.0;
+    case PlyType::U8: return 255.0;
+    case PlyType::I16: return 32767.0;
+    case PlyType::U16: return 65535.0;
+    case PlyType::I32: return 2147483647.0;
+    case PlyType::U32: return 4294967295.0;
     default: return 0.0;  // floating point: already 0..1
-  }
-}
-
-double readBinary(const unsigned char* p, Type type, bool bigEndian) {
-  unsigned char b[8];
-  const size_t n = sizeOf(type);
-  for (size_t i = 0; i < n; ++i) b[i] = bigEndian ? p[n - 1 - i] : p[i];
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return double(v);
-  };
-  switch (type) {
-    case Type::I8: return as(int8_t());
-    case Type::U8: return as(uint8_t());
-    case Type::I16: return as(int16_t());
-    case Type::U16: return as(uint16_t());
-    case Type::I32: return as(int32_t());
-    case Type::U32: return as(uint32_t());
-    case Type::F32: return as(float());
-    default: return as(double());
   }
 }
 
 struct Property {
   std::string name;
-  Type type = Type::Invalid, countType = Type::Invalid;  // countType valid for lists
-  bool list() const { return countType != Type::Invalid; }
+  PlyType type = PlyType::Invalid, countType = PlyType::Invalid;  // countType valid for lists
+  bool list() const { return countType != PlyType::Invalid; }
 };
 struct Element {
   std::string name;
@@ -132,11 +95,11 @@ PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* 
       ls >> a;
       if (a == "list") {
         ls >> b >> c >> p.name;
-        p.countType = typeOf(b);
-        p.type = typeOf(c);
+        p.countType = plyType(b);
+        p.type = plyType(c);
       } else {
         ls >> p.name;
-        p.type = typeOf(a);
+        p.type = plyType(a);
       }
       elements.back().properties.push_back(p);
     }
@@ -182,14 +145,14 @@ PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* 
   if (hasColors) cloud.colors.resize(n);
 
   std::istringstream body(ascii ? std::string(data.begin() + pos, data.end()) : std::string());
-  auto value = [&](Type type) -> double {
+  auto value = [&](PlyType type) -> double {
     if (ascii) {
       std::string tok;
       body >> tok;
       return std::strtod(tok.c_str(), nullptr);
     }
-    const double v = readBinary(&data[pos], type, bigEndian);
-    pos += sizeOf(type);
+    const double v = detail::readPlyScalar(&data[pos], type, bigEndian);
+    pos += plyTypeSize(type);
     return v;
   };
   auto skipElement = [&](const Element& e) {
