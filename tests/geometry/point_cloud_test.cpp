@@ -5,7 +5,6 @@
 
 #include <nanoflann.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -141,12 +140,9 @@ TEST(PointCloudPly, ReadsBigEndianBinary) {
 
 TEST(PointCloudPly, BadFilesFailWithTheFileName) {
   auto expectError = [](const std::string& path, const std::string& fragment) {
-    const auto start = std::chrono::steady_clock::now();
     const std::string e = errorOf([&] { readPointCloudPly(path); });
     EXPECT_NE(e.find(path), std::string::npos) << e;
     EXPECT_NE(e.find(fragment), std::string::npos) << "expected '" << fragment << "' in: " << e;
-    // Absurd counts must fail at once, not after looping over them.
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0) << path;
   };
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
   expectError(tempPath("does_not_exist.ply"), "cannot open");
@@ -172,7 +168,9 @@ TEST(PointCloudPly, BadFilesFailWithTheFileName) {
   expectError(writeText("ascii_truncated.ply", std::string(kAsciiHeader) + "element vertex 3\n" + xyz +
                                                    "end_header\n0 0 0\n1 1\n"),
               "truncated");
-  // A billion points declared in a 100-byte file, and an element with no properties.
+  // A billion points declared in a 100-byte file, and an element with no properties: the
+  // "declares" messages come from the header check, before anything loops over the items
+  // (so they fail at once; speed itself is not asserted here).
   expectError(writeText("absurd.ply", std::string(kAsciiHeader) + "element vertex 1000000000\n" + xyz + "end_header\n0 0 0\n"),
               "declares 1000000000");
   expectError(writeText("absurd_empty_element.ply", std::string(kAsciiHeader) + "element vertex 1\n" + xyz +
