@@ -38,6 +38,12 @@ FilteredKernel filterKernel(double K, double a, double F0, double w0, const Jaco
 class PixelFilter {
  public:
   PixelFilter(double a, const Jacobian2& J, double sigma);
+  // No footprint: kernels pass unchanged (what PixelFilter(a, {}, 0) gives, without its checks).
+  static PixelFilter identity(double a) {
+    PixelFilter f;
+    f.a_ = a, f.nothing_ = true, f.beta_ = 1.0, f.S00_ = f.S11_ = 1.0;
+    return f;
+  }
   bool nothing() const { return nothing_; }  // zero footprint: kernels pass unchanged
   bool killsAll() const { return kill_; }    // non-finite or huge footprint: K' = 0
   double a() const { return a_; }            // filtered a'
@@ -49,8 +55,26 @@ class PixelFilter {
     const double q = beta_ * (mx * (T00_ * mx + T01_ * my) + my * (T10_ * mx + T11_ * my));
     kScale = amp_ * std::exp(-0.5 * q);
   }
+  // Energy (Eq. 9 with the primed parameters) of the filtered kernel of magnitude K and
+  // frequency (mx, my): K'^2 / (4 a'^2) (1 + damp e^{-2 pi F0'^2 / a'^2}). `damp` scales
+  // the cross term (solid slices: the average of cos 2 phase). 0 when killsAll().
+  double filteredEnergy(double K, double mx, double my, double damp = 1.0) const;
+  // The same averaged over w0 uniform on the circle, mu = F0 (cos w0, sin w0), in closed
+  // form: both terms are e^{-c - alpha cos 2w - gamma sin 2w}, whose average is
+  // e^{-c} I0(hypot(alpha, gamma)). Exact where a quadrature over w0 would not be.
+  double ringFilteredEnergy(double K, double F0, double damp = 1.0) const;
+
+  // apply() as two matrices: u = M mu and q = mu^T Q mu (M = beta Sigma_FG, Q = beta T),
+  // for evaluators that fold them into float lanes (kernel_lanes.h).
+  struct Matrices {
+    double m00, m01, m11, q00, q01, q10, q11, amp;
+  };
+  Matrices matrices() const {
+    return {beta_ * S00_, beta_ * S01_, beta_ * S11_, beta_ * T00_, beta_ * T01_, beta_ * T10_, beta_ * T11_, amp_};
+  }
 
  private:
+  PixelFilter() = default;
   bool nothing_ = false, kill_ = false;
   double a_ = 0, beta_ = 0, amp_ = 1;
   double S00_ = 0, S01_ = 0, S11_ = 0, T00_ = 0, T01_ = 0, T10_ = 0, T11_ = 0;

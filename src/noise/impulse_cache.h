@@ -1,0 +1,163 @@
+// Impulse caching for surface and solid noise. A cell's impulses are a pure function of
+// its seed (Sec. 4), so they are generated once into struct-of-arrays records and reused
+// by the following points: consecutive hits of a tile share most of their cells.
+//
+// Two thread-local levels, both bounded:
+//   CellCache      (layer, cell) -> the cell's impulses; direct-mapped table over a fixed
+//                  arena, emptied whole when the arena fills.
+//   Neighbourhood  the impulses of a box of cells concatenated (slots direct-mapped
+//                  by layer and box), so a point's candidates sit in
+//                  contiguous arrays for the vector loops. Rebuilt from CellCache only
+//                  when the box changes.
+// Values never depend on the caches' state: a record is what generation would give, and
+// a point's candidates are visited in the same (cell, draw) order whatever is cached.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace gabor::detail {
+
+// Fields of an impulse record. Ci..Ck: the cell's integer coordinates (as floats);
+// Ux..Uz: position in the cell, [0, 1); WK: weight times K; F0: frequency; O1..O3:
+// orientation (a 3D unit direction, or cos w0, sin w0).
+enum Field : unsigned { kCi, kCj, kCk, kUx, kUy, kUz, kWK, kF0, kO1, kO2, kO3, kFieldCount };
+constexpr unsigned kCellFields = kFieldCount - kUx;  // what a cell's generator writes
+
+// Where a generator writes a cell's impulses, straight into the cache's arena: field k
+// (from kUx) of impulse m at data[(k - kUx) * stride + m].
+struct CellSink {
+  float* data;
+  std::size_t stride;
+  void put(std::size_t m, float ux, float uy, float uz, float wK, float F0, float o1, float o2, float o3) const {
+    const float v[kCellFields] = {ux, uy, uz, wK, F0, o1, o2, o3};
+    for (unsigned k = 0; k < kCellFields; ++k) data[k * stride + m] = v[k];
+  }
+};
+
+// A cell's impulses: field k (from kUx) of impulse m at data[(k - kUx) * stride + m].
+// stride is count rounded up to kChunk, so copies move whole 16-float chunks.
+constexpr std::size_t kChunk = 16;
+struct CellImpulses {
+  const float* data;
+  std::size_t count, stride;
+};
+
+// A fresh id per noise layer (never reused): the caches' keys.
+uint64_t newLayerId();
+
+class CellCache {
+ public:
+  // Sized for a scene's working set (random bounce hits too), not just a tile's: a miss
+  // regenerates a cell, which costs far more than a trip to L3.
+  static constexpr unsigned kSlots = 1u << 16;           // direct-mapped entries (2.5 MiB)
+  static constexpr std::size_t kArenaFloats = 1u << 21;  // 8 MiB of records, ~260k impulses
+
+  CellCache();
+  // The impulses of cell (i, j, k) of layer `id`. On a miss `gen(reserve)` generates
+  // them: it draws the count n, calls reserve(n) for a CellSink and fills it.
+  template <class Gen>
+  CellImpulses get(uint64_t id, int32_t i, int32_t j, int32_t k, Gen&& gen) {
+    Entry& e = table_[slot(id, i, j, k)];
+    if (e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k) {
+      ++hits_;
+      return {arena_.data() + e.begin, e.count, strideOf(e.count)};
+    }
+    ++misses_;
+    CellImpulses out{nullptr, 0, 0};
+    gen([&](std::size_t n) {
+      out = allocate(e, id, i, j, k, n);
+      return CellSink{const_cast<float*>(out.data), out.stride};
+    });
+    return out;
+  }
+  uint64_t hits() const { return hits_; }
+  uint64_t misses() const { return misses_; }
+
+ private:
+  struct Entry {
+    uint64_t id = 0;
+    int32_t i = 0, j = 0, k = 0;
+    uint32_t epoch = 0;  // valid only when equal to the cache's epoch
+    uint32_t begin = 0, count = 0;
+  };
+  static std::size_t strideOf(std::size_t n) { return (n + kChunk - 1) / kChunk * kChunk; }
+  // Neighbouring cells get neighbouring entries (8x8x8 blocks of cells in 512 consecutive
+  // entries), so a box's lookups touch few cache lines; blocks are spread by a hash.
+  static unsigned slot(uint64_t id, int32_t i, int32_t j, int32_t k) {
+    const unsigned local = (uint32_t(i) & 7u) | ((uint32_t(j) & 7u) << 3) | ((uint32_t(k) & 7u) << 6);
+    uint64_t h = id * 0x9E3779B97F4A7C15ull;
+    h ^= uint64_t(uint32_t(i) >> 3) * 0xC2B2AE3D27D4EB4Full;
+    h ^= uint64_t(uint32_t(j) >> 3) * 0x165667B19E3779F9ull;
+    h ^= uint64_t(uint32_t(k) >> 3) * 0x27D4EB2F165667C5ull;
+    return ((unsigned(h >> 40) << 9) | local) & (kSlots - 1);
+  }
+  CellImpulses allocate(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n);
+
+  std::vector<Entry> table_;
+  std::vector<float> arena_, overflow_;
+  std::size_t used_ = 0;
+  uint32_t epoch_ = 1;
+  uint64_t hits_ = 0, misses_ = 0;
+};
+
+CellCache& threadCellCache();
+
+// The candidates of a box of cells, visited z-major, then y, then x (the order of the
+// reference evaluators), each cell's impulses in draw order.
+struct Neighbourhood {
+  static constexpr std::size_t kPad = 16;  // vector loops and chunk copies may touch this far past n
+  uint64_t id = 0;
+  int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+  bool valid = false;
+  std::size_t n = 0;
+  std::vector<float> f[kFieldCount];
+  const float* field(unsigned k) const { return f[k].data(); }
+};
+
+// The thread's neighbourhood slot for box `lo` of layer `id` (it may hold another box):
+// direct-mapped by (layer, box), so the coherent camera hits of a tile keep their box
+// while incoherent bounce hits of the same layer land in other slots.
+Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3]);
+
+// The neighbourhood of box [lo, hi] of layer `id`, rebuilt when the slot holds another
+// box; `gen(i, j, k, reserve)` generates a cell (see CellCache::get). Only the first `fields` cell fields
+// (from kUx) are copied: a layer with a fixed orientation needs no O1..O3.
+template <class Gen>
+const Neighbourhood& neighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3], unsigned fields, Gen&& gen) {
+  Neighbourhood& h = threadNeighbourhood(id, lo);
+  if (h.valid && h.id == id && h.lo[0] == lo[0] && h.lo[1] == lo[1] && h.lo[2] == lo[2] && h.hi[0] == hi[0] &&
+      h.hi[1] == hi[1] && h.hi[2] == hi[2])
+    return h;
+  CellCache& cache = threadCellCache();
+  h.valid = false;
+  h.n = 0;
+  for (int32_t k = lo[2]; k <= hi[2]; ++k)
+    for (int32_t j = lo[1]; j <= hi[1]; ++j)
+      for (int32_t i = lo[0]; i <= hi[0]; ++i) {
+        const CellImpulses c = cache.get(id, i, j, k, [&](auto&& reserve) { gen(i, j, k, reserve); });
+        const std::size_t n0 = h.n, n1 = n0 + c.count;
+        if (h.f[0].size() < n1 + Neighbourhood::kPad)
+          for (auto& v : h.f) v.resize(2 * (n1 + Neighbourhood::kPad), 0.0f);
+        // Whole chunks: the tail past n1 is overwritten by the next cell or is padding.
+        const float cell[3] = {float(i), float(j), float(k)};
+        for (unsigned a = 0; a < 3; ++a) {
+          float* dst = h.f[kCi + a].data() + n0;
+          for (std::size_t m = 0; m < c.count; m += kChunk)
+            for (std::size_t q = 0; q < kChunk; ++q) dst[m + q] = cell[a];
+        }
+        for (unsigned fld = 0; fld < fields; ++fld) {
+          const float* src = c.data + fld * c.stride;
+          float* dst = h.f[kUx + fld].data() + n0;
+          for (std::size_t m = 0; m < c.count; m += kChunk) std::memcpy(dst + m, src + m, kChunk * sizeof(float));
+        }
+        h.n = n1;
+      }
+  h.id = id;
+  for (int a = 0; a < 3; ++a) h.lo[a] = lo[a], h.hi[a] = hi[a];
+  h.valid = true;
+  return h;
+}
+
+}  // namespace gabor::detail

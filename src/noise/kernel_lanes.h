@@ -1,0 +1,200 @@
+// The per-impulse arithmetic of surface and solid noise, one lane at a time: the scalar
+// twin of kernel_loops.cpp. The reference evaluators call these functions impulse by
+// impulse; kernel_loops.cpp calls the very same inline functions inside loops that GCC
+// vectorises (cloned for AVX-512, AVX2 and SSE2, chosen at run time). Only +, *, /,
+// sqrt, comparisons and selects (fast_math.h), compiled with -ffp-contract=off: every
+// path gives the same bits, so a vectorised sum equals the scalar one exactly.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "noise/fast_math.h"
+#include "noise/filter.h"
+
+namespace gabor::lanes {
+
+constexpr float kTwoPi = 6.28318530717958648f;
+
+// How a surface impulse is oriented in the tangent plane (the O1..O3 fields of its record).
+enum Orient : int {
+  kFixedW0 = 0,   // anisotropic: w0 from the layer, measured from t
+  kRandomW0 = 1,  // sector: (cos w0, sin w0) drawn per impulse
+  kDir3 = 2,      // isotropic: a random 3D unit direction, projected onto the plane
+};
+
+// Eq. 20-23 per kernel in float: the footprint part (PixelFilter) folded into a 2x2 map
+// for the frequency and a quadratic form for the amplitude, so each kernel costs a few
+// multiplies and one exp. u = M mu, K'/K = amp exp(-q / 2), q = mu^T Q mu.
+struct FloatFilter {
+  float m00 = 1, m01 = 0, m11 = 1;
+  float q00 = 0, q01 = 0, q10 = 0, q11 = 0;
+  float amp = 1;
+  float piA2 = 0;  // pi a'^2 of the filtered kernels
+  static FloatFilter from(const PixelFilter& f) {
+    FloatFilter r;
+    const PixelFilter::Matrices m = f.matrices();
+    r.m00 = float(m.m00), r.m01 = float(m.m01), r.m11 = float(m.m11);
+    r.q00 = float(m.q00), r.q01 = float(m.q01), r.q10 = float(m.q10), r.q11 = float(m.q11);
+    r.amp = float(m.amp);
+    r.piA2 = float(M_PI * f.a() * f.a());
+    return r;
+  }
+  // Filtered frequency (cycles per unit) and amplitude factor of a kernel of frequency mu.
+  void apply(float mx, float my, float& ux, float& uy, float& kScale) const {
+    ux = m00 * mx + m01 * my;
+    uy = m01 * mx + m11 * my;
+    const float q = mx * (q00 * mx + q01 * my) + my * (q10 * mx + q11 * my);
+    kScale = amp * fastmath::expNonPositive(-0.5f * q);
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// Setup-free surface noise (Sec. 5.1). Per layer and point:
+struct SurfaceFrame {
+  float pc[3];            // the point in cell units
+  float cell, r, r2, invR, invR2;
+  float n[3], t[3], b[3]; // orthonormal frame at the point, b = n x t
+  float fixedCos, fixedSin;
+  float piA2;             // pi a^2 (the layer's, unfiltered)
+  float window;           // 1: the fast mode's C1 window (1 - d^2/r^2)^2, 0: none (a float:
+                          // a bool field stops GCC vectorising the loops)
+  FloatFilter filter;
+};
+
+// An impulse at cell (ci, cj, ck) + (ux, uy, uz) (cell units) relative to the point:
+// height h over the tangent plane, tangent coordinates (u, v), d2 = u^2 + v^2. Accepted
+// when inside the cylinder of radius r and half-height r along n.
+inline bool surfaceOffsets(const SurfaceFrame& F, float ci, float cj, float ck, float ux, float uy, float uz,
+                           float& h, float& u, float& v, float& d2) {
+  const float dx = F.cell * ((ci - F.pc[0]) + ux);
+  const float dy = F.cell * ((cj - F.pc[1]) + uy);
+  const float dz = F.cell * ((ck - F.pc[2]) + uz);
+  h = dx * F.n[0] + dy * F.n[1] + dz * F.n[2];
+  u = dx * F.t[0] + dy * F.t[1] + dz * F.t[2];
+  v = dx * F.b[0] + dy * F.b[1] + dz * F.b[2];
+  d2 = u * u + v * v;
+  return (std::abs(h) < F.r) & (d2 < F.r2);  // & not &&: no branch in the vector loop
+}
+
+// The kernel's direction (cos w, sin w) in the frame (t, b).
+template <int kOrient>
+inline void surfaceDirection(const SurfaceFrame& F, float o1, float o2, float o3, float& cw, float& sw) {
+  if constexpr (kOrient == kFixedW0) {
+    cw = F.fixedCos;
+    sw = F.fixedSin;
+  } else if constexpr (kOrient == kRandomW0) {
+    cw = o1;
+    sw = o2;
+  } else {
+    // A random 3D direction projected onto the plane: continuous in n, no frame seams.
+    const float a1 = o1 * F.t[0] + o2 * F.t[1] + o3 * F.t[2];
+    const float a2 = o1 * F.b[0] + o2 * F.b[1] + o3 * F.b[2];
+    const float len = std::sqrt(a1 * a1 + a2 * a2);
+    const bool ok = len > 1e-12f;
+    const float inv = 1.0f / (ok ? len : 1.0f);
+    cw = ok ? a1 * inv : 1.0f;
+    sw = ok ? a2 * inv : 0.0f;
+  }
+}
+
+// One kernel of Eq. 6 at p - q (tangent coordinates (-u, -v)), weighted by w K (wK) and
+// by 1 - |h| / r; filtered by Eq. 22-23 when kFiltered; the C1 window in the fast mode.
+// Gradient (when kGrad) along (t, b), world units.
+template <int kOrient, bool kFiltered, bool kGrad>
+inline void surfaceTerm(const SurfaceFrame& F, float h, float u, float v, float d2, float wK, float F0, float o1,
+                        float o2, float o3, float& val, float& gt, float& gb) {
+  float cw, sw;
+  surfaceDirection<kOrient>(F, o1, o2, o3, cw, sw);
+  const float mx = F0 * cw, my = F0 * sw;
+  float K = wK, fx, fy, piA2 = F.piA2;
+  if constexpr (kFiltered) {
+    float ux, uy, kScale;
+    F.filter.apply(mx, my, ux, uy, kScale);
+    K = wK * kScale;
+    fx = kTwoPi * ux;
+    fy = kTwoPi * uy;
+    piA2 = F.filter.piA2;
+  } else {
+    fx = kTwoPi * mx;
+    fy = kTwoPi * my;
+  }
+  const float dx = -u, dy = -v;
+  float sn, cs;
+  fastmath::sinCos(fx * dx + fy * dy, sn, cs);
+  const float amp = K * (1.0f - std::abs(h) * F.invR);
+  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
+  const float tt = 1.0f - d2 * F.invR2;
+  const float win = F.window != 0.0f ? tt * tt : 1.0f;
+  const float dwin = F.window != 0.0f ? -2.0f * tt * F.invR2 : 0.0f;
+  val = e * cs * win;
+  if constexpr (kGrad) {
+    const float radial = -2.0f * piA2 * cs * win + 2.0f * cs * dwin;
+    gt = e * (radial * dx - sn * fx * win);
+    gb = e * (radial * dy - sn * fy * win);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Solid noise (3D kernels g(x) = K e^{-pi a^2 |x|^2} cos(2 pi F0 d.x)). Per layer and point:
+struct SolidFrame {
+  float pc[3];  // the point in cell units
+  float cell, r2, invR2, piA2;
+  float window;  // 1 or 0, as in SurfaceFrame
+  float n[3], t[3], b[3];  // slice mode: the tangent frame at the point
+  FloatFilter filter;      // slice mode
+};
+
+// d = p - q in world units; accepted inside the sphere of radius r.
+inline bool solidOffsets(const SolidFrame& F, float ci, float cj, float ck, float ux, float uy, float uz, float& dx,
+                         float& dy, float& dz, float& d2) {
+  dx = F.cell * ((F.pc[0] - ci) - ux);
+  dy = F.cell * ((F.pc[1] - cj) - uy);
+  dz = F.cell * ((F.pc[2] - ck) - uz);
+  d2 = dx * dx + dy * dy + dz * dz;
+  return d2 < F.r2;
+}
+
+enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2 };
+
+// Value (and 3D gradient) of one 3D kernel with direction (Dx, Dy, Dz), or, in slice
+// mode, the filtered restriction of the kernel to the tangent plane through p: amplitude
+// K e^{-pi a^2 h^2}, in-plane frequency F0 (D.t, D.b), phase 2 pi F0 (D.n) h, filtered by
+// Eq. 22-23.
+template <int kMode>
+inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d2, float wK, float F0, float Dx,
+                      float Dy, float Dz, float& val, float& gx, float& gy, float& gz) {
+  const float tt = 1.0f - d2 * F.invR2;
+  const float win = F.window != 0.0f ? tt * tt : 1.0f;
+  if constexpr (kMode == kSolidSlice) {
+    const float h = dx * F.n[0] + dy * F.n[1] + dz * F.n[2];
+    const float ex = dx * F.t[0] + dy * F.t[1] + dz * F.t[2];
+    const float ey = dx * F.b[0] + dy * F.b[1] + dz * F.b[2];
+    const float mt = Dx * F.t[0] + Dy * F.t[1] + Dz * F.t[2];
+    const float mb = Dx * F.b[0] + Dy * F.b[1] + Dz * F.b[2];
+    const float mn = Dx * F.n[0] + Dy * F.n[1] + Dz * F.n[2];
+    const float phase0 = kTwoPi * F0 * mn * h;
+    const float K2 = wK * fastmath::expNonPositive(-F.piA2 * h * h);
+    float ux, uy, kScale;
+    F.filter.apply(F0 * mt, F0 * mb, ux, uy, kScale);
+    const float fx = kTwoPi * ux, fy = kTwoPi * uy;
+    float sn, cs;
+    fastmath::sinCos(fx * ex + fy * ey + phase0, sn, cs);
+    val = K2 * kScale * fastmath::expNonPositive(-F.filter.piA2 * (ex * ex + ey * ey)) * cs * win;
+  } else {
+    const float w2pi = kTwoPi * F0;
+    const float fx = w2pi * Dx, fy = w2pi * Dy, fz = w2pi * Dz;
+    float sn, cs;
+    fastmath::sinCos(fx * dx + fy * dy + fz * dz, sn, cs);
+    const float e = wK * fastmath::expNonPositive(-F.piA2 * d2);
+    val = e * cs * win;
+    if constexpr (kMode == kSolidGrad) {
+      const float dwin = F.window != 0.0f ? -2.0f * tt * F.invR2 : 0.0f;
+      const float radial = -2.0f * F.piA2 * cs * win + 2.0f * cs * dwin;
+      gx = e * (radial * dx - sn * fx * win);
+      gy = e * (radial * dy - sn * fy * win);
+      gz = e * (radial * dz - sn * fz * win);
+    }
+  }
+}
+
+}  // namespace gabor::lanes

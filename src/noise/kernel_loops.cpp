@@ -1,0 +1,255 @@
+#include "noise/kernel_loops.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define GT_X86 1
+#endif
+
+namespace gabor::detail {
+namespace {
+
+using namespace lanes;
+
+#if GT_X86
+// Every arithmetic loop is cloned per instruction set; GCC picks the clone at load time.
+#define GT_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define GT_CLONES
+#endif
+#define GT_INLINE inline __attribute__((always_inline))
+
+// The loops run in whole blocks of 16 lanes (an AVX-512 register, two AVX2 ones): no
+// scalar epilogue, whose branchy sin/cos would cost as much as the vector body. The lanes
+// past the count compute on padding (LaneScratch and Neighbourhood keep kPad floats of
+// room) and are never summed.
+constexpr std::size_t kLanes = 16;
+static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
+
+// ---- pass 2: compaction ---------------------------------------------------------------
+// Copies src[a][i] for every i with keep[i] != 0, in order, to dst[a][0..m); returns m.
+// dst arrays need n + 16 floats of room: the vector versions store whole registers.
+std::size_t compactScalar(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
+                          float* const* dst) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (unsigned a = 0; a < arrays; ++a) dst[a][m] = src[a][i];  // always write, advance if kept
+    m += keep[i] ? 1 : 0;
+  }
+  return m;
+}
+
+#if GT_X86
+__attribute__((target("avx512f")))
+std::size_t compactAvx512(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
+                          float* const* dst) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+    const __m512i k = _mm512_maskz_loadu_epi32(live, keep + i);
+    const __mmask16 mask = _mm512_mask_cmpneq_epi32_mask(live, k, _mm512_setzero_si512());
+    for (unsigned a = 0; a < arrays; ++a)
+      _mm512_mask_compressstoreu_ps(dst[a] + m, mask, _mm512_maskz_loadu_ps(live, src[a] + i));
+    m += unsigned(__builtin_popcount(unsigned(mask)));
+  }
+  return m;
+}
+
+// Left-pack by an 8-lane permutation looked up from the comparison mask.
+struct LeftPackTable {
+  alignas(32) uint32_t perm[256][8];
+  LeftPackTable() {
+    for (unsigned mask = 0; mask < 256; ++mask) {
+      unsigned k = 0;
+      for (unsigned lane = 0; lane < 8; ++lane)
+        if (mask & (1u << lane)) perm[mask][k++] = lane;
+      for (; k < 8; ++k) perm[mask][k] = 0;
+    }
+  }
+};
+const LeftPackTable kLeftPack;
+
+__attribute__((target("avx2,popcnt")))
+std::size_t compactAvx2(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
+                        float* const* dst) {
+  std::size_t m = 0, i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keep + i));
+    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(k)));  // sign bit of -1
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+    for (unsigned a = 0; a < arrays; ++a)
+      _mm256_storeu_ps(dst[a] + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(src[a] + i), perm));
+    m += unsigned(__builtin_popcount(mask));
+  }
+  for (; i < n; ++i) {
+    for (unsigned a = 0; a < arrays; ++a) dst[a][m] = src[a][i];
+    m += keep[i] ? 1 : 0;
+  }
+  return m;
+}
+
+enum class Isa { kSse2, kAvx2, kAvx512 };
+const Isa kIsa = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")
+                     ? Isa::kAvx512
+                 : __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? Isa::kAvx2
+                                                                                    : Isa::kSse2;
+#endif
+
+std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
+                    float* const* dst) {
+#if GT_X86
+  if (kIsa == Isa::kAvx512) return compactAvx512(n, keep, arrays, src, dst);
+  if (kIsa == Isa::kAvx2) return compactAvx2(n, keep, arrays, src, dst);
+#endif
+  return compactScalar(n, keep, arrays, src, dst);
+}
+
+// ---- surface noise ----------------------------------------------------------------------
+GT_CLONES
+void surfaceCullLoop(const SurfaceFrame& frame, std::size_t n, const float* __restrict ci,
+                     const float* __restrict cj, const float* __restrict ck, const float* __restrict ux,
+                     const float* __restrict uy, const float* __restrict uz, float* __restrict h,
+                     float* __restrict u, float* __restrict v, float* __restrict d2, int32_t* __restrict keep) {
+  const SurfaceFrame F = frame;  // a local copy: the stores cannot alias it
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i)
+      keep[i] = surfaceOffsets(F, ci[i], cj[i], ck[i], ux[i], uy[i], uz[i], h[i], u[i], v[i], d2[i]) ? -1 : 0;
+}
+
+template <int kOrient, bool kFiltered, bool kGrad>
+GT_INLINE void surfaceTermsLoop(const SurfaceFrame& F, std::size_t m, const float* __restrict h,
+                                const float* __restrict u, const float* __restrict v, const float* __restrict d2,
+                                const float* __restrict wK, const float* __restrict F0, const float* __restrict o1,
+                                const float* __restrict o2, const float* __restrict o3, float* __restrict val,
+                                float* __restrict gt, float* __restrict gb) {
+  for (std::size_t i0 = 0; i0 < m; i0 += kLanes)
+  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
+    float a, b = 0.0f, c = 0.0f;
+    surfaceTerm<kOrient, kFiltered, kGrad>(F, h[i], u[i], v[i], d2[i], wK[i], F0[i], o1[i], o2[i], o3[i], a, b, c);
+    val[i] = a;
+    if constexpr (kGrad) {
+      gt[i] = b;
+      gb[i] = c;
+    }
+  }
+}
+
+GT_CLONES
+void surfaceTermsDispatch(const SurfaceFrame& frame, int orient, bool filtered, bool grad, std::size_t m,
+                          float* const* in, float* val, float* gt, float* gb) {
+  const SurfaceFrame F = frame;
+#define GT_SURFACE(O, FI, G)                                                                                \
+  if (orient == O && filtered == FI && grad == G)                                                           \
+    return surfaceTermsLoop<O, FI, G>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, \
+                                      gt, gb);
+  GT_SURFACE(kFixedW0, false, false) GT_SURFACE(kFixedW0, true, false)
+  GT_SURFACE(kFixedW0, false, true) GT_SURFACE(kFixedW0, true, true)
+  GT_SURFACE(kRandomW0, false, false) GT_SURFACE(kRandomW0, true, false)
+  GT_SURFACE(kRandomW0, false, true) GT_SURFACE(kRandomW0, true, true)
+  GT_SURFACE(kDir3, false, false) GT_SURFACE(kDir3, true, false)
+  GT_SURFACE(kDir3, false, true) GT_SURFACE(kDir3, true, true)
+#undef GT_SURFACE
+}
+
+// ---- solid noise ------------------------------------------------------------------------
+GT_CLONES
+void solidCullLoop(const SolidFrame& frame, std::size_t n, const float* __restrict ci, const float* __restrict cj,
+                   const float* __restrict ck, const float* __restrict ux, const float* __restrict uy,
+                   const float* __restrict uz, float* __restrict dx, float* __restrict dy, float* __restrict dz,
+                   float* __restrict d2, int32_t* __restrict keep) {
+  const SolidFrame F = frame;
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i)
+      keep[i] = solidOffsets(F, ci[i], cj[i], ck[i], ux[i], uy[i], uz[i], dx[i], dy[i], dz[i], d2[i]) ? -1 : 0;
+}
+
+template <int kMode>
+GT_INLINE void solidTermsLoop(const SolidFrame& F, std::size_t m, const float* __restrict dx,
+                              const float* __restrict dy, const float* __restrict dz, const float* __restrict d2,
+                              const float* __restrict wK, const float* __restrict F0, const float* __restrict Dx,
+                              const float* __restrict Dy, const float* __restrict Dz, float* __restrict val,
+                              float* __restrict gx, float* __restrict gy, float* __restrict gz) {
+  for (std::size_t i0 = 0; i0 < m; i0 += kLanes)
+  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
+    float a, b = 0.0f, c = 0.0f, d = 0.0f;
+    solidTerm<kMode>(F, dx[i], dy[i], dz[i], d2[i], wK[i], F0[i], Dx[i], Dy[i], Dz[i], a, b, c, d);
+    val[i] = a;
+    if constexpr (kMode == kSolidGrad) {
+      gx[i] = b;
+      gy[i] = c;
+      gz[i] = d;
+    }
+  }
+}
+
+GT_CLONES
+void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float* const* in, float* val, float* gx,
+                        float* gy, float* gz) {
+  const SolidFrame F = frame;
+  if (mode == kSolidValue)
+    solidTermsLoop<kSolidValue>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
+  else if (mode == kSolidGrad)
+    solidTermsLoop<kSolidGrad>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
+  else
+    solidTermsLoop<kSolidSlice>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
+}
+
+}  // namespace
+
+void LaneScratch::reserve(std::size_t n) {
+  const std::size_t need = n + Neighbourhood::kPad;
+  if (keep.size() >= need) return;
+  const std::size_t cap = 2 * need;
+  for (auto& v : all) v.resize(cap);
+  keep.resize(cap);
+  for (auto& v : dense) v.resize(cap);
+  for (auto* v : {&val, &g0, &g1, &g2}) v->resize(cap);
+}
+
+LaneScratch& threadLaneScratch() {
+  thread_local LaneScratch s;
+  return s;
+}
+
+const char* simdTarget() {
+#if GT_X86
+  return kIsa == Isa::kAvx512 ? "avx512" : kIsa == Isa::kAvx2 ? "avx2" : "sse2";
+#else
+  return "scalar";
+#endif
+}
+
+std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, bool grad, const Neighbourhood& nb,
+                         LaneScratch& s) {
+  const std::size_t n = nb.n;
+  s.reserve(n);
+  surfaceCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
+                  s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
+  // Fixed orientations need no per-impulse direction: fewer arrays to move.
+  const unsigned arrays = orient == kFixedW0 ? 6u : orient == kRandomW0 ? 8u : 9u;
+  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
+                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
+                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  float* dst[LaneScratch::kArrays];
+  for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
+  const std::size_t m = compact(n, s.keep.data(), arrays, src, dst);
+  surfaceTermsDispatch(F, orient, filtered, grad, m, dst, s.val.data(), s.g0.data(), s.g1.data());
+  return m;
+}
+
+std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s) {
+  const std::size_t n = nb.n;
+  s.reserve(n);
+  solidCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
+                s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
+  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
+                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
+                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  float* dst[LaneScratch::kArrays];
+  for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
+  const std::size_t m = compact(n, s.keep.data(), LaneScratch::kArrays, src, dst);
+  solidTermsDispatch(F, mode, m, dst, s.val.data(), s.g0.data(), s.g1.data(), s.g2.data());
+  return m;
+}
+
+}  // namespace gabor::detail

@@ -1,0 +1,42 @@
+// The vector loops of surface and solid noise: the one place where SIMD lives. Each loop
+// applies a kernel_lanes.h function (the scalar twin that documents it) to arrays, in
+// three passes per layer and point:
+//   1. offsets and the cull test for every candidate of the neighbourhood;
+//   2. compaction of the accepted candidates (AVX-512 compress, AVX2 permute, or scalar);
+//   3. kernel terms (Eq. 6, filtered by Eq. 20-23) of the accepted ones only.
+// Cloned for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64 and chosen
+// at run time; all clones give the same bits (no FP contraction), as does the scalar twin.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "noise/impulse_cache.h"
+#include "noise/kernel_lanes.h"
+
+namespace gabor::detail {
+
+// Per-thread work arrays of the three passes (sized on demand, never shrunk).
+struct LaneScratch {
+  enum : unsigned { kA, kB, kC, kD, kWK, kF0, kO1, kO2, kO3, kArrays };
+  std::vector<float> all[4];        // pass 1: per candidate (h,u,v,d2 or dx,dy,dz,d2)
+  std::vector<int32_t> keep;        // pass 1: -1 accepted, 0 culled
+  std::vector<float> dense[kArrays];  // pass 2: accepted candidates, compacted
+  std::vector<float> val, g0, g1, g2;  // pass 3: terms
+  void reserve(std::size_t n);
+};
+LaneScratch& threadLaneScratch();
+
+// Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
+const char* simdTarget();
+
+// Surface noise: passes 1-3 for one layer at one point; leaves the terms (and, with
+// grad, their tangent-frame gradients) in s.val / s.g0 / s.g1 and returns their count.
+std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered, bool grad,
+                         const Neighbourhood& nb, LaneScratch& s);
+
+// Solid noise: the same for mode kSolidValue, kSolidGrad (s.g0..g2 = 3D gradient) or
+// kSolidSlice (the filtered slice).
+std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s);
+
+}  // namespace gabor::detail
