@@ -47,6 +47,47 @@ FilteredKernel filterKernel(double K, double a, double F0, double w0, const Jaco
   return {K * kScale, f.a(), std::hypot(ux, uy), (ux == 0.0 && uy == 0.0) ? w0 : std::atan2(uy, ux)};
 }
 
+namespace {
+// e^{-x} I0(x) for x >= 0, Abramowitz & Stegun 9.8.1-9.8.2 (relative error < 2e-7).
+double besselI0ScaledFast(double x) {
+  if (x <= 3.75) {
+    const double t = (x / 3.75) * (x / 3.75);
+    const double i0 =
+        1.0 + t * (3.5156229 + t * (3.0899424 + t * (1.2067492 + t * (0.2659732 + t * (0.0360768 + t * 0.0045813)))));
+    return i0 * std::exp(-x);
+  }
+  const double u = 3.75 / x;
+  const double p = 0.39894228 + u * (0.01328592 + u * (0.00225319 + u * (-0.00157565 + u * (0.00916281 +
+                   u * (-0.02057706 + u * (0.02635537 + u * (-0.01647633 + u * 0.00392377)))))));
+  return p / std::sqrt(x);
+}
+}  // namespace
+
+double PixelFilter::filteredEnergy(double K, double mx, double my, double damp) const {
+  if (kill_) return 0.0;
+  double ux, uy, kScale;
+  apply(mx, my, ux, uy, kScale);
+  const double Kp = K * kScale, a2 = a_ * a_;
+  return Kp * Kp / (4.0 * a2) * (1.0 + damp * std::exp(-2.0 * M_PI * (ux * ux + uy * uy) / a2));
+}
+
+double PixelFilter::ringFilteredEnergy(double K, double F0, double damp) const {
+  if (kill_) return 0.0;
+  // K'^2 = K^2 amp^2 e^{-q}, q = beta mu^T T mu; F0'^2 = |beta S mu|^2 = beta^2 mu^T S^2 mu.
+  // Each quadratic form in mu = F0 (cos w, sin w) is c + alpha cos 2w + gamma sin 2w.
+  const double f2 = F0 * F0, a2 = a_ * a_, kappa = 2.0 * M_PI / a2;
+  const double c1 = beta_ * f2 * 0.5 * (T00_ + T11_);
+  const double al1 = beta_ * f2 * 0.5 * (T00_ - T11_), ga1 = beta_ * f2 * 0.5 * (T01_ + T10_);
+  const double P00 = S00_ * S00_ + S01_ * S01_, P11 = S01_ * S01_ + S11_ * S11_, P01 = S01_ * (S00_ + S11_);
+  const double b2 = kappa * beta_ * beta_ * f2;
+  const double c2 = c1 + b2 * 0.5 * (P00 + P11);
+  const double al2 = al1 + b2 * 0.5 * (P00 - P11), ga2 = ga1 + b2 * P01;
+  const double R1 = std::hypot(al1, ga1), R2 = std::hypot(al2, ga2);
+  const double avg1 = std::exp(R1 - c1) * besselI0ScaledFast(R1);  // <e^{-q}>
+  const double avg2 = std::exp(R2 - c2) * besselI0ScaledFast(R2);  // <e^{-q - kappa F0'^2}>
+  return K * K * amp_ * amp_ / (4.0 * a2) * (avg1 + damp * avg2);
+}
+
 double filteredKernelEnergy(const FilteredKernel& k) {
   if (k.K == 0.0) return 0.0;
   return k.K * k.K / (4.0 * k.a * k.a) * (1.0 + std::exp(-2.0 * M_PI * k.F0 * k.F0 / (k.a * k.a)));

@@ -7,6 +7,8 @@
 
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
+#include "noise/impulse_cache.h"
+#include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
 #include "noise/spectrum.h"
@@ -98,6 +100,7 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.offset = layerOffset(params_.seed, k);
     L.fast = fast;
     L.window = fast && params_.window;
+    L.id = detail::newLayerId();
     const double lambda = double(lp.impulses) / (4.0 / 3.0 * M_PI * g.radius * g.radius * g.radius);
     const double mean = lambda * g.cellSize * g.cellSize * g.cellSize;  // 3 N / (4 pi) when cell = r
     const std::string at = "/layers/" + std::to_string(k) + "/impulses";
@@ -117,125 +120,147 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
 
 double GaborNoise3D::sigma() const { return std::sqrt(variance_); }
 
+namespace {
+
+// The draws of one impulse after its position (Sec. 4): weight, F0 when random, then the
+// direction: uniform on the sphere (isotropic), in the sector's zone, or fixed.
+template <class L>
+inline void drawKernel3(const L& layer, Prng& rng, float& wK, float& F0, float& Dx, float& Dy, float& Dz) {
+  const bool iso = layer.type == uint8_t(BandType::Isotropic), sector = layer.type == uint8_t(BandType::Sector);
+  const float uw = rng.uniform();
+  const float w = layer.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
+  wK = w * layer.K;
+  F0 = layer.F0range > 0.0f ? layer.F0min + layer.F0range * rng.uniform() : layer.F0min;
+  Dx = layer.dirX, Dy = layer.dirY, Dz = layer.dirZ;
+  if (iso || sector) {
+    float z, phi;
+    if (iso) {
+      z = 2.0f * rng.uniform() - 1.0f;
+      phi = kTwoPi * rng.uniform();
+    } else {
+      phi = layer.w0range > 0.0f ? layer.w0min + layer.w0range * rng.uniform() : layer.w0min;
+      z = layer.cosThRange > 0.0f ? layer.cosThMin + layer.cosThRange * rng.uniform() : layer.cosThMin;
+    }
+    const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    float sp, cp;
+    fastmath::sinCos(phi, sp, cp);
+    Dx = rho * cp, Dy = rho * sp, Dz = z;
+  }
+}
+
+template <class L>
+inline Prng cellGenerator3(const L& layer, int32_t i, int32_t j, int32_t k, unsigned& count) {
+  const uint32_t seed =
+      layer.period ? periodicSeed3(i, j, k, layer.period, layer.offset) : nonperiodicSeed3(i, j, k, layer.offset);
+  Prng rng(scrambleSeed(seed));
+  count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
+  return rng;
+}
+
+}  // namespace
+
 template <int kMode>
-float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma) const {
+float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma,
+                                 Evaluator evaluator) const {
   if (!isFinite(p)) {
     if (grad) *grad = Vec3{};
     return 0.0f;
   }
   Vec3 n{}, t{}, b{};
-  if constexpr (kMode == 2) {
-    detail::tangentFrame(*s, n, t, b);
-  }
+  if constexpr (kMode == lanes::kSolidSlice) detail::tangentFrame(*s, n, t, b);
   float total = 0.0f;
   Vec3 g{};
   for (const Layer& L : layers_) {
-    const bool iso = L.type == uint8_t(BandType::Isotropic);
-    const bool randomF0 = L.F0range > 0.0f, randomW0 = L.w0range > 0.0f, randomTh = L.cosThRange > 0.0f;
-    const unsigned after = 1u + (randomF0 ? 1u : 0u) + (iso ? 2u : (randomW0 ? 1u : 0u) + (randomTh ? 1u : 0u));
-    const uint32_t skipMul = Prng::multiplierPower(after);
-    const bool sector = L.type == uint8_t(BandType::Sector);
-    const float r2 = L.radius * L.radius, piA2 = float(M_PI) * L.a * L.a;
-    const float pc[3] = {p.x * L.invCell, p.y * L.invCell, p.z * L.invCell};
-    const int ci = int(std::floor(pc[0])), cj = int(std::floor(pc[1])), ck = int(std::floor(pc[2]));
-    // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
-    std::optional<PixelFilter> filter;  // no heap allocation on the per-pixel path
-    float ap2 = 0.0f;
-    if constexpr (kMode == 2) {
-      filter.emplace(L.a, *J, sigma);
-      if (filter->killsAll()) continue;
-      ap2 = float(M_PI * filter->a() * filter->a());
+    lanes::SolidFrame F{};
+    F.pc[0] = p.x * L.invCell, F.pc[1] = p.y * L.invCell, F.pc[2] = p.z * L.invCell;
+    F.cell = L.cell, F.r2 = L.radius * L.radius, F.invR2 = 1.0f / F.r2;
+    F.piA2 = float(M_PI) * L.a * L.a;
+    F.window = L.window ? 1.0f : 0.0f;
+    if constexpr (kMode == lanes::kSolidSlice) {
+      // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
+      const PixelFilter filter(L.a, *J, sigma);
+      if (filter.killsAll()) continue;
+      F.filter = lanes::FloatFilter::from(filter);
+      const Vec3 frame[3] = {n, t, b};
+      for (int a = 0; a < 3; ++a) {
+        float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
+        dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
+      }
     }
+    const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
     Sum8 sv, sx, sy, sz;
-    unsigned index = 0;
-    for (int k = ck - 1; k <= ck + 1; ++k)
-      for (int j = cj - 1; j <= cj + 1; ++j)
-        for (int i = ci - 1; i <= ci + 1; ++i) {
-          const uint32_t seed = L.period ? periodicSeed3(i, j, k, L.period, L.offset) : nonperiodicSeed3(i, j, k, L.offset);
-          Prng rng(scrambleSeed(seed));
-          const unsigned count = L.fast ? L.fixedCount : rng.poisson(L.expNegMean);
-          const float ox = pc[0] - float(i), oy = pc[1] - float(j), oz = pc[2] - float(k);
-          for (unsigned m = 0; m < count; ++m) {
-            // d = p - q, in world units.
-            const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
-            const Vec3 d = L.cell * Vec3{ox - ux, oy - uy, oz - uz};
-            const float d2 = dot(d, d);
-            if (d2 >= r2) {
-              rng.skip(skipMul);
-              continue;
+    if (evaluator == Evaluator::Cached) {
+      const int32_t lo[3] = {ci - 1, cj - 1, ck - 1}, hi[3] = {ci + 1, cj + 1, ck + 1};
+      const detail::Neighbourhood& nb =
+          detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
+            unsigned count;
+            Prng rng = cellGenerator3(L, i, j, k, count);
+            const detail::CellSink out = reserve(count);
+            for (unsigned m = 0; m < count; ++m) {
+              const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
+              float wK, F0, Dx, Dy, Dz;
+              drawKernel3(L, rng, wK, F0, Dx, Dy, Dz);
+              out.put(m, ux, uy, uz, wK, F0, Dx, Dy, Dz);
             }
-            const float uw = rng.uniform();
-            const float w = L.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
-            const float F0 = randomF0 ? L.F0min + L.F0range * rng.uniform() : L.F0min;
-            Vec3 dir{L.dirX, L.dirY, L.dirZ};
-            if (iso || sector) {
-              float z, phi;
-              if (iso) {
-                z = 2.0f * rng.uniform() - 1.0f;
-                phi = kTwoPi * rng.uniform();
-              } else {
-                phi = randomW0 ? L.w0min + L.w0range * rng.uniform() : L.w0min;
-                z = randomTh ? L.cosThMin + L.cosThRange * rng.uniform() : L.cosThMin;
+          });
+      detail::LaneScratch& ls = detail::threadLaneScratch();
+      const std::size_t m = detail::solidTerms(F, kMode, nb, ls);
+      sv.addAll(ls.val.data(), m);
+      if constexpr (kMode == lanes::kSolidGrad) {
+        sx.addAll(ls.g0.data(), m);
+        sy.addAll(ls.g1.data(), m);
+        sz.addAll(ls.g2.data(), m);
+      }
+    } else {
+      // Reference: the 27 cells' impulses generated afresh; culled ones skip their draws.
+      const bool iso = L.type == uint8_t(BandType::Isotropic);
+      const unsigned after = 1u + (L.F0range > 0.0f ? 1u : 0u) +
+                             (iso ? 2u : (L.w0range > 0.0f ? 1u : 0u) + (L.cosThRange > 0.0f ? 1u : 0u));
+      const uint32_t skipMul = Prng::multiplierPower(after);
+      unsigned index = 0;
+      for (int32_t k = ck - 1; k <= ck + 1; ++k)
+        for (int32_t j = cj - 1; j <= cj + 1; ++j)
+          for (int32_t i = ci - 1; i <= ci + 1; ++i) {
+            unsigned count;
+            Prng rng = cellGenerator3(L, i, j, k, count);
+            for (unsigned m = 0; m < count; ++m) {
+              const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
+              float dx, dy, dz, d2;
+              if (!lanes::solidOffsets(F, float(i), float(j), float(k), ux, uy, uz, dx, dy, dz, d2)) {
+                rng.skip(skipMul);
+                continue;
               }
-              const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-              float sp, cp;
-              fastmath::sinCos(phi, sp, cp);
-              dir = Vec3{rho * cp, rho * sp, z};
+              float wK, F0, Dx, Dy, Dz, val, gx = 0.0f, gy = 0.0f, gz = 0.0f;
+              drawKernel3(L, rng, wK, F0, Dx, Dy, Dz);
+              lanes::solidTerm<kMode>(F, dx, dy, dz, d2, wK, F0, Dx, Dy, Dz, val, gx, gy, gz);
+              sv.add(index, val);
+              sx.add(index, gx);
+              sy.add(index, gy);
+              sz.add(index, gz);
+              ++index;
             }
-            float win = 1.0f, dwin = 0.0f;
-            if (L.window) {
-              const float tt = 1.0f - d2 / r2;
-              win = tt * tt;
-              dwin = -2.0f * tt / r2;
-            }
-            if constexpr (kMode == 2) {
-              // Slice through the tangent plane: in-plane offset (dx, dy) of p from the
-              // kernel's centre, normal offset h; amplitude K e^{-pi a^2 h^2}, in-plane
-              // frequency F0 (dir.t, dir.b), phase 2 pi F0 (dir.n) h.
-              const float h = dot(d, n), dx = dot(d, t), dy = dot(d, b);
-              const float mt = dot(dir, t), mb = dot(dir, b);
-              const float phase0 = kTwoPi * F0 * dot(dir, n) * h;
-              const float K2 = L.K * fastmath::expNonPositive(-piA2 * h * h);
-              double ux, uy, kScale;
-              filter->apply(F0 * mt, F0 * mb, ux, uy, kScale);
-              const float fx = kTwoPi * float(ux), fy = kTwoPi * float(uy);
-              float sn, cs;
-              fastmath::sinCos(fx * dx + fy * dy + phase0, sn, cs);
-              sv.add(index, w * K2 * float(kScale) * fastmath::expNonPositive(-ap2 * (dx * dx + dy * dy)) * cs * win);
-            } else {
-              const Vec3 f = kTwoPi * F0 * dir;
-              float sn, cs;
-              fastmath::sinCos(dot(f, d), sn, cs);
-              const float e = w * L.K * fastmath::expNonPositive(-piA2 * d2);
-              sv.add(index, e * cs * win);
-              if constexpr (kMode == 1) {
-                const float radial = -2.0f * piA2 * cs * win + 2.0f * cs * dwin;
-                sx.add(index, e * (radial * d.x - sn * f.x * win));
-                sy.add(index, e * (radial * d.y - sn * f.y * win));
-                sz.add(index, e * (radial * d.z - sn * f.z * win));
-              }
-            }
-            ++index;
           }
-        }
+    }
     total += L.weight * sv.total();
-    if constexpr (kMode == 1) g = g + L.weight * Vec3{sx.total(), sy.total(), sz.total()};
+    if constexpr (kMode == lanes::kSolidGrad) g = g + L.weight * Vec3{sx.total(), sy.total(), sz.total()};
   }
   if (grad) *grad = g;
   return total;
 }
 
-float GaborNoise3D::evaluate(Vec3 p) const { return evaluateImpl<0>(p, nullptr, nullptr, nullptr, 0.0f); }
-
-float GaborNoise3D::evaluateGrad(Vec3 p, Vec3& gradient) const {
-  return evaluateImpl<1>(p, &gradient, nullptr, nullptr, 0.0f);
+float GaborNoise3D::evaluate(Vec3 p, Evaluator e) const {
+  return evaluateImpl<lanes::kSolidValue>(p, nullptr, nullptr, nullptr, 0.0f, e);
 }
 
-float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const {
-  if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluate(s.p);
+float GaborNoise3D::evaluateGrad(Vec3 p, Vec3& gradient, Evaluator e) const {
+  return evaluateImpl<lanes::kSolidGrad>(p, &gradient, nullptr, nullptr, 0.0f, e);
+}
+
+float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
+  if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluate(s.p, e);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
-  if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluate(s.p);
-  return evaluateImpl<2>(s.p, nullptr, &s, &J, sigma);
+  if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluate(s.p, e);
+  return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, &s, &J, sigma, e);
 }
 
 }  // namespace gabor
@@ -244,13 +269,9 @@ namespace gabor {
 namespace {
 
 // Energy of the filtered slice of one unit 3D kernel with direction d (see the header).
-double sliceEnergy(double a, double F0, Vec3 d, Vec3 n, Vec3 t, Vec3 b, const Jacobian2& J, double sigma) {
-  const double dt = dot(d, t), db = dot(d, b), dn = dot(d, n);
-  const double Ft = F0 * std::sqrt(dt * dt + db * db);
-  const FilteredKernel k = filterKernel(1.0, a, Ft, std::atan2(db, dt), J, sigma);
-  if (k.K == 0.0) return 0.0;
-  const double cross = std::exp(-2.0 * M_PI * F0 * F0 * dn * dn / (a * a)) * std::exp(-2.0 * M_PI * k.F0 * k.F0 / (k.a * k.a));
-  return k.K * k.K / (4.0 * k.a * k.a) * (1.0 + cross) / (a * std::sqrt(2.0));
+double sliceEnergy(const PixelFilter& filter, double a, double F0, Vec3 d, Vec3 n, Vec3 t, Vec3 b) {
+  const double damp = std::exp(-2.0 * M_PI * F0 * F0 * double(dot(d, n)) * dot(d, n) / (a * a));
+  return filter.filteredEnergy(1.0, F0 * dot(d, t), F0 * dot(d, b), damp) / (a * std::sqrt(2.0));
 }
 
 }  // namespace
@@ -260,28 +281,43 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   Vec3 n, t, b;
   detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  // Composite 8-point Gauss-Legendre nodes on [0, 1] in two pieces (as integrateRadius).
+  static constexpr double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                   0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+  static constexpr double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                   0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
   double v = 0.0;
   for (std::size_t k = 0; k < layers_.size(); ++k) {
     const Layer& L = layers_[k];
+    const PixelFilter filter(L.a, J, sigma);  // once per layer: Eq. 20-23's footprint part
+    if (filter.killsAll()) continue;
     const double lew2 = solidLambdaEW2(params_.layers[k], params_, k);
     double e = 0.0;
-    if (L.type == uint8_t(BandType::Isotropic) || L.type == uint8_t(BandType::Sector)) {
-      // Directions: a Fibonacci set over the band's zone (the whole sphere when
-      // isotropic), 48 points; F0 at 4 points of its range.
-      const bool iso = L.type == uint8_t(BandType::Isotropic);
+    if (L.type == uint8_t(BandType::Isotropic)) {
+      // Directions uniform on the sphere: z = d.n uniform on [-1, 1] (even integrand: [0, 1]),
+      // the in-plane azimuth uniform, whose average is the ring's closed form at F0 sqrt(1 - z^2).
+      for (int piece = 0; piece < 2; ++piece)
+        for (int q = 0; q < 8; ++q) {
+          const double z = 0.25 * (2 * piece + 1) + 0.25 * x8[q];
+          const double damp = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
+          e += 0.25 * w8[q] * filter.ringFilteredEnergy(1.0, L.F0min * std::sqrt(1.0 - z * z), damp);
+        }
+      e /= L.a * std::sqrt(2.0);
+    } else if (L.type == uint8_t(BandType::Sector)) {
+      // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.
       const int nd = 48, nf = L.F0range > 0.0f ? 4 : 1;
       for (int i = 0; i < nf; ++i) {
         const double F0 = L.F0min + (i + 0.5) / nf * L.F0range;
         for (int j = 0; j < nd; ++j) {
-          const double z = iso ? 1.0 - (2.0 * j + 1.0) / nd : L.cosThMin + (j + 0.5) / nd * L.cosThRange;
-          const double phi = iso ? j * 2.399963229728653 : L.w0min + std::fmod(j * 0.618033988749895, 1.0) * L.w0range;
+          const double z = L.cosThMin + (j + 0.5) / nd * L.cosThRange;
+          const double phi = L.w0min + std::fmod(j * 0.618033988749895, 1.0) * L.w0range;
           const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
           const Vec3 d{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)};
-          e += sliceEnergy(L.a, F0, d, n, t, b, J, sigma) / (nd * nf);
+          e += sliceEnergy(filter, L.a, F0, d, n, t, b) / (nd * nf);
         }
       }
     } else {
-      e = sliceEnergy(L.a, L.F0min, Vec3{L.dirX, L.dirY, L.dirZ}, n, t, b, J, sigma);
+      e = sliceEnergy(filter, L.a, L.F0min, Vec3{L.dirX, L.dirY, L.dirZ}, n, t, b);
     }
     v += double(L.weight) * L.weight * lew2 * L.K * L.K * e;
   }

@@ -19,15 +19,15 @@ class GaborNoise3D {
   // uniform on the sphere; sector = F0, w0 and cos(theta0) uniform in their ranges.
   explicit GaborNoise3D(const NoiseParams& params);
 
-  float evaluate(Vec3 p) const;
+  float evaluate(Vec3 p, Evaluator e = Evaluator::Cached) const;
   // Value and 3D gradient (for bump mapping).
-  float evaluateGrad(Vec3 p, Vec3& gradient) const;
+  float evaluateGrad(Vec3 p, Vec3& gradient, Evaluator e = Evaluator::Cached) const;
 
   // The noise as seen on a surface: each 3D kernel's restriction to the tangent plane
   // through s.p is a 2D Gabor kernel (amplitude K exp(-pi a^2 h^2), the in-plane part of
   // its frequency, a phase from the normal part), which is filtered by Eq. 22-23 for the
   // pixel footprint. Equals evaluate(s.p) when the footprint is zero.
-  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const;
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e = Evaluator::Cached) const;
 
   // Analytic variance: lambda E[W^2] int g^2 with the exact energy of the truncated (or
   // windowed) 3D kernel: K^2 int_0^r 4 pi rho^2 e^{-2 pi a^2 rho^2} W^2 (1 + sinc(4 pi F0 rho)) / 2.
@@ -40,7 +40,8 @@ class GaborNoise3D {
   // filtered energy over h gives lambda E[W^2] / (a sqrt 2) times the filtered energy of
   // the unit 2D kernel with frequency F0 (d.t, d.b), whose cross term is damped by
   // e^{-2 pi F0^2 (d.n)^2 / a^2} (the average of cos 2 phase). Directions are averaged over
-  // the band (a fixed set of 48 for isotropic noise). For colour-map prefiltering.
+  // the band: for isotropic noise the in-plane azimuth in closed form (I0) and d.n by
+  // 16-point Gauss-Legendre; sectors by a fixed set of 48. For colour-map prefiltering.
   double sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const;
 
   const NoiseParams& params() const { return params_; }
@@ -55,9 +56,10 @@ class GaborNoise3D {
     uint16_t fixedCount;
     uint8_t type;
     bool fast, window;
+    uint64_t id;  // the impulse caches' key (impulse_cache.h)
   };
-  template <int kMode>  // 0 value, 1 gradient, 2 filtered slice
-  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma) const;
+  template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
+  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
+#include "noise/impulse_cache.h"
+#include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
 #include "noise/spectrum.h"
@@ -42,6 +45,9 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
     L.offset = layerOffset(params_.seed, k);
     L.fast = fast;
     L.window = fast && params_.window;
+    L.id = detail::newLayerId();
+    L.cosW0 = std::cos(L.w0min), L.sinW0 = std::sin(L.w0min);
+    L.orient = lp.band.type == BandType::Isotropic ? lanes::kDir3 : L.w0range > 0.0f ? lanes::kRandomW0 : lanes::kFixedW0;
     // 3D density lambda / (2 r) (so the slab of thickness 2 r projects to lambda), with
     // lambda = N / (pi r^2): expected impulses per 3D cell = lambda cell^3 / (2 r).
     const double lambda = double(lp.impulses) / (M_PI * g.radius * g.radius);
@@ -76,118 +82,158 @@ Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f)
   return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
 }
 
-template <bool kGrad>
-SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma) const {
+namespace {
+
+// The draws of one impulse after its position, in the order of Sec. 4: weight, F0 when
+// random, then the orientation (a 3D direction for isotropic bands, w0 for sectors).
+template <class L>
+inline void drawKernel(const L& layer, Prng& rng, float& wK, float& F0, float& o1, float& o2, float& o3) {
+  const float uw = rng.uniform();
+  const float w = layer.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
+  wK = w * layer.K;
+  F0 = layer.F0range > 0.0f ? layer.F0min + layer.F0range * rng.uniform() : layer.F0min;
+  o1 = o2 = o3 = 0.0f;
+  if (layer.orient == lanes::kDir3) {
+    const float z = 2.0f * rng.uniform() - 1.0f, phi = kTwoPi * rng.uniform();
+    const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    float sp, cp;
+    fastmath::sinCos(phi, sp, cp);
+    o1 = rho * cp, o2 = rho * sp, o3 = z;
+  } else if (layer.orient == lanes::kRandomW0) {
+    fastmath::sinCos(layer.w0min + layer.w0range * rng.uniform(), o2, o1);
+  }
+}
+
+template <class L>
+inline Prng cellGenerator(const L& layer, int32_t i, int32_t j, int32_t k, unsigned& count) {
+  const uint32_t seed =
+      layer.period ? periodicSeed3(i, j, k, layer.period, layer.offset) : nonperiodicSeed3(i, j, k, layer.offset);
+  Prng rng(scrambleSeed(seed));
+  count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
+  return rng;
+}
+
+// Every impulse of cell (i, j, k), for the cache (CellCache::get's generator).
+template <class L, class Reserve>
+void generateCell(const L& layer, int32_t i, int32_t j, int32_t k, Reserve&& reserve) {
+  unsigned count;
+  Prng rng = cellGenerator(layer, i, j, k, count);
+  const detail::CellSink out = reserve(count);
+  for (unsigned m = 0; m < count; ++m) {
+    const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
+    float wK, F0, o1, o2, o3;
+    drawKernel(layer, rng, wK, F0, o1, o2, o3);
+    out.put(m, ux, uy, uz, wK, F0, o1, o2, o3);
+  }
+}
+
+// Calls f with the orientation, filtering and gradient as compile-time constants.
+template <class F>
+void withVariant(int orient, bool filtered, bool grad, F&& f) {
+  auto go = [&](auto o) {
+    if (filtered) {
+      if (grad) f(o, std::true_type{}, std::true_type{});
+      else f(o, std::true_type{}, std::false_type{});
+    } else {
+      if (grad) f(o, std::false_type{}, std::true_type{});
+      else f(o, std::false_type{}, std::false_type{});
+    }
+  };
+  if (orient == lanes::kFixedW0) go(std::integral_constant<int, lanes::kFixedW0>{});
+  else if (orient == lanes::kRandomW0) go(std::integral_constant<int, lanes::kRandomW0>{});
+  else go(std::integral_constant<int, lanes::kDir3>{});
+}
+
+}  // namespace
+
+SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, bool grad,
+                                                 Evaluator evaluator) const {
   SurfaceValueGrad out;
   if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return out;
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);
   float gt = 0.0f, gb = 0.0f;
   for (const Layer& L : layers_) {
-    const float r = L.radius, r2 = r * r, invR = 1.0f / r;
-    const bool iso = L.type == uint8_t(BandType::Isotropic);
-    const bool randomF0 = L.F0range > 0.0f, randomW0 = !iso && L.w0range > 0.0f;
-    // Draws after the position: weight, F0 if random, 2 for an isotropic direction or 1
-    // for a random w0.
-    const uint32_t skipMul = Prng::multiplierPower(1u + (randomF0 ? 1u : 0u) + (iso ? 2u : randomW0 ? 1u : 0u));
-    // The cylinder's extent along each axis: r (|n_i| + sqrt(1 - n_i^2)), up to r sqrt 2.
-    const float pc[3] = {s.p.x * L.invCell, s.p.y * L.invCell, s.p.z * L.invCell};
-    const float nc[3] = {n.x, n.y, n.z};
-    int lo[3], hi[3];
-    for (int axis = 0; axis < 3; ++axis) {
-      const float ext = (std::abs(nc[axis]) + std::sqrt(std::max(0.0f, 1.0f - nc[axis] * nc[axis]))) * r * L.invCell;
-      lo[axis] = int(std::floor(pc[axis] - ext));
-      hi[axis] = int(std::floor(pc[axis] + ext));
-    }
-    // Filtering: the footprint-dependent part of Eq. 22-23, once per layer and pixel.
-    const PixelFilter filter(L.a, J ? *J : Jacobian2{}, J ? sigma : 0.0f);
+    // Filtering: the footprint-dependent part of Eq. 22-23, once per layer and point.
+    const PixelFilter filter = J ? PixelFilter(L.a, *J, sigma) : PixelFilter::identity(L.a);
     if (filter.killsAll()) continue;  // the layer averages to its mean, 0
-    const float aPrime = float(filter.a());
-    const float fixedCos = std::cos(L.w0min), fixedSin = std::sin(L.w0min);
+    const bool filtered = !filter.nothing();
+    lanes::SurfaceFrame F{};
+    F.pc[0] = s.p.x * L.invCell, F.pc[1] = s.p.y * L.invCell, F.pc[2] = s.p.z * L.invCell;
+    F.cell = L.cell, F.r = L.radius, F.r2 = L.radius * L.radius, F.invR = 1.0f / L.radius;
+    F.invR2 = 1.0f / F.r2;
+    const Vec3 frame[3] = {n, t, b};
+    for (int a = 0; a < 3; ++a) {
+      float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
+      dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
+    }
+    F.fixedCos = L.cosW0, F.fixedSin = L.sinW0;
+    F.piA2 = float(M_PI) * L.a * L.a;
+    F.window = L.window ? 1.0f : 0.0f;
+    F.filter = lanes::FloatFilter::from(filter);
+    // The cells the cylinder reaches: its extent along each axis is r (|n_i| + sqrt(1 - n_i^2)).
+    int32_t lo[3], hi[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      const float na = F.n[axis];
+      const float ext = (std::abs(na) + std::sqrt(std::max(0.0f, 1.0f - na * na))) * L.radius * L.invCell;
+      lo[axis] = int32_t(std::floor(F.pc[axis] - ext));
+      hi[axis] = int32_t(std::floor(F.pc[axis] + ext));
+    }
     Sum8 sv, sx, sy;
-    unsigned index = 0;
-    for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const uint32_t seed = L.period ? periodicSeed3(i, j, k, L.period, L.offset) : nonperiodicSeed3(i, j, k, L.offset);
-          Prng rng(scrambleSeed(seed));
-          const unsigned count = L.fast ? L.fixedCount : rng.poisson(L.expNegMean);
-          // Cell origin relative to p, in cell units (keeps precision far from 0).
-          const float ox = float(i) - pc[0], oy = float(j) - pc[1], oz = float(k) - pc[2];
-          for (unsigned m = 0; m < count; ++m) {
-            const float qx = ox + rng.uniform(), qy = oy + rng.uniform(), qz = oz + rng.uniform();
-            const Vec3 d = L.cell * Vec3{qx, qy, qz};  // impulse minus p, world units
-            const float h = dot(d, n);
-            const float u = dot(d, t), v = dot(d, b);
-            const float d2 = u * u + v * v;
-            if (std::abs(h) >= r || d2 >= r2) {
-              rng.skip(skipMul);
-              continue;
+    if (evaluator == Evaluator::Cached) {
+      const detail::Neighbourhood& nb = detail::neighbourhood(
+          L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) { generateCell(L, i, j, k, reserve); });
+      detail::LaneScratch& ls = detail::threadLaneScratch();
+      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, grad, nb, ls);
+      sv.addAll(ls.val.data(), m);
+      if (grad) {
+        sx.addAll(ls.g0.data(), m);
+        sy.addAll(ls.g1.data(), m);
+      }
+    } else {
+      // Reference: every impulse of every cell, generated afresh; culled ones skip the
+      // rest of their draws.
+      const uint32_t skipMul = Prng::multiplierPower(1u + (L.F0range > 0.0f ? 1u : 0u) +
+                                                     (L.orient == lanes::kDir3 ? 2u : L.orient == lanes::kRandomW0 ? 1u : 0u));
+      withVariant(L.orient, filtered, grad, [&](auto o, auto fi, auto g) {
+        unsigned index = 0;
+        for (int32_t k = lo[2]; k <= hi[2]; ++k)
+          for (int32_t j = lo[1]; j <= hi[1]; ++j)
+            for (int32_t i = lo[0]; i <= hi[0]; ++i) {
+              unsigned count;
+              Prng rng = cellGenerator(L, i, j, k, count);
+              for (unsigned m = 0; m < count; ++m) {
+                const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
+                float h, u, v, d2;
+                if (!lanes::surfaceOffsets(F, float(i), float(j), float(k), ux, uy, uz, h, u, v, d2)) {
+                  rng.skip(skipMul);
+                  continue;
+                }
+                float wK, F0, o1, o2, o3, val, tg = 0.0f, bg = 0.0f;
+                drawKernel(L, rng, wK, F0, o1, o2, o3);
+                lanes::surfaceTerm<decltype(o)::value, decltype(fi)::value, decltype(g)::value>(
+                    F, h, u, v, d2, wK, F0, o1, o2, o3, val, tg, bg);
+                sv.add(index, val);
+                sx.add(index, tg);
+                sy.add(index, bg);
+                ++index;
+              }
             }
-            const float uw = rng.uniform();
-            const float w = L.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
-            const float F0 = randomF0 ? L.F0min + L.F0range * rng.uniform() : L.F0min;
-            float cw, sw;
-            if (iso) {
-              // A random 3D direction per kernel, projected onto the tangent plane: the
-              // kernel's orientation is then continuous as n varies (no frame seams).
-              const float z = 2.0f * rng.uniform() - 1.0f, phi = kTwoPi * rng.uniform();
-              const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-              float sp, cp;
-              fastmath::sinCos(phi, sp, cp);
-              const Vec3 dir{rho * cp, rho * sp, z};
-              const float a1 = dot(dir, t), a2 = dot(dir, b), len = std::sqrt(a1 * a1 + a2 * a2);
-              cw = len > 1e-12f ? a1 / len : 1.0f;
-              sw = len > 1e-12f ? a2 / len : 0.0f;
-            } else if (randomW0) {
-              fastmath::sinCos(L.w0min + L.w0range * rng.uniform(), sw, cw);
-            } else {
-              cw = fixedCos;
-              sw = fixedSin;
-            }
-            float K = L.K, a = L.a, fx = kTwoPi * F0 * cw, fy = kTwoPi * F0 * sw;
-            if (!filter.nothing()) {
-              double ux, uy, kScale;
-              filter.apply(F0 * cw, F0 * sw, ux, uy, kScale);
-              K = float(L.K * kScale);
-              a = aPrime;
-              fx = kTwoPi * float(ux);
-              fy = kTwoPi * float(uy);
-            }
-            // Kernel of Eq. 6 at p - q (tangent coordinates (-u, -v)), weighted by w and
-            // by 1 - |h| / r; the C1 window in the fast mode.
-            const float dx = -u, dy = -v;
-            float sn, cs;
-            fastmath::sinCos(fx * dx + fy * dy, sn, cs);
-            const float piA2 = float(M_PI) * a * a;
-            const float amp = w * (1.0f - std::abs(h) * invR) * K;
-            const float e = amp * fastmath::expNonPositive(-piA2 * d2);
-            float win = 1.0f, dwin = 0.0f;
-            if (L.window) {
-              const float tt = 1.0f - d2 / r2;
-              win = tt * tt;
-              dwin = -2.0f * tt / r2;
-            }
-            sv.add(index, e * cs * win);
-            if constexpr (kGrad) {
-              const float radial = -2.0f * piA2 * cs * win + 2.0f * cs * dwin;
-              sx.add(index, e * (radial * dx - sn * fx * win));
-              sy.add(index, e * (radial * dy - sn * fy * win));
-            }
-            ++index;
-          }
-        }
+      });
+    }
     out.value += L.weight * sv.total();
-    if constexpr (kGrad) {
+    if (grad) {
       gt += L.weight * sx.total();
       gb += L.weight * sy.total();
     }
   }
-  if constexpr (kGrad) out.gradient = gt * t + gb * b;
+  if (grad) out.gradient = gt * t + gb * b;
   return out;
 }
 
-float SurfaceGaborNoise::evaluate(const SurfacePoint& s) const { return evaluateImpl<false>(s, nullptr, 0.0f).value; }
+float SurfaceGaborNoise::evaluate(const SurfacePoint& s, Evaluator e) const {
+  return evaluateImpl(s, nullptr, 0.0f, false, e).value;
+}
 
 namespace {
 // No footprint (or no filter width): nothing to filter, evaluate the kernels as they are.
@@ -196,31 +242,33 @@ bool noFiltering(const Jacobian2& J, float sigma) {
 }
 }  // namespace
 
-float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const {
+float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   const Jacobian2 J = jacobian(s, f);
-  return evaluateImpl<false>(s, noFiltering(J, sigma) ? nullptr : &J, sigma).value;
+  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, false, e).value;
 }
 
-SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma) const {
-  if (!f) return evaluateImpl<true>(s, nullptr, 0.0f);
+SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma,
+                                                 Evaluator e) const {
+  if (!f) return evaluateImpl(s, nullptr, 0.0f, true, e);
   const Jacobian2 J = jacobian(s, *f);
-  return evaluateImpl<true>(s, noFiltering(J, sigma) ? nullptr : &J, sigma);
+  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, true, e);
 }
 
 namespace {
-// Average filtered energy over the band's kernel parameters: w0 uniform over the full
-// circle (isotropic; energy has period pi in w0) or the sector, F0 over its range.
+// Average filtered energy over the band's kernel parameters: w0 uniform over the circle
+// (isotropic: closed form) or the sector, F0 over its range. One PixelFilter per layer.
 double averageFilteredEnergy(double K, double a, double F0min, double F0range, double w0min, double w0range,
                              bool iso, const Jacobian2& J, double sigma) {
+  const PixelFilter filter(a, J, sigma);
+  if (iso) return filter.ringFilteredEnergy(K, F0min);
   const int nf = F0range > 0 ? 8 : 1;
-  const int nw = iso ? 16 : (w0range > 0 ? 16 : 1);
-  const double wlo = iso ? 0.0 : w0min, wr = iso ? M_PI : w0range;
+  const int nw = w0range > 0 ? 16 : 1;
   double e = 0;
   for (int i = 0; i < nf; ++i)
     for (int j = 0; j < nw; ++j) {
       const double F0 = F0min + (i + 0.5) / nf * F0range;
-      const double w0 = wlo + (nw > 1 ? (j + 0.5) / nw * wr : 0.0);
-      e += filteredKernelEnergy(filterKernel(K, a, F0, w0, J, sigma));
+      const double w0 = w0min + (nw > 1 ? (j + 0.5) / nw * w0range : 0.0);
+      e += filter.filteredEnergy(K, F0 * std::cos(w0), F0 * std::sin(w0));
     }
   return e / (nf * nw);
 }

@@ -25,6 +25,12 @@ struct Footprint {
   Vec3 dpdx, dpdy;
 };
 
+// Which evaluator runs: the cached, vectorised one (impulse_cache.h, kernel_loops.h), or
+// the straightforward reference that generates every impulse of every cell for every
+// point and evaluates it scalar. Both give the same bits; the reference is the baseline
+// of the benchmarks and of the tests.
+enum class Evaluator : uint8_t { Cached, Reference };
+
 struct SurfaceValueGrad {
   float value = 0.0f;
   Vec3 gradient;  // derivative along the tangent plane (world units), for bump mapping
@@ -36,11 +42,14 @@ class SurfaceGaborNoise {
   // tangent plane from t. Throws ParamError like GaborNoise2D.
   explicit SurfaceGaborNoise(const NoiseParams& params);
 
-  float evaluate(const SurfacePoint& s) const;
+  float evaluate(const SurfacePoint& s, Evaluator e = Evaluator::Cached) const;
   // Each kernel replaced by its filtered version (Eq. 22-23) for the Gaussian pixel
   // filter of width sigma (pixels) carried by the footprint.
-  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma) const;
-  SurfaceValueGrad evaluateGrad(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f) const;
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e = Evaluator::Cached) const;
+  // Value and gradient in one pass; with a footprint, of the filtered noise (the
+  // gradient of the filtered kernels, so a bump fades where the noise does).
+  SurfaceValueGrad evaluateGrad(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f,
+                                Evaluator e = Evaluator::Cached) const;
 
   // Analytic variance (Eq. 9 with the projected density lambda, E[W^2] and
   // E[(1 - |h|/r)^2] = 1/3), of the unfiltered and of the filtered noise at a footprint.
@@ -65,9 +74,11 @@ class SurfaceGaborNoise {
     uint8_t type;  // BandType
     bool fast, window;
     double lambdaEW2;  // projected density times E[W^2] times E[(1-|h|/r)^2]
+    uint64_t id;       // the impulse caches' key (impulse_cache.h)
+    int orient;        // lanes::Orient
+    float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
   };
-  template <bool kGrad>
-  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma) const;
+  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, bool grad, Evaluator e) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

@@ -6,6 +6,7 @@ gt_add_test_suite(gt_noise_tests
   spectrum_test.cpp
   surface_noise_test.cpp
   solid_noise_test.cpp
+  cached_evaluator_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 

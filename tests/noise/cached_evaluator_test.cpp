@@ -1,0 +1,137 @@
+// The cached, vectorised evaluators (impulse_cache.h, kernel_loops.h) against the scalar
+// reference that generates every impulse per point, for surface and solid noise: value,
+// gradient and filtered. Both visit a point's accepted impulses in the same order, add
+// them with the same Sum8 lanes, and compute each term with the same kernel_lanes.h
+// function without FP contraction, so the tolerance is zero: any difference is a bug
+// (a missed or extra impulse, a stale cache record), not rounding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "noise/gabor_noise3d.h"
+#include "noise/kernel_loops.h"
+#include "noise/surface_noise.h"
+
+using namespace gabor;
+
+namespace {
+
+struct Case {
+  std::string name;
+  Band band;
+  EvalMode mode;
+  bool window;
+  int points;
+};
+
+NoiseParams params(const Case& c) {
+  NoiseParams p;
+  p.seed = 5u;
+  p.mode = c.mode;
+  p.window = c.window;
+  p.layers[0].band = c.band;
+  p.layers[0].impulses = 24;
+  p.layers[0].a = 0.08f;
+  // A second, coarser layer so the caches hold several layers at once.
+  p.layers.push_back(p.layers[0]);
+  p.layers[1].a = 0.03f;
+  p.layers[1].weight = 0.5f;
+  return p;
+}
+
+struct Point {
+  SurfacePoint s;
+  Footprint f;
+};
+
+// Runs of 32 neighbouring points (coherent: caches hit) separated by random jumps
+// (incoherent: caches miss), random normals, and footprints from 0 to a few kernel radii.
+std::vector<Point> points(int n) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Point> out;
+  out.reserve(std::size_t(n));
+  while (int(out.size()) < n) {
+    const Vec3 base{400.0f * u(rng), 400.0f * u(rng), 400.0f * u(rng)};
+    const Vec3 nrm = normalize({u(rng), u(rng), u(rng)});
+    const Vec3 helper = std::abs(nrm.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 t = normalize(helper - dot(helper, nrm) * nrm), b = cross(nrm, t);
+    const float step = 0.5f + 2.0f * (u(rng) + 1.0f), foot = (u(rng) + 1.0f) * 12.0f;
+    for (int k = 0; k < 32 && int(out.size()) < n; ++k)
+      out.push_back({{base + float(k) * step * t, nrm, t}, {foot * t, 0.3f * foot * b}});
+  }
+  return out;
+}
+
+const Case kCases[] = {
+    {"isotropic_classic", Band::isotropic(0.06f), EvalMode::Classic, false, 100000},
+    {"anisotropic_classic", Band::anisotropic(0.06f, 0.5f), EvalMode::Classic, false, 20000},
+    {"sector_fast_window", Band::sector(0.03f, 0.09f, 0.2f, 1.4f), EvalMode::Fast, true, 20000},
+};
+
+class CachedEvaluator : public ::testing::TestWithParam<Case> {};
+
+// Counts points where the two evaluators differ in any bit; reports the first.
+template <class F>
+void expectSame(const std::vector<Point>& pts, F&& eval, const char* what) {
+  int differ = 0, nonzero = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const float a = eval(pts[k], Evaluator::Cached), b = eval(pts[k], Evaluator::Reference);
+    nonzero += b != 0.0f;
+    if (!(a == b) && differ++ == 0) ADD_FAILURE() << what << " at point " << k << ": cached " << a << " reference " << b;
+  }
+  EXPECT_EQ(differ, 0) << what;
+  EXPECT_GT(nonzero, int(pts.size()) / 2) << what << ": the points must see impulses";
+}
+
+TEST_P(CachedEvaluator, SurfaceNoiseEqualsReference) {
+  const SurfaceGaborNoise noise(params(GetParam()));
+  const std::vector<Point> pts = points(GetParam().points);
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluate(p.s, e); }, "value");
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluateFiltered(p.s, p.f, 0.5f, e); }, "filtered");
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluateGrad(p.s, nullptr, 0.0f, e).gradient.x; },
+             "gradient.x");
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluateGrad(p.s, &p.f, 0.5f, e).gradient.y; },
+             "filtered gradient.y");
+}
+
+TEST_P(CachedEvaluator, SolidNoiseEqualsReference) {
+  const GaborNoise3D noise(params(GetParam()));
+  const std::vector<Point> pts = points(GetParam().points);
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluate(p.s.p, e); }, "value");
+  expectSame(pts, [&](const Point& p, Evaluator e) { return noise.evaluateFiltered(p.s, p.f, 0.5f, e); }, "filtered");
+  expectSame(pts,
+             [&](const Point& p, Evaluator e) {
+               Vec3 g;
+               noise.evaluateGrad(p.s.p, g, e);
+               return g.z;
+             },
+             "gradient.z");
+}
+
+// Values never depend on what a thread's caches hold: a fresh thread (empty caches),
+// visiting the points backwards, gets the same bits.
+TEST_P(CachedEvaluator, ValuesDoNotDependOnCacheState) {
+  const SurfaceGaborNoise noise(params(GetParam()));
+  const std::vector<Point> pts = points(4000);
+  std::vector<float> here(pts.size()), there(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) here[k] = noise.evaluateFiltered(pts[k].s, pts[k].f, 0.5f);
+  std::thread([&] {
+    for (std::size_t k = pts.size(); k-- > 0;) there[k] = noise.evaluateFiltered(pts[k].s, pts[k].f, 0.5f);
+  }).join();
+  for (std::size_t k = 0; k < pts.size(); ++k) ASSERT_EQ(here[k], there[k]) << "point " << k;
+}
+
+INSTANTIATE_TEST_SUITE_P(Bands, CachedEvaluator, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
+
+TEST(CachedEvaluator, ReportsItsInstructionSet) {
+  const std::string isa = detail::simdTarget();
+  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "sse2" || isa == "scalar") << isa;
+}
+
+}  // namespace
