@@ -60,8 +60,14 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
 
   const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
   if (surface_) {
-    out.value = sigma > 0.0f ? surface_->evaluateFiltered(q, fp, sigma) : surface_->evaluate(q);
-    if (wantGradient) out.gradient = s * surface_->evaluateGrad(q).gradient;
+    if (wantGradient) {
+      // One pass: the value and the gradient of the same (filtered) kernels.
+      const gabor::SurfaceValueGrad vg = surface_->evaluateGrad(q, sigma > 0.0f ? &fp : nullptr, sigma);
+      out.value = vg.value;
+      out.gradient = s * vg.gradient;
+    } else {
+      out.value = sigma > 0.0f ? surface_->evaluateFiltered(q, fp, sigma) : surface_->evaluate(q);
+    }
     if (wantRemoved && sigma > 0.0f)
       out.removedVariance = float(std::max(0.0, referenceVariance_ - surface_->filteredVariance(q, fp, sigma)));
   } else {

@@ -76,7 +76,9 @@ class NoiseTexture {
   explicit NoiseTexture(const NoiseTextureDesc& desc);
 
   // `wantRemoved`: also compute the removed variance (costs a few filtered-energy
-  // evaluations); `wantGradient`: the gradient (unfiltered; used for bumps).
+  // evaluations); `wantGradient`: the gradient (for bumps). Surface noise computes value
+  // and gradient in one pass, of the filtered kernels when the texture filters, so a
+  // bump fades out with the noise; solid noise's gradient is the unfiltered 3D one.
   NoiseSample sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const;
 
   double variance() const;  // unfiltered, analytic
