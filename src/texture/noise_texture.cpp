@@ -38,6 +38,9 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
       break;
     case NoiseDomain::Solid:
       solid_ = std::make_unique<gabor::GaborNoise3D>(desc_.noise);
+      solidIsotropic_ = true;
+      for (const gabor::LayerParams& l : desc_.noise.layers)
+        solidIsotropic_ = solidIsotropic_ && l.band.type == gabor::BandType::Isotropic;
       referenceVariance_ = solid_->sliceVariance(gabor::SurfacePoint{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {}, 0.0f);
       break;
   }
@@ -77,8 +80,11 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
       solid_->evaluateGrad(q.p, g);
       out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
     }
-    if (wantRemoved && sigma > 0.0f)
-      out.removedVariance = float(std::max(0.0, solid_->sliceVariance(q, {}, 0.0f) - solid_->sliceVariance(q, fp, sigma)));
+    if (wantRemoved && sigma > 0.0f) {
+      // The unfiltered slice's variance depends on n only for oriented bands.
+      const double unfiltered = solidIsotropic_ ? referenceVariance_ : solid_->sliceVariance(q, {}, 0.0f);
+      out.removedVariance = float(std::max(0.0, unfiltered - solid_->sliceVariance(q, fp, sigma)));
+    }
   }
   if ((object || rest) && wantGradient) {
     const float* M = rest ? sp.restGradientToWorld : sp.gradientToWorld;

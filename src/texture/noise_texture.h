@@ -90,6 +90,7 @@ class NoiseTexture {
   std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
   std::unique_ptr<gabor::GaborNoise3D> solid_;
   double referenceVariance_ = 0.0;  // untruncated: what filtered variances are compared to
+  bool solidIsotropic_ = false;     // every solid layer isotropic: the unfiltered slice variance is constant
 };
 
 }  // namespace gt::tex
