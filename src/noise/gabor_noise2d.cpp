@@ -11,6 +11,7 @@
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/impulses.h"
+#include "noise/kernel_loops.h"
 #include "noise/spectrum.h"
 
 namespace gabor {
@@ -154,18 +155,7 @@ std::size_t cullPortable(const Neighbourhood& h, const LayerFrame& F, float lx, 
 // AVX2 version: distances, phases and an 8-wide left-pack (a permutation looked up from
 // the comparison mask) in one pass. Same operations in the same order as the portable
 // version (explicit mul/add, no FMA), so the results are bit-identical.
-struct LeftPackTable {
-  alignas(32) uint32_t perm[256][8];
-  LeftPackTable() {
-    for (unsigned mask = 0; mask < 256; ++mask) {
-      unsigned k = 0;
-      for (unsigned lane = 0; lane < 8; ++lane)
-        if (mask & (1u << lane)) perm[mask][k++] = lane;
-      for (; k < 8; ++k) perm[mask][k] = 0;
-    }
-  }
-};
-const LeftPackTable kLeftPack;
+using detail::kLeftPack;  // kernel_loops.h
 
 __attribute__((target("avx2,popcnt")))
 std::size_t cullAvx2(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {

@@ -54,20 +54,7 @@ std::size_t compactAvx512(std::size_t n, const int32_t* keep, unsigned arrays, c
   return m;
 }
 
-// Left-pack by an 8-lane permutation looked up from the comparison mask.
-struct LeftPackTable {
-  alignas(32) uint32_t perm[256][8];
-  LeftPackTable() {
-    for (unsigned mask = 0; mask < 256; ++mask) {
-      unsigned k = 0;
-      for (unsigned lane = 0; lane < 8; ++lane)
-        if (mask & (1u << lane)) perm[mask][k++] = lane;
-      for (; k < 8; ++k) perm[mask][k] = 0;
-    }
-  }
-};
-const LeftPackTable kLeftPack;
-
+// Left-pack by an 8-lane permutation looked up from the comparison mask (kLeftPack).
 __attribute__((target("avx2,popcnt")))
 std::size_t compactAvx2(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
                         float* const* dst) {
@@ -195,6 +182,16 @@ void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float*
 }
 
 }  // namespace
+
+LeftPackTable::LeftPackTable() {
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    unsigned k = 0;
+    for (unsigned lane = 0; lane < 8; ++lane)
+      if (mask & (1u << lane)) perm[mask][k++] = lane;
+    for (; k < 8; ++k) perm[mask][k] = 0;
+  }
+}
+const LeftPackTable kLeftPack;
 
 void LaneScratch::reserve(std::size_t n) {
   const std::size_t need = n + Neighbourhood::kPad;

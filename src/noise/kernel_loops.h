@@ -27,6 +27,14 @@ struct LaneScratch {
 };
 LaneScratch& threadLaneScratch();
 
+// AVX2 left-packing: perm[mask] lists the lanes set in the 8-bit mask, in order (then 0s),
+// for _mm256_permutevar8x32. Shared by these loops and the 2D noise's culling.
+struct LeftPackTable {
+  alignas(32) uint32_t perm[256][8];
+  LeftPackTable();
+};
+extern const LeftPackTable kLeftPack;
+
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
 
