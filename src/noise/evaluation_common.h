@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "noise/prng.h"
 #include "noise/seeding.h"
 #include "noise/surface_noise.h"
 #include "noise/vec3.h"
@@ -43,6 +44,17 @@ inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
   }
   t = normalize(t);
   b = cross(n, t);
+}
+
+// The generator of 3D cell (i, j, k) of a layer (surface or solid), positioned after its
+// impulse count: Sec. 4's per-cell seeding, Poisson count (classic) or fixed (fast).
+template <class L>
+inline Prng cellGenerator3(const L& layer, int32_t i, int32_t j, int32_t k, unsigned& count) {
+  const uint32_t seed =
+      layer.period ? periodicSeed3(i, j, k, layer.period, layer.offset) : nonperiodicSeed3(i, j, k, layer.offset);
+  Prng rng(scrambleSeed(seed));
+  count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
+  return rng;
 }
 
 }  // namespace gabor::detail

@@ -148,15 +148,6 @@ inline void drawKernel3(const L& layer, Prng& rng, float& wK, float& F0, float& 
   }
 }
 
-template <class L>
-inline Prng cellGenerator3(const L& layer, int32_t i, int32_t j, int32_t k, unsigned& count) {
-  const uint32_t seed =
-      layer.period ? periodicSeed3(i, j, k, layer.period, layer.offset) : nonperiodicSeed3(i, j, k, layer.offset);
-  Prng rng(scrambleSeed(seed));
-  count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
-  return rng;
-}
-
 }  // namespace
 
 template <int kMode>
@@ -194,7 +185,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
       const detail::Neighbourhood& nb =
           detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
             unsigned count;
-            Prng rng = cellGenerator3(L, i, j, k, count);
+            Prng rng = detail::cellGenerator3(L, i, j, k, count);
             const detail::CellSink out = reserve(count);
             for (unsigned m = 0; m < count; ++m) {
               const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
@@ -222,7 +213,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
         for (int32_t j = cj - 1; j <= cj + 1; ++j)
           for (int32_t i = ci - 1; i <= ci + 1; ++i) {
             unsigned count;
-            Prng rng = cellGenerator3(L, i, j, k, count);
+            Prng rng = detail::cellGenerator3(L, i, j, k, count);
             for (unsigned m = 0; m < count; ++m) {
               const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
               float dx, dy, dz, d2;

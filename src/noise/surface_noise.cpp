@@ -104,20 +104,11 @@ inline void drawKernel(const L& layer, Prng& rng, float& wK, float& F0, float& o
   }
 }
 
-template <class L>
-inline Prng cellGenerator(const L& layer, int32_t i, int32_t j, int32_t k, unsigned& count) {
-  const uint32_t seed =
-      layer.period ? periodicSeed3(i, j, k, layer.period, layer.offset) : nonperiodicSeed3(i, j, k, layer.offset);
-  Prng rng(scrambleSeed(seed));
-  count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
-  return rng;
-}
-
 // Every impulse of cell (i, j, k), for the cache (CellCache::get's generator).
 template <class L, class Reserve>
 void generateCell(const L& layer, int32_t i, int32_t j, int32_t k, Reserve&& reserve) {
   unsigned count;
-  Prng rng = cellGenerator(layer, i, j, k, count);
+  Prng rng = detail::cellGenerator3(layer, i, j, k, count);
   const detail::CellSink out = reserve(count);
   for (unsigned m = 0; m < count; ++m) {
     const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
@@ -201,7 +192,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
           for (int32_t j = lo[1]; j <= hi[1]; ++j)
             for (int32_t i = lo[0]; i <= hi[0]; ++i) {
               unsigned count;
-              Prng rng = cellGenerator(L, i, j, k, count);
+              Prng rng = detail::cellGenerator3(L, i, j, k, count);
               for (unsigned m = 0; m < count; ++m) {
                 const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
                 float h, u, v, d2;
