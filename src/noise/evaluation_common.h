@@ -4,6 +4,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "noise/impulse_cache.h"
+#include "noise/kernel_lanes.h"
+#include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
 #include "noise/surface_noise.h"
@@ -55,6 +58,26 @@ inline Prng cellGenerator3(const L& layer, int32_t i, int32_t j, int32_t k, unsi
   Prng rng(scrambleSeed(seed));
   count = layer.fast ? layer.fixedCount : rng.poisson(layer.expNegMean);
   return rng;
+}
+
+// The reference's draws of an impulse after its position (the scalar twin of
+// generateImpulses): weight, F0 when random, the orientation's uniforms.
+inline void drawImpulseKernel(const lanes::ImpulseGen& G, Prng& rng, float& wK, float& F0, float& o1, float& o2,
+                              float& o3) {
+  const float uw = rng.uniform();
+  const float uF = G.F0range > 0.0f ? rng.uniform() : 0.0f;
+  const float ua = G.orientDraws > 0 ? rng.uniform() : 0.0f;
+  const float ub = G.orientDraws > 1 ? rng.uniform() : 0.0f;
+  lanes::impulseKernel(G, uw, uF, ua, ub, wK, F0, o1, o2, o3);
+}
+
+// Every impulse of cell (i, j, k) of a layer, into the cache (CellCache::get's generator).
+template <class L, class Reserve>
+void generateCell(const L& layer, int32_t i, int32_t j, int32_t k, Reserve&& reserve) {
+  unsigned count;
+  const Prng rng = cellGenerator3(layer, i, j, k, count);
+  const CellSink out = reserve(count);
+  generateImpulses(layer.gen, rng.state(), count, out.data, out.stride);
 }
 
 }  // namespace gabor::detail

@@ -101,6 +101,11 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.fast = fast;
     L.window = fast && params_.window;
     L.id = detail::newLayerId();
+    const float dir[3] = {L.dirX, L.dirY, L.dirZ};
+    const bool iso = b.type == BandType::Isotropic;
+    L.gen = lanes::ImpulseGen::make(L.K, fast, L.F0min, L.F0range, iso, L.w0range > 0.0f, L.w0min, L.w0range,
+                                    L.cosThRange > 0.0f, L.cosThMin, L.cosThRange,
+                                    iso || sector ? lanes::kOutDir3 : lanes::kOutFixed, dir);
     const double lambda = double(lp.impulses) / (4.0 / 3.0 * M_PI * g.radius * g.radius * g.radius);
     const double mean = lambda * g.cellSize * g.cellSize * g.cellSize;  // 3 N / (4 pi) when cell = r
     const std::string at = "/layers/" + std::to_string(k) + "/impulses";
@@ -121,32 +126,6 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
 double GaborNoise3D::sigma() const { return std::sqrt(variance_); }
 
 namespace {
-
-// The draws of one impulse after its position (Sec. 4): weight, F0 when random, then the
-// direction: uniform on the sphere (isotropic), in the sector's zone, or fixed.
-template <class L>
-inline void drawKernel3(const L& layer, Prng& rng, float& wK, float& F0, float& Dx, float& Dy, float& Dz) {
-  const bool iso = layer.type == uint8_t(BandType::Isotropic), sector = layer.type == uint8_t(BandType::Sector);
-  const float uw = rng.uniform();
-  const float w = layer.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
-  wK = w * layer.K;
-  F0 = layer.F0range > 0.0f ? layer.F0min + layer.F0range * rng.uniform() : layer.F0min;
-  Dx = layer.dirX, Dy = layer.dirY, Dz = layer.dirZ;
-  if (iso || sector) {
-    float z, phi;
-    if (iso) {
-      z = 2.0f * rng.uniform() - 1.0f;
-      phi = kTwoPi * rng.uniform();
-    } else {
-      phi = layer.w0range > 0.0f ? layer.w0min + layer.w0range * rng.uniform() : layer.w0min;
-      z = layer.cosThRange > 0.0f ? layer.cosThMin + layer.cosThRange * rng.uniform() : layer.cosThMin;
-    }
-    const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    float sp, cp;
-    fastmath::sinCos(phi, sp, cp);
-    Dx = rho * cp, Dy = rho * sp, Dz = z;
-  }
-}
 
 }  // namespace
 
@@ -184,15 +163,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
       const int32_t lo[3] = {ci - 1, cj - 1, ck - 1}, hi[3] = {ci + 1, cj + 1, ck + 1};
       const detail::Neighbourhood& nb =
           detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
-            unsigned count;
-            Prng rng = detail::cellGenerator3(L, i, j, k, count);
-            const detail::CellSink out = reserve(count);
-            for (unsigned m = 0; m < count; ++m) {
-              const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
-              float wK, F0, Dx, Dy, Dz;
-              drawKernel3(L, rng, wK, F0, Dx, Dy, Dz);
-              out.put(m, ux, uy, uz, wK, F0, Dx, Dy, Dz);
-            }
+            detail::generateCell(L, i, j, k, reserve);
           });
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const std::size_t m = detail::solidTerms(F, kMode, nb, ls);
@@ -204,10 +175,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
       }
     } else {
       // Reference: the 27 cells' impulses generated afresh; culled ones skip their draws.
-      const bool iso = L.type == uint8_t(BandType::Isotropic);
-      const unsigned after = 1u + (L.F0range > 0.0f ? 1u : 0u) +
-                             (iso ? 2u : (L.w0range > 0.0f ? 1u : 0u) + (L.cosThRange > 0.0f ? 1u : 0u));
-      const uint32_t skipMul = Prng::multiplierPower(after);
+      const uint32_t skipMul = Prng::multiplierPower(L.gen.draws - 3u);
       unsigned index = 0;
       for (int32_t k = ck - 1; k <= ck + 1; ++k)
         for (int32_t j = cj - 1; j <= cj + 1; ++j)
@@ -222,7 +190,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
                 continue;
               }
               float wK, F0, Dx, Dy, Dz, val, gx = 0.0f, gy = 0.0f, gz = 0.0f;
-              drawKernel3(L, rng, wK, F0, Dx, Dy, Dz);
+              detail::drawImpulseKernel(L.gen, rng, wK, F0, Dx, Dy, Dz);
               lanes::solidTerm<kMode>(F, dx, dy, dz, d2, wK, F0, Dx, Dy, Dz, val, gx, gy, gz);
               sv.add(index, val);
               sx.add(index, gx);

@@ -57,6 +57,7 @@ class GaborNoise3D {
     uint8_t type;
     bool fast, window;
     uint64_t id;  // the impulse caches' key (impulse_cache.h)
+    lanes::ImpulseGen gen;  // how a cell's impulses are drawn
   };
   template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
   float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e) const;

@@ -5,11 +5,13 @@
 // sqrt, comparisons and selects (fast_math.h), compiled with -ffp-contract=off: every
 // path gives the same bits, so a vectorised sum equals the scalar one exactly.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "noise/fast_math.h"
 #include "noise/filter.h"
+#include "noise/prng.h"
 
 namespace gabor::lanes {
 
@@ -47,6 +49,77 @@ struct FloatFilter {
     kScale = amp * fastmath::expNonPositive(-0.5f * q);
   }
 };
+
+// ---------------------------------------------------------------------------------------
+// Generation of a cell's impulses (Sec. 4), for surface and solid noise. After the count,
+// each impulse takes `draws` uniforms: position (3), weight, F0 when random, then up to
+// two for its orientation. Draw d of impulse m is a pure function of the state x0 after
+// the count: uniform(x0 a^(m draws + d + 1)) (the LCG is multiplicative), so impulses can
+// be generated in parallel lanes; the reference draws the same uniforms one by one.
+inline float uniformOf(uint32_t state) { return float(int32_t(state >> 8)) * (1.0f / 16777216.0f); }  // = Prng::uniform
+
+enum OrientOut : int { kOutDir3 = 0, kOutCosSin = 1, kOutFixed = 2 };
+
+struct ImpulseGen {
+  float K, fast, F0min, F0range;
+  float iso, randomW0, randomTh;  // 1 or 0 (floats, as SurfaceFrame::window)
+  float w0min, w0range, zMin, zRange;
+  float outDir3, outCosSin, fixedX, fixedY, fixedZ;  // scalars, not arrays: GCC vectorises
+                                                    // loops that read scalar fields only
+  unsigned draws, orientDraws;
+  uint32_t mX, mY, mZ, mW, mF0, mA, mB;  // multipliers from the state before an impulse
+  uint32_t lane[16], block;           // A^l and A^16, A = a^draws
+
+  // iso: a direction uniform on the sphere (z = 2u - 1, phi = 2 pi u); otherwise phi from
+  // [w0min, w0min + w0range) when randomW0 and z = cos(theta) from [zMin, zMin + zRange)
+  // when randomTh. out: the 3D direction, (cos phi, sin phi, 0), or `fixed`.
+  static ImpulseGen make(float K, bool fast, float F0min, float F0range, bool iso, bool randomW0, float w0min,
+                         float w0range, bool randomTh, float zMin, float zRange, int out, const float fixedDir[3]) {
+    ImpulseGen g{};
+    g.K = K, g.fast = fast, g.F0min = F0min, g.F0range = F0range;
+    g.iso = iso, g.randomW0 = randomW0, g.randomTh = randomTh;
+    g.w0min = w0min, g.w0range = w0range, g.zMin = zMin, g.zRange = zRange;
+    g.outDir3 = out == kOutDir3, g.outCosSin = out == kOutCosSin;
+    g.fixedX = fixedDir[0], g.fixedY = fixedDir[1], g.fixedZ = fixedDir[2];
+    g.orientDraws = iso ? 2u : unsigned(randomW0) + unsigned(randomTh);
+    const unsigned dF0 = F0range > 0.0f ? 1u : 0u;
+    g.draws = 4u + dF0 + g.orientDraws;
+    g.mX = Prng::multiplierPower(1), g.mY = Prng::multiplierPower(2), g.mZ = Prng::multiplierPower(3);
+    g.mW = Prng::multiplierPower(4);
+    g.mF0 = Prng::multiplierPower(5);
+    g.mA = Prng::multiplierPower(5 + dF0);
+    g.mB = Prng::multiplierPower(6 + dF0);
+    const uint32_t A = Prng::multiplierPower(g.draws);
+    uint32_t p = 1;
+    for (unsigned l = 0; l < 16; ++l, p *= A) g.lane[l] = p;
+    g.block = p;
+    return g;
+  }
+};
+
+// An impulse's weight times K, F0 and orientation from its uniforms (uF, ua, ub unused
+// when the band does not draw them).
+inline void impulseKernel(const ImpulseGen& G, float uw, float uF, float ua, float ub, float& wK, float& F0,
+                          float& o1, float& o2, float& o3) {
+  // Written as exact blends (flag * x + (1 - flag) * y with flags 0 or 1, ranges 0 when a
+  // parameter is fixed) rather than selects on the layer's flags: GCC unswitches loops on
+  // such selects and then does not vectorise them.
+  // Classic: W uniform on [-1, 1] (E[W^2] = 1/3); fast: W = +-1 (E[W^2] = 1).
+  const float sign = uw < 0.5f ? -1.0f : 1.0f;
+  const float w = G.fast * sign + (1.0f - G.fast) * (2.0f * uw - 1.0f);
+  wK = w * G.K;
+  F0 = G.F0min + G.F0range * uF;
+  const float zs = G.zMin + G.zRange * (G.randomW0 * ub + (1.0f - G.randomW0) * ua);
+  const float z = G.iso * (2.0f * ua - 1.0f) + (1.0f - G.iso) * zs;
+  const float phi = G.iso * (kTwoPi * ub) + (1.0f - G.iso) * (G.w0min + G.w0range * ua);
+  const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  float sp, cp;
+  fastmath::sinCos(phi, sp, cp);
+  const float fixedOut = 1.0f - G.outDir3 - G.outCosSin;
+  o1 = G.outDir3 * (rho * cp) + G.outCosSin * cp + fixedOut * G.fixedX;
+  o2 = G.outDir3 * (rho * sp) + G.outCosSin * sp + fixedOut * G.fixedY;
+  o3 = G.outDir3 * z + fixedOut * G.fixedZ;
+}
 
 // ---------------------------------------------------------------------------------------
 // Setup-free surface noise (Sec. 5.1). Per layer and point:

@@ -91,6 +91,26 @@ std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const f
   return compactScalar(n, keep, arrays, src, dst);
 }
 
+// ---- generation -------------------------------------------------------------------------
+GT_CLONES
+void generateLoop(const ImpulseGen& g, uint32_t x0, std::size_t count, float* __restrict ux, float* __restrict uy,
+                  float* __restrict uz, float* __restrict wk, float* __restrict f0, float* __restrict o1,
+                  float* __restrict o2, float* __restrict o3) {
+  const ImpulseGen G = g;
+  uint32_t base = x0;
+  for (std::size_t m0 = 0; m0 < count; m0 += kLanes, base *= G.block)
+    for (std::size_t m = m0; m < m0 + kLanes; ++m) {
+      const uint32_t xm = base * G.lane[m - m0];
+      float w, f, a, b, c;
+      impulseKernel(G, uniformOf(xm * G.mW), uniformOf(xm * G.mF0), uniformOf(xm * G.mA), uniformOf(xm * G.mB), w, f,
+                    a, b, c);
+      wk[m] = w, f0[m] = f, o1[m] = a, o2[m] = b, o3[m] = c;
+      ux[m] = uniformOf(xm * G.mX);
+      uy[m] = uniformOf(xm * G.mY);
+      uz[m] = uniformOf(xm * G.mZ);
+    }
+}
+
 // ---- surface noise ----------------------------------------------------------------------
 GT_CLONES
 void surfaceCullLoop(const SurfaceFrame& frame, std::size_t n, const float* __restrict ci,
@@ -214,6 +234,11 @@ const char* simdTarget() {
 #else
   return "scalar";
 #endif
+}
+
+void generateImpulses(const ImpulseGen& G, uint32_t x0, std::size_t count, float* data, std::size_t stride) {
+  generateLoop(G, x0, count, data, data + stride, data + 2 * stride, data + 3 * stride, data + 4 * stride,
+               data + 5 * stride, data + 6 * stride, data + 7 * stride);
 }
 
 std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, bool grad, const Neighbourhood& nb,

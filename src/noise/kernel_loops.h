@@ -38,6 +38,10 @@ extern const LeftPackTable kLeftPack;
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
 
+// Generates impulses [0, count) of a cell whose generator is at state x0 after the count
+// (stride >= count rounded up to 16): field f of impulse m at data[f * stride + m].
+void generateImpulses(const lanes::ImpulseGen& G, uint32_t x0, std::size_t count, float* data, std::size_t stride);
+
 // Surface noise: passes 1-3 for one layer at one point; leaves the terms (and, with
 // grad, their tangent-frame gradients) in s.val / s.g0 / s.g1 and returns their count.
 std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered, bool grad,

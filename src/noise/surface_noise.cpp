@@ -46,8 +46,15 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
     L.fast = fast;
     L.window = fast && params_.window;
     L.id = detail::newLayerId();
-    L.cosW0 = std::cos(L.w0min), L.sinW0 = std::sin(L.w0min);
     L.orient = lp.band.type == BandType::Isotropic ? lanes::kDir3 : L.w0range > 0.0f ? lanes::kRandomW0 : lanes::kFixedW0;
+    L.cosW0 = std::cos(L.w0min), L.sinW0 = std::sin(L.w0min);
+    const float none[3] = {0.0f, 0.0f, 0.0f};
+    L.gen = lanes::ImpulseGen::make(L.K, fast, L.F0min, L.F0range, L.orient == lanes::kDir3, L.orient == lanes::kRandomW0,
+                                    L.w0min, L.w0range, false, 0.0f, 0.0f,
+                                    L.orient == lanes::kDir3 ? lanes::kOutDir3
+                                    : L.orient == lanes::kRandomW0 ? lanes::kOutCosSin
+                                                                   : lanes::kOutFixed,
+                                    none);
     // 3D density lambda / (2 r) (so the slab of thickness 2 r projects to lambda), with
     // lambda = N / (pi r^2): expected impulses per 3D cell = lambda cell^3 / (2 r).
     const double lambda = double(lp.impulses) / (M_PI * g.radius * g.radius);
@@ -83,40 +90,6 @@ Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f)
 }
 
 namespace {
-
-// The draws of one impulse after its position, in the order of Sec. 4: weight, F0 when
-// random, then the orientation (a 3D direction for isotropic bands, w0 for sectors).
-template <class L>
-inline void drawKernel(const L& layer, Prng& rng, float& wK, float& F0, float& o1, float& o2, float& o3) {
-  const float uw = rng.uniform();
-  const float w = layer.fast ? (uw < 0.5f ? -1.0f : 1.0f) : 2.0f * uw - 1.0f;
-  wK = w * layer.K;
-  F0 = layer.F0range > 0.0f ? layer.F0min + layer.F0range * rng.uniform() : layer.F0min;
-  o1 = o2 = o3 = 0.0f;
-  if (layer.orient == lanes::kDir3) {
-    const float z = 2.0f * rng.uniform() - 1.0f, phi = kTwoPi * rng.uniform();
-    const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    float sp, cp;
-    fastmath::sinCos(phi, sp, cp);
-    o1 = rho * cp, o2 = rho * sp, o3 = z;
-  } else if (layer.orient == lanes::kRandomW0) {
-    fastmath::sinCos(layer.w0min + layer.w0range * rng.uniform(), o2, o1);
-  }
-}
-
-// Every impulse of cell (i, j, k), for the cache (CellCache::get's generator).
-template <class L, class Reserve>
-void generateCell(const L& layer, int32_t i, int32_t j, int32_t k, Reserve&& reserve) {
-  unsigned count;
-  Prng rng = detail::cellGenerator3(layer, i, j, k, count);
-  const detail::CellSink out = reserve(count);
-  for (unsigned m = 0; m < count; ++m) {
-    const float ux = rng.uniform(), uy = rng.uniform(), uz = rng.uniform();
-    float wK, F0, o1, o2, o3;
-    drawKernel(layer, rng, wK, F0, o1, o2, o3);
-    out.put(m, ux, uy, uz, wK, F0, o1, o2, o3);
-  }
-}
 
 // Calls f with the orientation, filtering and gradient as compile-time constants.
 template <class F>
@@ -173,7 +146,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
     Sum8 sv, sx, sy;
     if (evaluator == Evaluator::Cached) {
       const detail::Neighbourhood& nb = detail::neighbourhood(
-          L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) { generateCell(L, i, j, k, reserve); });
+          L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) { detail::generateCell(L, i, j, k, reserve); });
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, grad, nb, ls);
       sv.addAll(ls.val.data(), m);
@@ -184,8 +157,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
     } else {
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
       // rest of their draws.
-      const uint32_t skipMul = Prng::multiplierPower(1u + (L.F0range > 0.0f ? 1u : 0u) +
-                                                     (L.orient == lanes::kDir3 ? 2u : L.orient == lanes::kRandomW0 ? 1u : 0u));
+      const uint32_t skipMul = Prng::multiplierPower(L.gen.draws - 3u);
       withVariant(L.orient, filtered, grad, [&](auto o, auto fi, auto g) {
         unsigned index = 0;
         for (int32_t k = lo[2]; k <= hi[2]; ++k)
@@ -201,7 +173,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
                   continue;
                 }
                 float wK, F0, o1, o2, o3, val, tg = 0.0f, bg = 0.0f;
-                drawKernel(L, rng, wK, F0, o1, o2, o3);
+                detail::drawImpulseKernel(L.gen, rng, wK, F0, o1, o2, o3);
                 lanes::surfaceTerm<decltype(o)::value, decltype(fi)::value, decltype(g)::value>(
                     F, h, u, v, d2, wK, F0, o1, o2, o3, val, tg, bg);
                 sv.add(index, val);

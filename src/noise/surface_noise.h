@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "noise/filter.h"
+#include "noise/kernel_lanes.h"
 #include "noise/params.h"
 #include "noise/vec3.h"
 
@@ -77,6 +78,7 @@ class SurfaceGaborNoise {
     uint64_t id;       // the impulse caches' key (impulse_cache.h)
     int orient;        // lanes::Orient
     float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
+    lanes::ImpulseGen gen;  // how a cell's impulses are drawn
   };
   SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, bool grad, Evaluator e) const;
 
