@@ -47,8 +47,10 @@ std::size_t compactAvx512(std::size_t n, const int32_t* keep, unsigned arrays, c
     const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
     const __m512i k = _mm512_maskz_loadu_epi32(live, keep + i);
     const __mmask16 mask = _mm512_mask_cmpneq_epi32_mask(live, k, _mm512_setzero_si512());
+    // Compress in a register, then a plain store: vcompressps to memory is microcoded
+    // and several times slower on Intel cores. dst has room for 16 floats past m.
     for (unsigned a = 0; a < arrays; ++a)
-      _mm512_mask_compressstoreu_ps(dst[a] + m, mask, _mm512_maskz_loadu_ps(live, src[a] + i));
+      _mm512_storeu_ps(dst[a] + m, _mm512_maskz_compress_ps(mask, _mm512_maskz_loadu_ps(live, src[a] + i)));
     m += unsigned(__builtin_popcount(unsigned(mask)));
   }
   return m;
