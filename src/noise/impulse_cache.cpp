@@ -33,15 +33,15 @@ CellCache& threadCellCache() {
 }
 
 Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3]) {
-  // 256 slots (each grows to the largest box it held: a few hundred impulses); a
-  // collision only costs a rebuild from the cell cache.
+  // 64 layers x 4 ways: a layer's boxes map to 4 slots by a hash of the box, so a tile's
+  // coherent camera hits keep their box while bounce hits take the others, and a layer
+  // rewrites the same few slots (warm in cache) rather than 256 cold ones. Each slot grows
+  // to the largest box it held (a few hundred impulses); a collision costs a rebuild.
   thread_local Neighbourhood slots[256];
-  uint64_t h = id * 0x9E3779B97F4A7C15ull;
-  h ^= uint64_t(uint32_t(lo[0])) * 0xC2B2AE3D27D4EB4Full;
+  uint64_t h = uint64_t(uint32_t(lo[0])) * 0xC2B2AE3D27D4EB4Full;
   h ^= uint64_t(uint32_t(lo[1])) * 0x165667B19E3779F9ull;
   h ^= uint64_t(uint32_t(lo[2])) * 0x27D4EB2F165667C5ull;
-  return slots[(h >> 40) & 255u];
+  return slots[((id & 63u) << 2) | ((h >> 40) & 3u)];
 }
 
 }  // namespace gabor::detail
-

@@ -5,8 +5,8 @@
 // Two thread-local levels, both bounded:
 //   CellCache      (layer, cell) -> the cell's impulses; direct-mapped table over a fixed
 //                  arena, emptied whole when the arena fills.
-//   Neighbourhood  the impulses of a box of cells concatenated (slots direct-mapped
-//                  by layer and box), so a point's candidates sit in
+//   Neighbourhood  the impulses of a box of cells concatenated (four slots per
+//                  layer, picked by box), so a point's candidates sit in
 //                  contiguous arrays for the vector loops. Rebuilt from CellCache only
 //                  when the box changes.
 // Values never depend on the caches' state: a record is what generation would give, and
@@ -117,7 +117,7 @@ struct Neighbourhood {
 };
 
 // The thread's neighbourhood slot for box `lo` of layer `id` (it may hold another box):
-// direct-mapped by (layer, box), so the coherent camera hits of a tile keep their box
+// four per layer, picked by the box, so the coherent camera hits of a tile keep their box
 // while incoherent bounce hits of the same layer land in other slots.
 Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3]);
 
