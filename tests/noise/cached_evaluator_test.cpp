@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <string>
 #include <thread>
@@ -27,6 +28,9 @@ struct Case {
   bool window;
   int points;
 };
+
+// ctest listings show the case's name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 NoiseParams params(const Case& c) {
   NoiseParams p;
