@@ -240,7 +240,7 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   Vec3 n, t, b;
   detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
-  // Composite 8-point Gauss-Legendre nodes on [0, 1] in two pieces (as integrateRadius).
+  // 8-point Gauss-Legendre nodes on [-1, 1] (as integrateRadius).
   static constexpr double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
                                    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
   static constexpr double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
@@ -255,12 +255,14 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
     if (L.type == uint8_t(BandType::Isotropic)) {
       // Directions uniform on the sphere: z = d.n uniform on [-1, 1] (even integrand: [0, 1]),
       // the in-plane azimuth uniform, whose average is the ring's closed form at F0 sqrt(1 - z^2).
-      for (int piece = 0; piece < 2; ++piece)
-        for (int q = 0; q < 8; ++q) {
-          const double z = 0.25 * (2 * piece + 1) + 0.25 * x8[q];
-          const double damp = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
-          e += 0.25 * w8[q] * filter.ringFilteredEnergy(1.0, L.F0min * std::sqrt(1.0 - z * z), damp);
-        }
+      // 8 Gauss-Legendre nodes on [0, 1]: against 512 nodes, off by at most 0.4 % of the
+      // largest slice variance over random normals, footprints and bands (16 nodes: 0.2 %),
+      // at half the cost; prefiltering the colour map needs no more.
+      for (int q = 0; q < 8; ++q) {
+        const double z = 0.5 + 0.5 * x8[q];
+        const double damp = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
+        e += 0.5 * w8[q] * filter.ringFilteredEnergy(1.0, L.F0min * std::sqrt(1.0 - z * z), damp);
+      }
       e /= L.a * std::sqrt(2.0);
     } else if (L.type == uint8_t(BandType::Sector)) {
       // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.

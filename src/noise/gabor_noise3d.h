@@ -41,7 +41,7 @@ class GaborNoise3D {
   // the unit 2D kernel with frequency F0 (d.t, d.b), whose cross term is damped by
   // e^{-2 pi F0^2 (d.n)^2 / a^2} (the average of cos 2 phase). Directions are averaged over
   // the band: for isotropic noise the in-plane azimuth in closed form (I0) and d.n by
-  // 16-point Gauss-Legendre; sectors by a fixed set of 48. For colour-map prefiltering.
+  // 8-point Gauss-Legendre; sectors by a fixed set of 48. For colour-map prefiltering.
   double sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const;
 
   const NoiseParams& params() const { return params_; }
