@@ -1,6 +1,7 @@
-// The vector loops of surface and solid noise: the one place where SIMD lives. Each loop
-// applies a kernel_lanes.h function (the scalar twin that documents it) to arrays, in
-// three passes per layer and point:
+// The vector loops of surface and solid noise, the one place where their SIMD lives (the
+// 2D noise's older batch path still has its own AVX2 cull). Each loop applies a
+// kernel_lanes.h function (the scalar twin that documents it) to arrays: generation of a
+// missed cell's impulses 16 at a time, then three passes per layer and point:
 //   1. offsets and the cull test for every candidate of the neighbourhood;
 //   2. compaction of the accepted candidates (AVX-512 compress, AVX2 permute, or scalar);
 //   3. kernel terms (Eq. 6, filtered by Eq. 20-23) of the accepted ones only.
