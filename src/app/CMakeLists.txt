@@ -3,6 +3,8 @@ add_library(gt_app STATIC
   cli_parse.cpp
   noise_command.cpp
   render_command.cpp
+  render_window.cpp
+  assemble_command.cpp
   study_command.cpp
   points_command.cpp
 )

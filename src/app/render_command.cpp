@@ -14,8 +14,11 @@
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/render_window.h"
+#include "imageio/content_hash.h"
 #include "imageio/image.h"
 #include "render/film.h"
+#include "render/part_metadata.h"
 #include "render/renderer.h"
 #include "scene/animation.h"
 #include "scene/scene_loader.h"
@@ -26,32 +29,25 @@ namespace {
 
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
-  std::string spp, maxDepth, threads, seed, res, crop, exposure, pixelSigma, frames;
-  bool quiet = false;
+  std::string spp, maxDepth, threads, seed, res, crop, pixelBounds, tile, exposure, pixelSigma, frames;
+  std::string progress = "bar";
+  bool quiet = false, skipExisting = false;
 };
 
 [[noreturn]] void fail(const std::string& message) { throw CommandError(message); }
 
-// pbrt's --cropwindow: fractions of the image, x0 < x1 and y0 < y1 in [0, 1]; the
-// pixels covered are [ceil(W x0), ceil(W x1)) x [ceil(H y0), ceil(H y1)).
-render::PixelWindow parseCrop(const std::string& text, int w, int h) {
-  const std::string usage = "--crop: expected x0,x1,y0,y1 as fractions of the image in [0,1], got '" + text + "'";
-  std::vector<double> v;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t comma = text.find(',', start);
-    v.push_back(parseReal("--crop", text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+// A JSON string literal (paths in --progress json lines).
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += char(c);
+    else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else out += char(c);
   }
-  if (v.size() != 4) fail(usage);
-  for (double f : v)
-    if (f < 0.0 || f > 1.0) fail(usage);
-  if (!(v[0] < v[1]) || !(v[2] < v[3])) fail("--crop: needs x0 < x1 and y0 < y1, got '" + text + "'");
-  render::PixelWindow win{int(std::ceil(w * v[0])), int(std::ceil(w * v[1])), int(std::ceil(h * v[2])),
-                          int(std::ceil(h * v[3]))};
-  if (win.empty()) fail("--crop: '" + text + "' covers no pixel of a " + std::to_string(w) + "x" + std::to_string(h) + " image");
-  return win;
+  return out + "\"";
 }
 
 // The output name of a sequence: one run of '#' in the file name, replaced by the
@@ -129,14 +125,34 @@ void run(const RenderCommandOptions& o) {
   if (!o.seed.empty()) ro.seed = uint32_t(parseInt("--seed", o.seed, 0, 0x7FFFFFFF));
   if (!o.threads.empty()) ro.threads = int(parseInt("--threads", o.threads, 1, 1024));
   if (!o.res.empty()) parseResolution("--res", o.res, ro.width, ro.height);
+  if (int(!o.crop.empty()) + int(!o.pixelBounds.empty()) + int(!o.tile.empty()) > 1)
+    fail("--crop, --pixelbounds and --tile each choose the pixels to render: give one of them");
   if (!o.crop.empty()) ro.crop = parseCrop(o.crop, ro.width, ro.height);
+  if (!o.pixelBounds.empty()) ro.crop = parsePixelBounds(o.pixelBounds, ro.width, ro.height);
+  if (!o.tile.empty()) ro.crop = parseTile(o.tile, ro.width, ro.height);
   if (!o.pixelSigma.empty()) {
     ro.pixelFilterSigma = float(parseReal("--pixel-sigma", o.pixelSigma));
     if (ro.pixelFilterSigma < 0.0f || ro.pixelFilterSigma > 16.0f) fail("--pixel-sigma: must lie in [0, 16] pixels (0: box)");
   }
   float exposure = sc.settings.exposure;
   if (!o.exposure.empty()) exposure = float(parseReal("--exposure", o.exposure));
-  ro.progress = !o.quiet;
+  if (o.progress != "bar" && o.progress != "json" && o.progress != "none")
+    fail("--progress: expected bar, json or none, got '" + o.progress + "'");
+  const bool json = o.progress == "json";
+  ro.progress = !o.quiet && o.progress == "bar";
+  ro.progressJson = json;
+  const bool quiet = o.quiet || json;  // JSON lines replace the human summary
+
+  // The scene's identity for the EXR header: a hash of every file it was read from.
+  render::RenderIdentity identity;
+  identity.sceneName = o.scene.empty() ? std::string("default") : o.scene;
+  identity.exposure = exposure;
+  try {
+    identity.sceneHash = sc.inputFiles.empty() ? io::hashText("gabortrace built-in default scene")
+                                               : io::hashFiles(sc.inputFiles);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
 
   // The process-wide limit also covers TBB work outside the renderer's arena.
   std::optional<tbb::global_control> limit;
@@ -154,27 +170,63 @@ void run(const RenderCommandOptions& o) {
   }
 
   auto report = [&](const render::RenderResult& result, const std::string& exr, const std::string& png,
-                    const std::string& what) {
+                    const std::string& what, int frame) {
     if (result.nonFiniteSamples > 0)
       std::fprintf(stderr, "warning: %s%llu NaN/Inf samples were discarded\n", what.c_str(),
                    (unsigned long long)result.nonFiniteSamples);
-    if (!o.quiet) {
+    if (json) {
+      std::printf("{\"event\":\"written\",\"frame\":%d,\"exr\":%s,\"png\":%s,\"seconds\":%.3f}\n", frame,
+                  jsonString(exr).c_str(), jsonString(png).c_str(), result.seconds);
+      std::fflush(stdout);
+    }
+    if (!quiet) {
       double samples = double(result.image.width) * result.image.height * ro.spp;
       std::fprintf(stderr, "%srendered %dx%d, %d spp in %.2f s (%.2f Msamples/s): %s, %s\n", what.c_str(),
                    result.image.width, result.image.height, ro.spp, result.seconds, samples / result.seconds * 1e-6,
                    exr.c_str(), png.c_str());
     }
   };
-  auto write = [&](const render::RenderResult& result, const std::string& exr) {
+  auto write = [&](render::RenderResult& result, const std::string& exr, int frame) {
+    identity.frame = frame;
+    result.image.attributes = render::renderAttributes(ro, identity);
     try {
       return render::writeOutputs(result, exr, exposure);
     } catch (const std::exception& e) {
       fail(e.what());
     }
   };
+  // --skip-existing: an output that reads back whole with this render's identity and
+  // window is done (a re-queued array job); anything else is rendered again.
+  auto alreadyDone = [&](const std::string& exr, int frame) {
+    if (!o.skipExisting) return false;
+    std::error_code ec;
+    if (!std::filesystem::exists(exr, ec)) return false;
+    identity.frame = frame;
+    std::string why;
+    try {
+      const io::Image existing = io::readImage(exr);
+      why = render::outputMismatch(existing, render::renderAttributes(ro, identity), ro.crop, ro.width, ro.height);
+      if (why.empty()) {
+        const std::string png = std::filesystem::path(exr).replace_extension(".png").string();
+        if (!std::filesystem::exists(png, ec)) io::writeImage(png, render::previewImage(existing, exposure));
+      }
+    } catch (const std::exception& e) {
+      why = std::string("it cannot be read (") + e.what() + ")";
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "%s: exists but %s; rendering it again\n", exr.c_str(), why.c_str());
+      return false;
+    }
+    if (json) std::printf("{\"event\":\"skipped\",\"frame\":%d,\"exr\":%s}\n", frame, jsonString(exr).c_str());
+    else if (!o.quiet) std::fprintf(stderr, "%s: already rendered with these settings; skipped\n", exr.c_str());
+    std::fflush(stdout);
+    return true;
+  };
 
   if (!sequence) {
     // A still of an animated scene shows its first frame.
+    const int frame = animated ? sc.animation.firstFrame : 0;
+    if (alreadyDone(o.output, frame)) return;
     render::RenderResult result;
     try {
       if (animated) scene::applyFrame(sc, sc.animation.timeOfFrame(float(sc.animation.firstFrame)));
@@ -182,7 +234,7 @@ void run(const RenderCommandOptions& o) {
     } catch (const std::exception& e) {
       fail(sceneName + ": " + e.what());
     }
-    report(result, o.output, write(result, o.output), "");
+    report(result, o.output, write(result, o.output, frame), "", frame);
     return;
   }
 
@@ -196,15 +248,17 @@ void run(const RenderCommandOptions& o) {
   }
   for (int f = firstFrame; f <= lastFrame; ++f) {
     const std::string exr = pattern.name(f);
+    if (alreadyDone(exr, f)) continue;
     render::RenderResult result;
     try {
       result = frames->renderFrame(float(f));
     } catch (const std::exception& e) {
       fail(sceneName + ": frame " + std::to_string(f) + ": " + e.what());
     }
-    const std::string png = write(result, exr);
+    const std::string png = write(result, exr, f);
     report(result, exr, png,
-           "frame " + std::to_string(f) + " (" + std::to_string(f - firstFrame + 1) + "/" + std::to_string(count) + "): ");
+           "frame " + std::to_string(f) + " (" + std::to_string(f - firstFrame + 1) + "/" + std::to_string(count) + "): ",
+           f);
   }
 }
 
@@ -224,7 +278,21 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->type_name("N");
   cmd->add_option("--seed", o->seed, "sampler seed (default: the scene's)")->type_name("N");
   cmd->add_option("--res", o->res, "resolution (default: the scene's)")->type_name("WxH");
-  cmd->add_option("--crop", o->crop, "render only this window, given as fractions of the image (pbrt's --cropwindow)")->type_name("x0,x1,y0,y1");
+  cmd->add_option("--crop", o->crop,
+                  "render only this window, given as fractions of the image (pbrt's --cropwindow); the EXR's data "
+                  "window is the crop inside the full display window")
+      ->type_name("x0,x1,y0,y1");
+  cmd->add_option("--pixelbounds", o->pixelBounds, "render only pixels [x0,x1) x [y0,y1) (pbrt's --pixelbounds)")
+      ->type_name("x0,x1,y0,y1");
+  cmd->add_option("--tile", o->tile,
+                  "render tile I (0-based) of N equal bands of rows, for a job array; `gabortrace assemble` joins them")
+      ->type_name("I/N");
+  cmd->add_flag("--skip-existing", o->skipExisting,
+                "skip an output that exists, reads back whole and was rendered with the same scene and settings");
+  cmd->add_option("--progress", o->progress,
+                  "bar (on a terminal), json (one JSON object per line on stdout, for farm managers) or none")
+      ->type_name("MODE")
+      ->capture_default_str();
   cmd->add_option("--exposure", o->exposure, "exposure of the PNG preview in stops (default: the scene's)")->type_name("EV");
   cmd->add_option("--pixel-sigma", o->pixelSigma, "pixel filter: Gaussian of this sigma in pixels; 0 or omitted: box")->type_name("S");
   cmd->add_option("--frames", o->frames,

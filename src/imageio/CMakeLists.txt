@@ -6,6 +6,8 @@ add_library(gt_imageio STATIC
   periodogram.cpp
   compare.cpp
   montage.cpp
+  content_hash.cpp
+  assemble.cpp
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_imageio PUBLIC OpenImageIO::OpenImageIO)

@@ -35,6 +35,13 @@ void checkShape(const std::string& path, const Image& image) {
   if (image.pixels.size() != expected)
     throw IoError("cannot write '" + path + "': pixel buffer holds " + std::to_string(image.pixels.size()) +
                   " values, expected " + std::to_string(expected));
+  if (image.isPart() && (image.originX < 0 || image.originY < 0 || image.fullHeight <= 0 ||
+                         image.originX + image.width > image.fullWidth ||
+                         image.originY + image.height > image.fullHeight))
+    throw IoError("cannot write '" + path + "': data window " + std::to_string(image.width) + "x" +
+                  std::to_string(image.height) + " at (" + std::to_string(image.originX) + "," +
+                  std::to_string(image.originY) + ") lies outside the " + std::to_string(image.fullWidth) + "x" +
+                  std::to_string(image.fullHeight) + " display window");
 }
 
 // 8-bit formats: clamp to [0,1] and round to nearest (NaN becomes 0). Done here rather
@@ -68,6 +75,16 @@ void writeImage(const std::string& path, const Image& image) {
     OIIO::ImageSpec spec(image.width, image.height, image.channels,
                          floatFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     spec.channelnames = image.channelNames;
+    if (floatFormat) {
+      if (image.isPart()) {
+        spec.x = image.originX;
+        spec.y = image.originY;
+        spec.full_x = spec.full_y = 0;
+        spec.full_width = image.fullWidth;
+        spec.full_height = image.fullHeight;
+      }
+      for (const auto& [name, value] : image.attributes) spec.attribute(name, value);
+    }
     // The alpha channel is whichever is named "A" (or none): OIIO would otherwise guess
     // from the channel count and e.g. premultiply-treat a 2-channel image.
     spec.alpha_channel = -1;
@@ -102,6 +119,17 @@ Image readImage(const std::string& path) {
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) throw IoError("cannot read '" + path + "': volume images are not supported");
   Image image(spec.width, spec.height, spec.channelnames);
+  // A data window other than the display window: a part of a larger image. (Display
+  // windows not starting at 0,0 are taken as whole images of their data window.)
+  if (spec.full_x == 0 && spec.full_y == 0 &&
+      (spec.x != 0 || spec.y != 0 || spec.width != spec.full_width || spec.height != spec.full_height)) {
+    image.originX = spec.x;
+    image.originY = spec.y;
+    image.fullWidth = spec.full_width;
+    image.fullHeight = spec.full_height;
+  }
+  for (const OIIO::ParamValue& p : spec.extra_attribs)
+    if (p.type() == OIIO::TypeDesc::STRING && p.name().string().rfind("gabortrace:", 0) == 0) image.attributes.emplace_back(p.name().string(), p.get_string());
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
     const std::string message = in->geterror();
     in->close();

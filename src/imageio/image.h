@@ -4,6 +4,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gt::io {
@@ -12,6 +13,13 @@ struct Image {
   int width = 0, height = 0, channels = 0;
   std::vector<std::string> channelNames;  // e.g. {"R","G","B"} or {"Y"}; layers as "albedo.R"
   std::vector<float> pixels;              // row-major, interleaved, top row first
+  // Where the pixels sit in a larger image: an EXR data window [originX, originX+width) x
+  // [originY, originY+height) inside a fullWidth x fullHeight display window (a render
+  // part, pbrt's crop). fullWidth == 0: the image is whole.
+  int originX = 0, originY = 0, fullWidth = 0, fullHeight = 0;
+  // String metadata in the EXR header (name, value); ignored by 8-bit formats. Reading
+  // keeps the "gabortrace:*" ones only, not what OIIO or other tools add (DateTime, ...).
+  std::vector<std::pair<std::string, std::string>> attributes;
 
   Image() = default;
   Image(int w, int h, std::vector<std::string> names)
@@ -19,6 +27,13 @@ struct Image {
         pixels(std::size_t(w) * std::size_t(h) * std::size_t(channels), 0.0f) {}
   float& at(int x, int y, int c) { return pixels[(std::size_t(y) * width + x) * channels + c]; }
   float at(int x, int y, int c) const { return pixels[(std::size_t(y) * width + x) * channels + c]; }
+  bool isPart() const { return fullWidth > 0; }
+  // The attribute's value, or "" when absent.
+  std::string attribute(const std::string& name) const {
+    for (const auto& a : attributes)
+      if (a.first == name) return a.second;
+    return {};
+  }
 };
 
 class IoError : public std::runtime_error {
@@ -26,8 +41,9 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Format from the extension. EXR keeps 32-bit float channels and names; 8-bit formats
-// (PNG, JPEG, TGA) take values in [0,1] (clamped, quantised, no transfer curve applied).
+// Format from the extension. EXR keeps 32-bit float channels and names, the data and
+// display windows and the string attributes; 8-bit formats (PNG, JPEG, TGA) take values
+// in [0,1] (clamped, quantised, no transfer curve applied) and write the pixels alone.
 void writeImage(const std::string& path, const Image& image);
 Image readImage(const std::string& path);
 

@@ -59,10 +59,15 @@ float srgbEncode(float v) {
 
 io::Image previewImage(const io::Image& film, float exposureStops) {
   io::Image out(film.width, film.height, {"R", "G", "B"});
+  // Beauty by name: a film read back from an EXR has its channels sorted (B, G, R, ...).
+  int from[3] = {0, 1, 2};
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < film.channels; ++k)
+      if (film.channelNames[k] == out.channelNames[c]) from[c] = k;
   float scale = std::exp2(exposureStops);
   for (int y = 0; y < film.height; ++y)
     for (int x = 0; x < film.width; ++x)
-      for (int c = 0; c < 3; ++c) out.at(x, y, c) = srgbEncode(film.at(x, y, c) * scale);
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = srgbEncode(film.at(x, y, from[c]) * scale);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -20,9 +21,11 @@ std::string clock(double seconds) {
 }
 }  // namespace
 
-Progress::Progress(int64_t totalUnits, bool enabled)
+Progress::Progress(int64_t totalUnits, Mode mode, int samplesPerUnit)
     : total_(totalUnits > 0 ? totalUnits : 1),
-      enabled_(enabled && isatty(fileno(stderr))),
+      enabled_(mode == Mode::Bar && isatty(fileno(stderr))),
+      json_(mode == Mode::Json),
+      samplesPerUnit_(samplesPerUnit),
       start_(std::chrono::steady_clock::now()),
       lastDraw_(start_) {}
 
@@ -34,23 +37,37 @@ double Progress::elapsedSeconds() const {
 
 void Progress::advance(int64_t units) {
   int64_t done = done_.fetch_add(units) + units;
-  if (!enabled_) return;
+  if (!enabled_ && !json_) return;
   std::unique_lock<std::mutex> lock(drawMutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;  // another worker is drawing; skip, never wait
   auto now = std::chrono::steady_clock::now();
-  if (now - lastDraw_ < std::chrono::milliseconds(100)) return;
+  if (now - lastDraw_ < std::chrono::milliseconds(json_ ? 1000 : 100)) return;
   lastDraw_ = now;
-  draw(done, false);
+  if (json_) printJson(done);
+  else draw(done, false);
 }
 
 void Progress::finish() {
   std::lock_guard<std::mutex> lock(drawMutex_);
   if (finished_) return;
   finished_ = true;
+  if (json_) printJson(done_.load());
   if (enabled_) {
     draw(done_.load(), true);
     std::fputc('\n', stderr);
   }
+}
+
+void Progress::printJson(int64_t done) {
+  const double elapsed = elapsedSeconds();
+  const double fraction = std::min(1.0, double(done) / double(total_));
+  const double rate = elapsed > 0 ? double(done) * samplesPerUnit_ / elapsed : 0.0;
+  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : -1;
+  std::fprintf(stdout,
+               "{\"event\":\"progress\",\"done_pixels\":%lld,\"total_pixels\":%lld,\"fraction\":%.4f,"
+               "\"samples_per_second\":%.0f,\"elapsed_seconds\":%.3f,\"eta_seconds\":%.3f}\n",
+               (long long)done, (long long)total_, fraction, rate, elapsed, eta);
+  std::fflush(stdout);
 }
 
 void Progress::draw(int64_t done, bool final) {

@@ -90,7 +90,10 @@ RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, 
 
     const int ts = options.tileSize;
     const int tilesX = (film.width() + ts - 1) / ts, tilesY = (film.height() + ts - 1) / ts;
-    Progress progress(int64_t(tilesX) * tilesY, options.progress);
+    Progress progress(int64_t(film.width()) * film.height(),
+                      options.progressJson ? Progress::Mode::Json
+                                           : (options.progress ? Progress::Mode::Bar : Progress::Mode::None),
+                      options.spp);
     auto traceStart = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
       for (int tile = r.begin(); tile != r.end(); ++tile) {
@@ -111,12 +114,19 @@ RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, 
             film.setPixel(x, y, acc.mean());
           }
         rejected += tileRejected;
-        progress.advance();
+        progress.advance(int64_t(tx1 - tx0) * (ty1 - ty0));
       }
     });
     result.traceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - traceStart).count();
     progress.finish();
     result.image = std::move(film.image());
+    // A crop is a part of the full image: its EXR gets a data window inside the display window.
+    if (win.x0 != 0 || win.y0 != 0 || win.x1 != options.width || win.y1 != options.height) {
+      result.image.originX = win.x0;
+      result.image.originY = win.y0;
+      result.image.fullWidth = options.width;
+      result.image.fullHeight = options.height;
+    }
   };
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);

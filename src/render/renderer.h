@@ -28,6 +28,7 @@ struct RenderOptions {
   int threads = 0;        // 0: all available
   PixelWindow crop;       // empty: the full image
   bool progress = true;   // progress bar on stderr (only if it is a terminal)
+  bool progressJson = false;  // instead: JSON progress lines on stdout (render/progress.h)
   // false: every camera sample at the pixel centre instead of jittered over the pixel.
   // With filtered textures at 1 spp the centre is the estimate of the pixel's filtered
   // value; a jittered single sample adds the texture's variation within the pixel.

@@ -76,6 +76,13 @@ class GltfReader {
                            : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
     if (!warn.empty()) this->warn(trim(warn));
     if (!ok) fail("", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
+    // External buffers and images are part of the scene's content (render part hashes).
+    scene_.inputFiles.push_back(path_);
+    const std::filesystem::path dir = std::filesystem::path(path_).parent_path();
+    for (const auto& b : model_.buffers)
+      if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) scene_.inputFiles.push_back((dir / b.uri).string());
+    for (const auto& i : model_.images)
+      if (!i.uri.empty() && i.uri.rfind("data:", 0) != 0) scene_.inputFiles.push_back((dir / i.uri).string());
     // Extensions change what a file means; say which ones are not honoured.
     static const std::set<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_materials_ior"};
     for (const std::string& ext : model_.extensionsRequired)

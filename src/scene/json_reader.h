@@ -29,8 +29,10 @@ class JsonReader {
   using M44f = Imath::M44f;
   static constexpr float kPi = 3.14159265358979323846f;
 
-  JsonReader(std::string source, std::string baseDir, std::vector<std::string>* warnings)
-      : source_(std::move(source)), baseDir_(std::move(baseDir)), warnings_(warnings) {}
+  // `inputs` (optional) collects every file existingFile() resolves.
+  JsonReader(std::string source, std::string baseDir, std::vector<std::string>* warnings,
+             std::vector<std::string>* inputs = nullptr)
+      : source_(std::move(source)), baseDir_(std::move(baseDir)), warnings_(warnings), inputs_(inputs) {}
 
   const std::string& source() const { return source_; }
 
@@ -133,6 +135,7 @@ class JsonReader {
     const std::string path = resolvePath(file);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec) || !std::ifstream(path)) fail(ptr, "cannot open '" + file + "'");
+    if (inputs_) inputs_->push_back(path);
     return path;
   }
   void warn(const std::string& w) const {
@@ -188,6 +191,7 @@ class JsonReader {
  protected:
   std::string source_, baseDir_;
   std::vector<std::string>* warnings_;
+  std::vector<std::string>* inputs_;
 };
 
 }  // namespace gt::scene

@@ -36,7 +36,7 @@ std::string escapePointerToken(const std::string& key) { return config::pointerT
 class JsonSceneParser : JsonReader {
  public:
   JsonSceneParser(std::string source, std::string baseDir, std::vector<std::string>* warnings)
-      : JsonReader(std::move(source), std::move(baseDir), warnings) {}
+      : JsonReader(std::move(source), std::move(baseDir), warnings, &scene_.inputFiles) {}
 
   Scene parse(const std::string& text) {
     json root;
@@ -48,6 +48,7 @@ class JsonSceneParser : JsonReader {
       throw SceneError(source_ + ": JSON error: " + stripPrefix(e.what()));
     }
     scene_.source = source_;
+    scene_.inputFiles = {source_};
     requireObject(root, "");
     checkKeys(root, "", {"$schema", "description", "render", "camera", "environment", "materials", "textures",
                          "noises", "lights", "shapes", "animation"});

@@ -117,6 +117,9 @@ struct RenderSettings {
 
 struct Scene {
   std::string source;        // file the scene came from, for messages
+  // Every file the scene was read from (the scene file, then meshes, images, clouds, glTF
+  // buffers), in reading order: what a render part's scene content hash covers.
+  std::vector<std::string> inputFiles;
   RenderSettings settings;
   Camera camera;
   std::vector<geom::TriangleMesh> meshes;

@@ -127,6 +127,7 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
                      "' (expected .json, .gltf, .glb, .obj, .ply, .off or .stl)");
   Scene scene;
   scene.source = path;
+  if (!gltf) scene.inputFiles.push_back(path);  // the glTF reader lists its own files
   bool haveCamera = false;
   if (gltf) {
     haveCamera = appendGltf(scene, path, M44f(), true, warnings).cameraSet;

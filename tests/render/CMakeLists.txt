@@ -13,5 +13,6 @@ gt_add_test_suite(gt_render_tests NEEDS_APP
   implicit_render_test.cpp
   points_render_test.cpp
   animation_render_test.cpp
+  part_metadata_test.cpp
 )
 target_link_libraries(gt_render_tests PRIVATE gt_render gt_geometry)
