@@ -10,6 +10,8 @@ packages=(
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev
   fonts-dejavu-core
+  slurm-wlm munge
+  python3-venv
 )
 
 sudo_cmd=()
@@ -22,10 +24,20 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  # No daemons started by the packages (slurm, munge): scripts/slurm-local.sh runs its own.
+  "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}"
+# Python tools from PyPI, pinned, in a venv inside the checkout (.venv, git-ignored):
+# the Open Job Description CLI that runs farm/openjd/ templates locally (tests/farm/).
+repo=$(cd "$(dirname "$0")/.." && pwd)
+openjd_version=0.8.0
+if ! "$repo/.venv/bin/openjd" --version 2>/dev/null | grep -q "$openjd_version"; then
+  echo "install-deps: installing openjd-cli $openjd_version into $repo/.venv"
+  python3 -m venv "$repo/.venv"
+  "$repo/.venv/bin/python" -m pip install -q --disable-pip-version-check "openjd-cli==$openjd_version"
+fi
