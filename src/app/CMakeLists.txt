@@ -4,6 +4,8 @@ add_library(gt_app STATIC
   noise_command.cpp
   render_command.cpp
   render_window.cpp
+  interrupt.cpp
+  render_outputs.cpp
   assemble_command.cpp
   study_command.cpp
   points_command.cpp

@@ -57,6 +57,9 @@ void run(const AssembleOptions& o) {
       fail("assemble: '" + o.parts[i] + "' does not have a gabortrace render's channels (" +
            std::to_string(parts[i].channels) + " channels; expected R,G,B and the albedo, normal, depth, position, "
            "footprint layers)");
+    if (render::isIncomplete(parts[i]))
+      fail("assemble: '" + o.parts[i] + "' is an incomplete render (" +
+           parts[i].attribute("gabortrace:tiles_done_count") + " tiles); finish it with render --resume");
     const std::string why = render::identityMismatch(parts[i], parts[0].attributes);
     if (!why.empty()) {
       if (i == 0) fail("assemble: '" + o.parts[0] + "': " + why);
@@ -69,6 +72,7 @@ void run(const AssembleOptions& o) {
   } catch (const io::IoError& e) {
     fail(e.what());
   }
+  result.image = io::withChannels(result.image, render::filmChannelNames());
   result.window = {0, result.image.width, 0, result.image.height};
   float exposure = 0.0f;
   try {

@@ -3,6 +3,7 @@
 // gt::app::CommandError (printed as "error: ..." with exit code 1).
 #pragma once
 #include <stdexcept>
+#include <string>
 
 namespace CLI { class App; }
 
@@ -11,6 +12,17 @@ namespace gt::app {
 class CommandError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A command that ends early on purpose with this exit status (130: interrupted, after
+// writing what it could), its message printed as a note, not an error.
+class CommandExit : public std::runtime_error {
+ public:
+  CommandExit(int status, const std::string& message) : std::runtime_error(message), status_(status) {}
+  int status() const { return status_; }
+
+ private:
+  int status_;
 };
 
 void addNoiseCommand(CLI::App& app);

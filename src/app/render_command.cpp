@@ -2,6 +2,7 @@
 // default, render it with the path tracer and write a multichannel EXR plus a PNG
 // preview. Flags override the scene's render settings, pbrt-style.
 #include <CLI/CLI.hpp>
+#include <signal.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
@@ -14,6 +15,8 @@
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/interrupt.h"
+#include "app/render_outputs.h"
 #include "app/render_window.h"
 #include "imageio/content_hash.h"
 #include "imageio/image.h"
@@ -30,25 +33,11 @@ namespace {
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
   std::string spp, maxDepth, threads, seed, res, crop, pixelBounds, tile, exposure, pixelSigma, frames;
-  std::string progress = "bar";
-  bool quiet = false, skipExisting = false;
+  std::string progress = "bar", checkpoint;
+  bool quiet = false, skipExisting = false, resume = false;
 };
 
 [[noreturn]] void fail(const std::string& message) { throw CommandError(message); }
-
-// A JSON string literal (paths in --progress json lines).
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += char(c);
-    else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else out += char(c);
-  }
-  return out + "\"";
-}
 
 // The output name of a sequence: one run of '#' in the file name, replaced by the
 // zero-padded frame number (at least as many digits as there are #).
@@ -169,64 +158,35 @@ void run(const RenderCommandOptions& o) {
     lastFrame = sc.animation.lastFrame;
   }
 
-  auto report = [&](const render::RenderResult& result, const std::string& exr, const std::string& png,
-                    const std::string& what, int frame) {
-    if (result.nonFiniteSamples > 0)
-      std::fprintf(stderr, "warning: %s%llu NaN/Inf samples were discarded\n", what.c_str(),
-                   (unsigned long long)result.nonFiniteSamples);
-    if (json) {
-      std::printf("{\"event\":\"written\",\"frame\":%d,\"exr\":%s,\"png\":%s,\"seconds\":%.3f}\n", frame,
-                  jsonString(exr).c_str(), jsonString(png).c_str(), result.seconds);
-      std::fflush(stdout);
-    }
-    if (!quiet) {
-      double samples = double(result.image.width) * result.image.height * ro.spp;
-      std::fprintf(stderr, "%srendered %dx%d, %d spp in %.2f s (%.2f Msamples/s): %s, %s\n", what.c_str(),
-                   result.image.width, result.image.height, ro.spp, result.seconds, samples / result.seconds * 1e-6,
-                   exr.c_str(), png.c_str());
-    }
-  };
-  auto write = [&](render::RenderResult& result, const std::string& exr, int frame) {
-    identity.frame = frame;
-    result.image.attributes = render::renderAttributes(ro, identity);
-    try {
-      return render::writeOutputs(result, exr, exposure);
-    } catch (const std::exception& e) {
-      fail(e.what());
-    }
-  };
-  // --skip-existing: an output that reads back whole with this render's identity and
-  // window is done (a re-queued array job); anything else is rendered again.
-  auto alreadyDone = [&](const std::string& exr, int frame) {
-    if (!o.skipExisting) return false;
-    std::error_code ec;
-    if (!std::filesystem::exists(exr, ec)) return false;
-    identity.frame = frame;
-    std::string why;
-    try {
-      const io::Image existing = io::readImage(exr);
-      why = render::outputMismatch(existing, render::renderAttributes(ro, identity), ro.crop, ro.width, ro.height);
-      if (why.empty()) {
-        const std::string png = std::filesystem::path(exr).replace_extension(".png").string();
-        if (!std::filesystem::exists(png, ec)) io::writeImage(png, render::previewImage(existing, exposure));
-      }
-    } catch (const std::exception& e) {
-      why = std::string("it cannot be read (") + e.what() + ")";
-    }
-    if (!why.empty()) {
-      std::fprintf(stderr, "%s: exists but %s; rendering it again\n", exr.c_str(), why.c_str());
-      return false;
-    }
-    if (json) std::printf("{\"event\":\"skipped\",\"frame\":%d,\"exr\":%s}\n", frame, jsonString(exr).c_str());
-    else if (!o.quiet) std::fprintf(stderr, "%s: already rendered with these settings; skipped\n", exr.c_str());
-    std::fflush(stdout);
+  RenderOutputs outputs(ro, identity, exposure, {o.skipExisting, o.resume, json, quiet});
+  // Signals stop the render taking tiles; what is done is written, marked incomplete.
+  InterruptScope interrupts;
+  ro.cancel = &InterruptScope::requested();
+  const double checkpointSeconds = o.checkpoint.empty() ? 0.0 : parseReal("--checkpoint", o.checkpoint) * 60.0;
+  if (!o.checkpoint.empty() && !(checkpointSeconds > 0.0 && checkpointSeconds <= 1e8))
+    fail("--checkpoint: expected minutes > 0, got '" + o.checkpoint + "'");
+  // Sets up `options` for one output: resume state and checkpoints. False: skip it.
+  auto prepare = [&](render::RenderOptions& options, RenderOutputs::Plan& plan, const std::string& exr, int frame) {
+    plan = outputs.plan(exr, frame);
+    if (plan.start == RenderOutputs::Start::Skip) return false;
+    const bool resume = plan.start == RenderOutputs::Start::Resume;
+    if (resume) options.tileSize = plan.tiles.tileSize;  // tile size does not change a pixel
+    options.resumeImage = resume ? &plan.image : nullptr;
+    options.resumeTiles = resume ? &plan.tiles : nullptr;
+    options.checkpointSeconds = checkpointSeconds;
+    options.onCheckpoint = checkpointSeconds > 0 ? outputs.checkpointWriter(exr, frame) : nullptr;
     return true;
+  };
+  auto interrupted = [&] {
+    const int sig = InterruptScope::signalNumber();
+    return CommandExit(130, std::string("stopped by ") + (sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "SIGINT"));
   };
 
   if (!sequence) {
     // A still of an animated scene shows its first frame.
     const int frame = animated ? sc.animation.firstFrame : 0;
-    if (alreadyDone(o.output, frame)) return;
+    RenderOutputs::Plan plan;
+    if (!prepare(ro, plan, o.output, frame)) return;
     render::RenderResult result;
     try {
       if (animated) scene::applyFrame(sc, sc.animation.timeOfFrame(float(sc.animation.firstFrame)));
@@ -234,7 +194,7 @@ void run(const RenderCommandOptions& o) {
     } catch (const std::exception& e) {
       fail(sceneName + ": " + e.what());
     }
-    report(result, o.output, write(result, o.output, frame), "", frame);
+    if (!outputs.write(result, o.output, frame, "") || InterruptScope::requested()) throw interrupted();
     return;
   }
 
@@ -247,19 +207,21 @@ void run(const RenderCommandOptions& o) {
     fail(sceneName + ": " + e.what());
   }
   for (int f = firstFrame; f <= lastFrame; ++f) {
+    if (InterruptScope::requested()) throw interrupted();
     const std::string exr = pattern.name(f);
-    if (alreadyDone(exr, f)) continue;
+    RenderOutputs::Plan plan;
+    if (!prepare(frames->options(), plan, exr, f)) continue;
     render::RenderResult result;
     try {
       result = frames->renderFrame(float(f));
     } catch (const std::exception& e) {
       fail(sceneName + ": frame " + std::to_string(f) + ": " + e.what());
     }
-    const std::string png = write(result, exr, f);
-    report(result, exr, png,
-           "frame " + std::to_string(f) + " (" + std::to_string(f - firstFrame + 1) + "/" + std::to_string(count) + "): ",
-           f);
+    const std::string what =
+        "frame " + std::to_string(f) + " (" + std::to_string(f - firstFrame + 1) + "/" + std::to_string(count) + "): ";
+    if (!outputs.write(result, exr, f, what)) throw interrupted();
   }
+  if (InterruptScope::requested()) throw interrupted();
 }
 
 }  // namespace
@@ -289,6 +251,12 @@ void addRenderCommand(CLI::App& app) {
       ->type_name("I/N");
   cmd->add_flag("--skip-existing", o->skipExisting,
                 "skip an output that exists, reads back whole and was rendered with the same scene and settings");
+  cmd->add_flag("--resume", o->resume,
+                "continue an incomplete render (interrupted, or a checkpoint) of the same scene and settings; "
+                "the result is bit-identical to an uninterrupted render. A complete output is left as it is");
+  cmd->add_option("--checkpoint", o->checkpoint,
+                  "every this many minutes, write what is done as an incomplete render that --resume continues")
+      ->type_name("MINUTES");
   cmd->add_option("--progress", o->progress,
                   "bar (on a terminal), json (one JSON object per line on stdout, for farm managers) or none")
       ->type_name("MODE")

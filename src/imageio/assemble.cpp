@@ -80,14 +80,12 @@ Image assembleParts(const std::vector<Image>& parts, const std::vector<std::stri
   }
   Image out(W, H, first.channelNames);
   out.attributes = first.attributes;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const Image& p = parts[i];
-    std::vector<int> from(first.channelNames.size());
-    for (std::size_t c = 0; c < from.size(); ++c)
-      from[c] = int(std::find(p.channelNames.begin(), p.channelNames.end(), first.channelNames[c]) - p.channelNames.begin());
+  for (const Image& part : parts) {
+    const Image p = withChannels(part, first.channelNames);
     for (int y = 0; y < p.height; ++y)
-      for (int x = 0; x < p.width; ++x)
-        for (int c = 0; c < out.channels; ++c) out.at(p.originX + x, p.originY + y, c) = p.at(x, y, from[c]);
+      std::copy(p.pixels.begin() + std::ptrdiff_t(std::size_t(y) * p.width * p.channels),
+                p.pixels.begin() + std::ptrdiff_t(std::size_t(y + 1) * p.width * p.channels),
+                out.pixels.begin() + std::ptrdiff_t((std::size_t(p.originY + y) * W + p.originX) * out.channels));
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -12,6 +13,41 @@
 namespace fs = std::filesystem;
 
 namespace gt::io {
+namespace {
+
+// Temporaries being written, for removeTemporariesInFlight(). A slot's state is 0 free,
+// 1 claimed (its path being written or cleared), 2 ready: the handler reads ready
+// paths only, so it never sees half a path. Writes beyond kSlots at once are not
+// registered (still atomic, only not cleaned up on a second signal).
+constexpr int kSlots = 16;
+constexpr std::size_t kPathMax = 4096;
+char inFlightPaths[kSlots][kPathMax];
+std::atomic<int> inFlightState[kSlots];
+
+int registerTemporary(const std::string& temp) {
+  if (temp.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (!inFlightState[i].compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(inFlightPaths[i], temp.c_str(), temp.size() + 1);
+    inFlightState[i].store(2);
+    return i;
+  }
+  return -1;
+}
+
+void unregisterTemporary(int slot) {
+  if (slot < 0) return;
+  inFlightState[slot].store(1);
+  inFlightState[slot].store(0);
+}
+
+}  // namespace
+
+void removeTemporariesInFlight() noexcept {
+  for (int i = 0; i < kSlots; ++i)
+    if (inFlightState[i].load() == 2) ::unlink(inFlightPaths[i]);
+}
 
 std::string temporarySibling(const std::string& path) {
   // The counter keeps concurrent writers in one process (threads) apart; the pid, processes.
@@ -38,6 +74,11 @@ void writeAtomically(const std::string& path,
                      const std::function<void(const std::string&)>& write) {
   requireParentDirectory(path);
   const std::string temp = temporarySibling(path);
+  const int slot = registerTemporary(temp);
+  struct Unregister {
+    int slot;
+    ~Unregister() { unregisterTemporary(slot); }
+  } unregister{slot};
   auto removeTemp = [&] {
     std::error_code ignored;
     fs::remove(temp, ignored);

@@ -18,6 +18,11 @@ void requireParentDirectory(const std::string& path);
 // the temporary file is removed and an IoError naming `path` is thrown.
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
 
+// For a signal handler that is about to _exit: unlinks the temporary files of writes in
+// flight (async-signal-safe: unlink on paths registered in a fixed table), so an
+// interrupted process leaves neither a half-written output nor a stray temporary.
+void removeTemporariesInFlight() noexcept;
+
 // Writes a text file (CSV, JSON) atomically.
 void writeTextFile(const std::string& path, const std::string& contents);
 

@@ -111,6 +111,24 @@ void writeImage(const std::string& path, const Image& image) {
   });
 }
 
+Image withChannels(const Image& image, const std::vector<std::string>& names) {
+  std::vector<int> from;
+  for (const std::string& n : names) {
+    const auto it = std::find(image.channelNames.begin(), image.channelNames.end(), n);
+    if (it == image.channelNames.end()) throw IoError("image has no channel '" + n + "'");
+    from.push_back(int(it - image.channelNames.begin()));
+  }
+  Image out(image.width, image.height, names);
+  out.originX = image.originX, out.originY = image.originY;
+  out.fullWidth = image.fullWidth, out.fullHeight = image.fullHeight;
+  out.attributes = image.attributes;
+  const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
+  for (std::size_t p = 0; p < pixels; ++p)
+    for (std::size_t c = 0; c < from.size(); ++c)
+      out.pixels[p * from.size() + c] = image.pixels[p * std::size_t(image.channels) + std::size_t(from[c])];
+  return out;
+}
+
 Image readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");

@@ -45,6 +45,10 @@ class IoError : public std::runtime_error {
 // display windows and the string attributes; 8-bit formats (PNG, JPEG, TGA) take values
 // in [0,1] (clamped, quantised, no transfer curve applied) and write the pixels alone.
 void writeImage(const std::string& path, const Image& image);
+
+// `image` with its channels in the order `names` (matched by name: an EXR read back has
+// them in the file's order); window and attributes kept. Throws IoError if one is missing.
+Image withChannels(const Image& image, const std::vector<std::string>& names);
 Image readImage(const std::string& path);
 
 }  // namespace gt::io

@@ -1,9 +1,11 @@
 #include "render/part_metadata.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "render/film.h"
+#include "render/render_error.h"
 
 #ifndef GABORTRACE_VERSION
 #error "GABORTRACE_VERSION is set by src/render/CMakeLists.txt"
@@ -59,8 +61,11 @@ std::string identityMismatch(const io::Image& image, const Attributes& expected)
 }
 
 std::string outputMismatch(const io::Image& existing, const Attributes& expected, const PixelWindow& window,
-                           int width, int height) {
+                           int width, int height, bool allowIncomplete) {
   if (std::string why = identityMismatch(existing, expected); !why.empty()) return why;
+  if (!allowIncomplete && isIncomplete(existing))
+    return "it is an incomplete render (" + existing.attribute("gabortrace:tiles_done_count") +
+           " tiles; --resume continues it)";
   std::vector<std::string> have = existing.channelNames, want = filmChannelNames();
   std::sort(have.begin(), have.end());
   std::sort(want.begin(), want.end());
@@ -78,6 +83,60 @@ std::string outputMismatch(const io::Image& existing, const Attributes& expected
            std::to_string(w.y0) + "," + std::to_string(w.y1) + ") of " + std::to_string(width) + "x" +
            std::to_string(height);
   return {};
+}
+
+Attributes incompleteAttributes(const TileProgress& t) {
+  std::string ranges;
+  const int n = int(t.done.size());
+  for (int i = 0; i < n;) {
+    if (!t.done[i]) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j + 1 < n && t.done[j + 1]) ++j;
+    ranges += (ranges.empty() ? "" : ",") + std::to_string(i) + (j > i ? "-" + std::to_string(j) : "");
+    i = j + 1;
+  }
+  return {{"gabortrace:incomplete", "1"},
+          {"gabortrace:tile_size", std::to_string(t.tileSize)},
+          {"gabortrace:tiles", std::to_string(t.tilesX) + "x" + std::to_string(t.tilesY)},
+          {"gabortrace:tiles_done", ranges},
+          {"gabortrace:tiles_done_count", std::to_string(t.count()) + " of " + std::to_string(n)}};
+}
+
+bool isIncomplete(const io::Image& image) { return !image.attribute("gabortrace:incomplete").empty(); }
+
+TileProgress tilesOf(const io::Image& image) {
+  auto bad = [](const std::string& what) { throw RenderError("incomplete render: malformed " + what); };
+  auto number = [&](const std::string& text, const std::string& what) {
+    if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos) bad(what);
+    return std::stoi(text);
+  };
+  TileProgress t;
+  t.tileSize = number(image.attribute("gabortrace:tile_size"), "tile size");
+  const std::string grid = image.attribute("gabortrace:tiles");
+  const std::size_t x = grid.find('x');
+  if (x == std::string::npos) bad("tile grid");
+  t.tilesX = number(grid.substr(0, x), "tile grid");
+  t.tilesY = number(grid.substr(x + 1), "tile grid");
+  if (t.tileSize < 1 || t.tilesX < 1 || t.tilesY < 1 || int64_t(t.tilesX) * t.tilesY > (int64_t(1) << 26))
+    bad("tile grid");
+  t.done.assign(std::size_t(t.tilesX) * t.tilesY, 0);
+  const std::string ranges = image.attribute("gabortrace:tiles_done");
+  std::size_t start = 0;
+  while (start < ranges.size()) {
+    std::size_t comma = ranges.find(',', start);
+    if (comma == std::string::npos) comma = ranges.size();
+    const std::string item = ranges.substr(start, comma - start);
+    const std::size_t dash = item.find('-');
+    const int a = number(item.substr(0, dash), "tile list");
+    const int b = dash == std::string::npos ? a : number(item.substr(dash + 1), "tile list");
+    if (a > b || b >= int(t.done.size())) bad("tile list");
+    for (int i = a; i <= b; ++i) t.done[i] = 1;
+    start = comma + 1;
+  }
+  return t;
 }
 
 }  // namespace gt::render

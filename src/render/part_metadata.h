@@ -34,8 +34,18 @@ std::string identityMismatch(const io::Image& image, const Attributes& expected)
 
 // Why `existing` (read back from disk) is not the output a render of `window` of a
 // width x height image with `expected` attributes would write, or "" if it is: identity,
-// channels, data and display window. What --skip-existing checks.
+// channels, data and display window, and (unless allowIncomplete) completeness. What
+// --skip-existing and --resume check.
 std::string outputMismatch(const io::Image& existing, const Attributes& expected, const PixelWindow& window,
-                           int width, int height);
+                           int width, int height, bool allowIncomplete = false);
+
+// An interrupted or checkpointed render: "gabortrace:incomplete" and which tiles it
+// holds ("gabortrace:tile_size", "gabortrace:tiles" = "XxY", "gabortrace:tiles_done" as
+// ranges "0-13,15", "gabortrace:tiles_done_count" = "N of M").
+Attributes incompleteAttributes(const TileProgress& tiles);
+bool isIncomplete(const io::Image& image);
+// The tiles an incomplete render holds; throws RenderError if the attributes are
+// missing or malformed.
+TileProgress tilesOf(const io::Image& image);
 
 }  // namespace gt::render

@@ -7,11 +7,18 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 
 #include "render/film.h"
 #include "render/progress.h"
 
 namespace gt::render {
+
+int64_t TileProgress::count() const {
+  int64_t n = 0;
+  for (uint8_t d : done) n += d != 0;
+  return n;
+}
 
 RenderOptions optionsFromScene(const scene::Scene& scene) {
   RenderOptions o;
@@ -41,6 +48,31 @@ void validate(const RenderOptions& o) {
     throw RenderError("pixel filter sigma must be in [0, 16] pixels");
   if (!o.crop.empty() && (o.crop.x0 < 0 || o.crop.y0 < 0 || o.crop.x1 > o.width || o.crop.y1 > o.height))
     throw RenderError("crop window outside the image");
+  if (o.checkpointSeconds < 0 || (o.checkpointSeconds > 0 && !o.onCheckpoint))
+    throw RenderError("checkpoint interval without a checkpoint writer");
+}
+
+// A crop is a part of the full image: its EXR gets a data window inside the display window.
+void placeWindow(io::Image& image, const PixelWindow& win, const RenderOptions& o) {
+  if (win.x0 == 0 && win.y0 == 0 && win.x1 == o.width && win.y1 == o.height) return;
+  image.originX = win.x0;
+  image.originY = win.y0;
+  image.fullWidth = o.width;
+  image.fullHeight = o.height;
+}
+
+// The pixels of the done tiles of `from` copied into `to` (both window-sized).
+void copyDoneTiles(const io::Image& from, io::Image& to, const TileProgress& t) {
+  const std::size_t stride = std::size_t(to.channels);
+  for (int i = 0; i < t.tilesX * t.tilesY; ++i) {
+    if (!t.done[i]) continue;
+    const int x0 = (i % t.tilesX) * t.tileSize, y0 = (i / t.tilesX) * t.tileSize;
+    const int x1 = std::min(x0 + t.tileSize, to.width), y1 = std::min(y0 + t.tileSize, to.height);
+    for (int y = y0; y < y1; ++y)
+      std::copy(from.pixels.begin() + std::ptrdiff_t((std::size_t(y) * to.width + x0) * stride),
+                from.pixels.begin() + std::ptrdiff_t((std::size_t(y) * to.width + x1) * stride),
+                to.pixels.begin() + std::ptrdiff_t((std::size_t(y) * to.width + x0) * stride));
+  }
 }
 
 // With n samples per pixel each sample stands for about 1/n of the pixel, so its
@@ -90,17 +122,52 @@ RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, 
 
     const int ts = options.tileSize;
     const int tilesX = (film.width() + ts - 1) / ts, tilesY = (film.height() + ts - 1) / ts;
+    std::vector<std::atomic<uint8_t>> done(std::size_t(tilesX) * tilesY);
+    if (const TileProgress* r = options.resumeTiles) {
+      if (!options.resumeImage || r->tileSize != ts || r->tilesX != tilesX || r->tilesY != tilesY ||
+          r->done.size() != done.size() ||
+          options.resumeImage->width != film.width() || options.resumeImage->height != film.height() ||
+          options.resumeImage->channels != film.image().channels)
+        throw RenderError("the render to resume has a different window, tile layout or channels");
+      copyDoneTiles(*options.resumeImage, film.image(), *r);
+      for (std::size_t i = 0; i < done.size(); ++i) done[i].store(r->done[i]);
+    }
+    auto snapshot = [&] {
+      RenderResult part;
+      part.window = win;
+      part.tiles = TileProgress{ts, tilesX, tilesY, std::vector<uint8_t>(done.size())};
+      for (std::size_t i = 0; i < done.size(); ++i) part.tiles.done[i] = done[i].load(std::memory_order_acquire);
+      part.image = io::Image(film.width(), film.height(), film.image().channelNames);
+      copyDoneTiles(film.image(), part.image, part.tiles);
+      placeWindow(part.image, win, options);
+      return part;
+    };
+    std::mutex checkpointMutex;
+    auto lastCheckpoint = std::chrono::steady_clock::now();
     Progress progress(int64_t(film.width()) * film.height(),
                       options.progressJson ? Progress::Mode::Json
                                            : (options.progress ? Progress::Mode::Bar : Progress::Mode::None),
                       options.spp);
+    for (std::size_t i = 0; i < done.size(); ++i)  // resumed tiles count as done
+      if (done[i]) {
+        const int tx = int(i) % tilesX * ts, ty = int(i) / tilesX * ts;
+        progress.advance(int64_t(std::min(ts, film.width() - tx)) * std::min(ts, film.height() - ty));
+      }
     auto traceStart = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
       for (int tile = r.begin(); tile != r.end(); ++tile) {
+        if (done[tile].load(std::memory_order_relaxed)) continue;  // resumed
+        if (options.cancel && options.cancel->load(std::memory_order_relaxed)) continue;
         int tx0 = win.x0 + (tile % tilesX) * ts, ty0 = win.y0 + (tile / tilesX) * ts;
         int tx1 = std::min(tx0 + ts, win.x1), ty1 = std::min(ty0 + ts, win.y1);
         uint64_t tileRejected = 0;
-        for (int y = ty0; y < ty1; ++y)
+        bool dropped = false;
+        for (int y = ty0; y < ty1 && !dropped; ++y) {
+          // A long tile is dropped, not finished, when cancelled (checked once a row).
+          if (y > ty0 && options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+            dropped = true;
+            break;
+          }
           for (int x = tx0; x < tx1; ++x) {
             PixelAccumulator acc;
             for (int s = 0; s < options.spp; ++s) {
@@ -113,20 +180,28 @@ RenderResult renderImpl(const scene::Scene& scene, const EmbreeScene* prebuilt, 
             tileRejected += uint64_t(acc.rejected);
             film.setPixel(x, y, acc.mean());
           }
+        }
+        if (dropped) continue;
         rejected += tileRejected;
+        done[tile].store(1, std::memory_order_release);
         progress.advance(int64_t(tx1 - tx0) * (ty1 - ty0));
+        if (options.checkpointSeconds > 0) {
+          std::unique_lock<std::mutex> lock(checkpointMutex, std::try_to_lock);
+          const auto now = std::chrono::steady_clock::now();
+          if (lock.owns_lock() && std::chrono::duration<double>(now - lastCheckpoint).count() >= options.checkpointSeconds) {
+            options.onCheckpoint(snapshot());
+            lastCheckpoint = std::chrono::steady_clock::now();
+          }
+        }
       }
     });
     result.traceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - traceStart).count();
     progress.finish();
-    result.image = std::move(film.image());
-    // A crop is a part of the full image: its EXR gets a data window inside the display window.
-    if (win.x0 != 0 || win.y0 != 0 || win.x1 != options.width || win.y1 != options.height) {
-      result.image.originX = win.x0;
-      result.image.originY = win.y0;
-      result.image.fullWidth = options.width;
-      result.image.fullHeight = options.height;
-    }
+    result.tiles = TileProgress{ts, tilesX, tilesY, std::vector<uint8_t>(done.size())};
+    for (std::size_t i = 0; i < done.size(); ++i) result.tiles.done[i] = done[i].load();
+    // Cancelled: only whole tiles, so dropped tiles' half-written rows do not show.
+    result.image = result.tiles.complete() ? std::move(film.image()) : snapshot().image;
+    placeWindow(result.image, win, options);
   };
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);

@@ -2,7 +2,9 @@
 // seeded by its own coordinates, so the result is bit-identical for any thread count,
 // tile size, tile order and crop. Entry point of the render layer.
 #pragma once
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +19,17 @@ namespace gt::render {
 struct PixelWindow {
   int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // [x0,x1) x [y0,y1), full-image pixels
   bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+struct RenderResult;
+
+// A render's tiles in order: tilesX x tilesY tiles of tileSize pixels over the window,
+// row by row. done[i] != 0: tile i is in the image (every sample of its pixels).
+struct TileProgress {
+  int tileSize = 0, tilesX = 0, tilesY = 0;
+  std::vector<uint8_t> done;
+  int64_t count() const;
+  bool complete() const { return count() == int64_t(done.size()); }
 };
 
 struct RenderOptions {
@@ -37,6 +50,19 @@ struct RenderOptions {
   // standard deviation in pixels around the pixel centre, importance-sampled (samples
   // drawn from it, equally weighted), the filter Eq. 17 of Lagae et al. assumes.
   float pixelFilterSigma = 0.0f;
+
+  // Long renders. `cancel` (set by a signal handler) stops the render taking new tiles:
+  // tiles in flight finish and the result is incomplete (RenderResult::tiles).
+  const std::atomic<bool>* cancel = nullptr;
+  // Every checkpointSeconds (> 0), one worker calls onCheckpoint with a snapshot of the
+  // tiles finished so far (other workers go on meanwhile).
+  double checkpointSeconds = 0;
+  std::function<void(const RenderResult&)> onCheckpoint;
+  // Resuming: the tiles marked done in resumeTiles are copied from resumeImage (a window
+  // of the same size) instead of rendered; same tile size. Pixels depend only on their
+  // own samples, so the result is bit-identical to an uninterrupted render.
+  const io::Image* resumeImage = nullptr;
+  const TileProgress* resumeTiles = nullptr;
 };
 
 // The settings a scene asks for (resolution, spp, depth, seed, tile size).
@@ -48,6 +74,7 @@ struct RenderResult {
   uint64_t nonFiniteSamples = 0;  // NaN/Inf samples dropped before reaching the film
   double seconds = 0;       // everything: scene build, tracing, film
   double traceSeconds = 0;  // the tile loop alone (path tracing throughput)
+  TileProgress tiles;       // which tiles the image holds; all of them unless cancelled
 };
 
 // Throws RenderError on invalid options or scenes Embree rejects.
@@ -68,6 +95,7 @@ class SequenceRenderer {
   ~SequenceRenderer();
   RenderResult renderFrame(float frame);  // at time frame / fps
   double lastUpdateSeconds() const { return updateSeconds_; }  // pose + BVH build/update
+  RenderOptions& options() { return options_; }  // e.g. to resume one frame
 
  private:
   scene::Scene& scene_;

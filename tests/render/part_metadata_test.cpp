@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "render/film.h"
+#include "render/render_error.h"
 
 using namespace gt::render;
 
@@ -70,4 +71,32 @@ TEST(PartMetadata, OutputMismatchChecksTheWindowAndChannels) {
   rgb = gt::io::Image(rgb.width, rgb.height, {"R", "G", "B"});
   rgb.attributes = want;
   EXPECT_NE(outputMismatch(rgb, want, band, 64, 48).find("channels"), std::string::npos);
+}
+
+TEST(PartMetadata, IncompleteRendersRoundTripTheirTilesAndAreNotTakenAsDone) {
+  TileProgress t{16, 5, 3, std::vector<uint8_t>(15, 0)};
+  for (int i : {0, 1, 2, 4, 7, 8, 9, 14}) t.done[i] = 1;
+  const RenderIdentity id{"abc", "scene.json", 0, 0.0f};
+  const RenderOptions o = options();
+  gt::io::Image img = outputOf(o, id, {0, 64, 0, 48});
+  for (const auto& a : incompleteAttributes(t)) img.attributes.push_back(a);
+  EXPECT_EQ(img.attribute("gabortrace:tiles_done"), "0-2,4,7-9,14");
+  EXPECT_EQ(img.attribute("gabortrace:tiles_done_count"), "8 of 15");
+  ASSERT_TRUE(isIncomplete(img));
+  const TileProgress back = tilesOf(img);
+  EXPECT_EQ(back.tileSize, 16);
+  EXPECT_EQ(back.tilesX, 5);
+  EXPECT_EQ(back.tilesY, 3);
+  EXPECT_EQ(back.done, t.done);
+  // --skip-existing re-renders it; --resume (allowIncomplete) takes it.
+  const Attributes want = renderAttributes(o, id);
+  EXPECT_NE(outputMismatch(img, want, PixelWindow{}, 64, 48).find("incomplete"), std::string::npos);
+  EXPECT_EQ(outputMismatch(img, want, PixelWindow{}, 64, 48, true), "");
+  // Malformed tile lists are refused, not guessed.
+  for (const char* bad : {"3-1", "15", "0-2,x", "-1"}) {
+    gt::io::Image m = img;
+    for (auto& a : m.attributes)
+      if (a.first == "gabortrace:tiles_done") a.second = bad;
+    EXPECT_THROW(tilesOf(m), RenderError) << bad;
+  }
 }
