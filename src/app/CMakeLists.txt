@@ -6,6 +6,7 @@ add_library(gt_app STATIC
   render_window.cpp
   interrupt.cpp
   render_outputs.cpp
+  memory_budget.cpp
   assemble_command.cpp
   study_command.cpp
   points_command.cpp

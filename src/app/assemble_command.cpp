@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/memory_budget.h"
 #include "imageio/assemble.h"
 #include "imageio/image.h"
 #include "render/film.h"
@@ -23,7 +24,7 @@ namespace {
 
 struct AssembleOptions {
   std::vector<std::string> parts;
-  std::string output;
+  std::string output, maxMemory;
   bool quiet = false;
 };
 
@@ -42,6 +43,23 @@ void run(const AssembleOptions& o) {
   if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path()))
     fail("-o: directory '" + out.parent_path().string() + "' does not exist");
 
+  // Every part and the full image are in memory at once: check the headers' sizes first.
+  {
+    double needed = 0, fullPixels = 0;
+    for (const std::string& path : o.parts) {
+      io::ImageSize size;
+      try {
+        size = io::readImageSize(path);
+      } catch (const io::IoError& e) {
+        fail(std::string("assemble: ") + e.what());
+      }
+      needed += double(size.width) * size.height * size.channels * sizeof(float);
+      fullPixels = double(size.fullWidth) * size.fullHeight;
+    }
+    needed += fullPixels * (double(render::filmChannelNames().size()) * 2 + 3) * sizeof(float);
+    requireMemory(needed, parseMemoryBudget("--max-memory", o.maxMemory), "assembling " + std::to_string(o.parts.size()) + " parts",
+                  "raise --max-memory");
+  }
   std::vector<io::Image> parts;
   for (const std::string& path : o.parts) {
     try {
@@ -104,6 +122,8 @@ void addAssembleCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "the assembled EXR (the PNG preview gets the same name)")
       ->required()
       ->type_name("FILE");
+  cmd->add_option("--max-memory", o->maxMemory, "refuse to assemble more than this in memory (default: half of RAM)")
+      ->type_name("SIZE");
   cmd->add_flag("--quiet", o->quiet, "no summary");
   cmd->callback([o] { run(*o); });
 }

@@ -16,6 +16,7 @@
 #include "app/cli_parse.h"
 #include "app/commands.h"
 #include "app/interrupt.h"
+#include "app/memory_budget.h"
 #include "app/render_outputs.h"
 #include "app/render_window.h"
 #include "imageio/content_hash.h"
@@ -33,7 +34,7 @@ namespace {
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
   std::string spp, maxDepth, threads, seed, res, crop, pixelBounds, tile, exposure, pixelSigma, frames;
-  std::string progress = "bar", checkpoint;
+  std::string progress = "bar", checkpoint, maxMemory;
   bool quiet = false, skipExisting = false, resume = false;
 };
 
@@ -110,7 +111,7 @@ void run(const RenderCommandOptions& o) {
 
   render::RenderOptions ro = render::optionsFromScene(sc);
   if (!o.spp.empty()) ro.spp = int(parseInt("--spp", o.spp, 1, 1 << 20));
-  if (!o.maxDepth.empty()) ro.maxDepth = int(parseInt("--max-depth", o.maxDepth, 0, 1024));
+  if (!o.maxDepth.empty()) ro.maxDepth = int(parseInt("--max-depth", o.maxDepth, 1, 1024));  // as scenes' max_depth
   if (!o.seed.empty()) ro.seed = uint32_t(parseInt("--seed", o.seed, 0, 0x7FFFFFFF));
   if (!o.threads.empty()) ro.threads = int(parseInt("--threads", o.threads, 1, 1024));
   if (!o.res.empty()) parseResolution("--res", o.res, ro.width, ro.height);
@@ -141,6 +142,19 @@ void run(const RenderCommandOptions& o) {
                                                : io::hashFiles(sc.inputFiles);
   } catch (const std::exception& e) {
     fail(e.what());
+  }
+
+  // The film (14 float channels), a snapshot or resumed copy of it, and the preview.
+  {
+    const render::PixelWindow w = ro.crop.empty() ? render::PixelWindow{0, ro.width, 0, ro.height} : ro.crop;
+    const double pixels = double(w.x1 - w.x0) * double(w.y1 - w.y0);
+    const int copies = (o.checkpoint.empty() && !o.resume) ? 1 : 2;
+    const double needed = pixels * (double(render::filmChannelNames().size()) * copies + 3.0) * sizeof(float);
+    requireMemory(needed, parseMemoryBudget("--max-memory", o.maxMemory),
+                  "the film of " + std::to_string(w.x1 - w.x0) + "x" + std::to_string(w.y1 - w.y0) + " pixels (" +
+                      (o.res.empty() ? (o.scene.empty() ? std::string("the default scene") : o.scene) + "'s resolution"
+                                     : "--res " + o.res) + ")",
+                  "render it in parts (--tile I/N, then gabortrace assemble) or raise --max-memory");
   }
 
   // The process-wide limit also covers TBB work outside the renderer's arena.
@@ -251,6 +265,9 @@ void addRenderCommand(CLI::App& app) {
       ->type_name("I/N");
   cmd->add_flag("--skip-existing", o->skipExisting,
                 "skip an output that exists, reads back whole and was rendered with the same scene and settings");
+  cmd->add_option("--max-memory", o->maxMemory,
+                  "refuse a film larger than this (e.g. 16G; default: half of physical RAM) instead of running out")
+      ->type_name("SIZE");
   cmd->add_flag("--resume", o->resume,
                 "continue an incomplete render (interrupted, or a checkpoint) of the same scene and settings; "
                 "the result is bit-identical to an uninterrupted render. A complete output is left as it is");

@@ -1,4 +1,5 @@
 #include "geometry/mesh_loader.h"
+#include "geometry/input_file.h"
 
 // OpenMesh wants its IO headers before the kernel headers.
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -153,9 +154,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   const std::string ext = lowerExtension(path);
   if (!isMeshFileExtension(path))
     throw MeshError(path + ": unknown mesh file extension '" + ext + "' (expected .obj, .ply, .off or .stl)");
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw MeshError(path + ": cannot open file (no such file)");
-  if (std::filesystem::is_directory(path, ec)) throw MeshError(path + ": is a directory, not a mesh file");
+  if (const std::string why = notARegularFile(path); !why.empty()) throw MeshError(path + ": " + why);
 
   detail::FileCounts declared;
   if (ext == ".obj") declared = detail::prescanObj(path);

@@ -1,4 +1,5 @@
 #include "geometry/point_cloud_ply.h"
+#include "geometry/input_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -56,8 +57,7 @@ float linearToSrgb(float c) {
 }  // namespace
 
 PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* warnings) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a PLY file");
+  if (const std::string why = notARegularFile(path); !why.empty()) fail(path, why);
   std::ifstream in(path, std::ios::in | std::ios::binary);
   if (!in) fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
   const std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

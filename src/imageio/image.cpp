@@ -111,6 +111,17 @@ void writeImage(const std::string& path, const Image& image) {
   });
 }
 
+ImageSize readImageSize(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw IoError("cannot read '" + path + "': " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ImageSize size{spec.width, spec.height, spec.nchannels, spec.full_width, spec.full_height};
+  in->close();
+  return size;
+}
+
 Image withChannels(const Image& image, const std::vector<std::string>& names) {
   std::vector<int> from;
   for (const std::string& n : names) {
@@ -136,6 +147,10 @@ Image readImage(const std::string& path) {
   if (!in) throw IoError("cannot read '" + path + "': " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) throw IoError("cannot read '" + path + "': volume images are not supported");
+  // A header can claim any size; refuse what no render makes before allocating it.
+  if (double(spec.width) * spec.height * spec.nchannels > double(uint64_t(1) << 34))
+    throw IoError("cannot read '" + path + "': " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                  std::to_string(spec.nchannels) + " values is larger than any image gabortrace reads (64 GiB)");
   Image image(spec.width, spec.height, spec.channelnames);
   // A data window other than the display window: a part of a larger image. (Display
   // windows not starting at 0,0 are taken as whole images of their data window.)

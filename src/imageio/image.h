@@ -51,4 +51,11 @@ void writeImage(const std::string& path, const Image& image);
 Image withChannels(const Image& image, const std::vector<std::string>& names);
 Image readImage(const std::string& path);
 
+// An image file's size from its header alone, to check memory before reading it.
+struct ImageSize {
+  int width = 0, height = 0, channels = 0;
+  int fullWidth = 0, fullHeight = 0;  // the display window (= width, height if whole)
+};
+ImageSize readImageSize(const std::string& path);
+
 }  // namespace gt::io

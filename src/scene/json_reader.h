@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "config/texture_json.h"
+#include "geometry/input_file.h"
 #include "scene/scene_error.h"
 
 namespace gt::scene {
@@ -133,8 +134,10 @@ class JsonReader {
   std::string existingFile(const json& j, const std::string& ptr) const {
     const std::string file = string(j, ptr);
     const std::string path = resolvePath(file);
+    const std::string why = geom::notARegularFile(path);
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec) || !std::ifstream(path)) fail(ptr, "cannot open '" + file + "'");
+    if (!why.empty() && std::filesystem::exists(path, ec)) fail(ptr, "'" + file + "' " + why);
+    if (!why.empty() || !std::ifstream(path)) fail(ptr, "cannot open '" + file + "'");
     if (inputs_) inputs_->push_back(path);
     return path;
   }

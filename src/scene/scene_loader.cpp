@@ -1,6 +1,7 @@
 // Scene entry points: dispatch on the file type, and the defaults (camera framing,
 // lighting) for files that are models rather than scenes.
 #include "scene/scene_loader.h"
+#include "geometry/input_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -119,6 +120,7 @@ void addDefaultGround(Scene& scene, const Imath::Box3f& bounds) {
 }
 
 Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
+  if (const std::string why = geom::notARegularFile(path); !why.empty()) throw SceneError(path + ": " + why);
   const std::string ext = lowerExtension(path);
   if (ext == ".json") return loadJsonScene(path, warnings);
   const bool gltf = isGltfFileExtension(path);

@@ -110,12 +110,25 @@ TEST_F(RenderCommand, ErrorsExitNonZeroAndWriteNothing) {
       {"--crop 0.5,0.2,0,1", "--crop"},
       {"--threads -3", "--threads"},
       {"--exposure nan", "--exposure"},
+      // --max-depth means what a scene's max_depth means (1..1024), not an all-black image.
+      {"--max-depth 0", "--max-depth: expected an integer in [1, 1024], got '0'"},
+      // The film is checked against --max-memory before it is allocated: no std::bad_alloc.
+      {"--res 16384x16384 --max-memory 8G", "the film of 16384x16384 pixels (--res 16384x16384) needs 17.0 GiB, "
+                                            "more than --max-memory 8.0 GiB"},
+      {"--max-memory lots", "--max-memory"},
+      {"--checkpoint 0", "--checkpoint: expected minutes > 0"},
+      {"--progress xml", "--progress"},
+      // Input files must be regular files: a device would be read forever.
+      {"/dev/zero", "/dev/zero: is not a regular file"},
+      {"'" + (dir_ / "zero.obj").string() + "'", "zero.obj: is not a regular file"},
   };
+  fs::create_symlink("/dev/zero", dir_ / "zero.obj");
   for (const Bad& c : cases) {
     CommandRun r = run(c.args + " --quiet" + out);
     EXPECT_EQ(r.status, 1) << c.args;
     EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("std::"), std::string::npos) << c.args << ": " << r.err;  // no raw C++ exception text
   }
   {
     std::ofstream bad(dir_ / "bad.json");
@@ -125,8 +138,8 @@ TEST_F(RenderCommand, ErrorsExitNonZeroAndWriteNothing) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("/shapes/0"), std::string::npos) << r.err;
-  // Nothing but the bad scene file itself.
-  EXPECT_EQ(fileCount(), 1u);
+  // Nothing but the bad scene file itself (and the symlink).
+  EXPECT_EQ(fileCount(), 2u);
 }
 
 // --frames: an image sequence named by the run of '#', the frame range checked before
