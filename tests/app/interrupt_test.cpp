@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Long enough (several seconds on one thread) that a signal lands mid-render.
-std::vector<std::string> renderArgs(const std::string& out, const std::string& spp = "48") {
+std::vector<std::string> renderArgs(const std::string& out, const std::string& spp = "24") {
   return {"render", std::string(testEnv("GABORTRACE_SOURCE_DIR")) + "/scenes/snake.json", "--res", "160x120", "--spp",
           spp, "--threads", "1", "--quiet", "-o", out};
 }
