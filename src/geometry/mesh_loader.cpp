@@ -39,19 +39,18 @@ std::string lowerExtension(const std::string& path) {
 // text instead of interleaved on stderr. The streams are global: one reader at a time.
 class OpenMeshLogCapture {
  public:
+  // OpenMesh's streams are redirected by swapping their stream buffers, not with
+  // connect()/disconnect(): disconnect() forgets its target without deleting it, which
+  // leaked four allocations per mesh load under LeakSanitizer.
   OpenMeshLogCapture() : lock_(mutex()) {
-    errWasCerr_ = omerr().disconnect(std::cerr);
-    logWasClog_ = omlog().disconnect(std::clog);
-    omerr().connect(text_);
-    omlog().connect(text_);
+    errBuf_ = omerr().rdbuf(text_.rdbuf());
+    logBuf_ = omlog().rdbuf(text_.rdbuf());
   }
   ~OpenMeshLogCapture() {
     omerr().flush();
     omlog().flush();
-    omerr().disconnect(text_);
-    omlog().disconnect(text_);
-    if (errWasCerr_) omerr().connect(std::cerr);
-    if (logWasClog_) omlog().connect(std::clog);
+    omerr().rdbuf(errBuf_);
+    omlog().rdbuf(logBuf_);
   }
   // The captured messages on one line, de-duplicated ("a; b").
   std::string text() {
@@ -75,7 +74,8 @@ class OpenMeshLogCapture {
   }
   std::lock_guard<std::mutex> lock_;
   std::ostringstream text_;
-  bool errWasCerr_ = false, logWasClog_ = false;
+  std::streambuf* errBuf_ = nullptr;
+  std::streambuf* logBuf_ = nullptr;
 };
 
 [[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& log) {
