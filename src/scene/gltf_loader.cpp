@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <new>
+#include <stdexcept>
 #include <map>
 #include <set>
 
@@ -72,8 +74,16 @@ class GltfReader {
     tinygltf::TinyGLTF loader;
     std::string err, warn;
     const bool binary = lowerExtension(path_) == ".glb";
-    const bool ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
-                           : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
+    bool ok = false;
+    try {
+      ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
+                  : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
+    } catch (const std::bad_alloc&) {
+      // tinygltf allocates what a buffer or image in the file claims before checking it.
+      fail("", "cannot load glTF: a buffer or image in it claims more memory than this machine has (corrupt sizes?)");
+    } catch (const std::length_error&) {
+      fail("", "cannot load glTF: a buffer or image in it claims an impossible size (corrupt sizes?)");
+    }
     if (!warn.empty()) this->warn(trim(warn));
     if (!ok) fail("", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
     // External buffers and images are part of the scene's content (render part hashes).
