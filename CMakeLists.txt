@@ -16,6 +16,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 
 option(GABORTRACE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GABORTRACE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(GABORTRACE_BUILD_FUZZERS "Build the libFuzzer targets (Clang; use scripts/fuzz.sh)" OFF)
 
 include(cmake/Dependencies.cmake)
 
@@ -27,4 +28,7 @@ if(GABORTRACE_BUILD_TESTS)
 endif()
 if(GABORTRACE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(GABORTRACE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -16,6 +16,15 @@ function(gt_add_test_suite name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# scripts/build.sh --sanitize builds only the suites that read hostile input.
+option(GABORTRACE_SANITIZE_SUBSET "Only the config, geometry, scene and imageio suites" OFF)
+if(GABORTRACE_SANITIZE_SUBSET)
+  foreach(dir config geometry scene imageio)
+    add_subdirectory(${dir})
+  endforeach()
+  return()
+endif()
+
 add_subdirectory(noise)
 add_subdirectory(texture)
 add_subdirectory(config)
