@@ -30,3 +30,8 @@ endif()
 if(GABORTRACE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# cpp-httplib (the design tool's local web server). Debian 12 ships it as a compiled
+# library with a pkg-config file only (no CMake config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)

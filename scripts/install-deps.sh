@@ -10,6 +10,9 @@ packages=(
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev
   fonts-dejavu-core
+  libcpp-httplib-dev  # gabortrace design: the local web server
+  # browser tests of the design page (tests/app/design_browser_test.py), run by ctest
+  chromium chromium-driver python3-selenium python3-pytest python3-numpy python3-openimageio
 )
 
 sudo_cmd=()
