@@ -444,6 +444,98 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
 
 }  // namespace
 
+namespace {
+
+// One row of a separable kernel added to the image (rasterize): out += Re[row * col]
+// where the pixel is within the truncation radius, times the C1 window in fast mode.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void splatRow(float* __restrict out, int n, const float* __restrict re, const float* __restrict im,
+              const float* __restrict dx2, float cr, float ci, float dy2, float r2, float invR2, bool window) {
+  if (window) {
+    for (int q = 0; q < n; ++q) {
+      const float d2 = dx2[q] + dy2, t = 1.0f - d2 * invR2;
+      const float v = (re[q] * cr - im[q] * ci) * t * t;
+      out[q] += d2 < r2 ? v : 0.0f;
+    }
+  } else {
+    for (int q = 0; q < n; ++q) {
+      const float v = re[q] * cr - im[q] * ci;
+      out[q] += dx2[q] + dy2 < r2 ? v : 0.0f;
+    }
+  }
+}
+
+}  // namespace
+
+void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, float* out) const {
+  std::fill(out, out + std::size_t(W) * std::size_t(H), 0.0f);
+  if (W <= 0 || H <= 0) return;
+  std::vector<float> rowRe, rowIm, rowD2, colRe, colIm, colD2;
+  for (const Layer2D& L : layers_) {
+    const LayerFrame F(L);
+    const double c = L.cellSize, r2 = L.radius2, r = std::sqrt(r2);
+    const bool window = (L.flags & kFlagWindow) != 0;
+    // Cells whose kernels reach the image.
+    const auto cellRange = [&](double o, int n, int32_t& lo, int32_t& hi) {
+      lo = int32_t(std::floor((o - r) / c));
+      hi = int32_t(std::floor((o + n * scale + r) / c));
+    };
+    int32_t ci0, ci1, cj0, cj1;
+    cellRange(ox, W, ci0, ci1);
+    cellRange(oy, H, cj0, cj1);
+    for (int32_t cj = cj0; cj <= cj1; ++cj)
+      for (int32_t ci = ci0; ci <= ci1; ++ci)
+        detail::forEachImpulse(
+            L, ci, cj, 0.0f, 0.0f, F.skipMul, [](float, float) { return true; },
+            [&](float px, float py, float w, float F0, float w0) {
+              // World position and frequency (2 pi F0 (cos w0, sin w0), Eq. 6).
+              const double X = (ci + double(px)) * c, Y = (cj + double(py)) * c;
+              const double fx = F.fixedFrequency ? 2.0 * M_PI * L.F0min * std::cos(double(L.w0min))
+                                                 : 2.0 * M_PI * F0 * std::cos(double(w0));
+              const double fy = F.fixedFrequency ? 2.0 * M_PI * L.F0min * std::sin(double(L.w0min))
+                                                 : 2.0 * M_PI * F0 * std::sin(double(w0));
+              // Pixels within the truncation radius along each axis.
+              const int i0 = std::max(0, int(std::ceil((X - r - ox) / scale - 0.5)));
+              const int i1 = std::min(W - 1, int(std::floor((X + r - ox) / scale - 0.5)));
+              const int j0 = std::max(0, int(std::ceil((Y - r - oy) / scale - 0.5)));
+              const int j1 = std::min(H - 1, int(std::floor((Y + r - oy) / scale - 0.5)));
+              if (i0 > i1 || j0 > j1) return;
+              const float amp = L.weight * L.K * w;
+              const int nx = i1 - i0 + 1, ny = j1 - j0 + 1;
+              rowRe.resize(nx), rowIm.resize(nx), rowD2.resize(nx);
+              colRe.resize(ny), colIm.resize(ny), colD2.resize(ny);
+              // e^{-pi a^2 d^2} e^{i f d} at d = d0 + k scale by recurrences (double, a few
+              // dozen steps): the Gaussian's ratio between neighbours is itself geometric,
+              // the phasor turns by e^{i f scale} per step.
+              const double piA2 = double(L.piA2);
+              const auto axis = [&](double d0, int n, double f, double gain, float* re, float* im, float* d2) {
+                double g = gain * std::exp(-piA2 * d0 * d0);
+                double q = std::exp(-piA2 * (2.0 * d0 * scale + scale * scale));
+                const double qq = std::exp(-2.0 * piA2 * scale * scale);
+                double zr = std::cos(f * d0), zi = std::sin(f * d0);
+                const double rr = std::cos(f * scale), ri = std::sin(f * scale);
+                for (int k = 0; k < n; ++k) {
+                  const double d = d0 + k * scale;
+                  re[k] = float(g * zr);
+                  im[k] = float(g * zi);
+                  d2[k] = float(d * d);
+                  g *= q;
+                  q *= qq;
+                  const double t = zr * rr - zi * ri;
+                  zi = zr * ri + zi * rr;
+                  zr = t;
+                }
+              };
+              axis(ox + (i0 + 0.5) * scale - X, nx, fx, amp, rowRe.data(), rowIm.data(), rowD2.data());
+              axis(oy + (j0 + 0.5) * scale - Y, ny, fy, 1.0, colRe.data(), colIm.data(), colD2.data());
+              const float rr = float(r2), invR2 = float(1.0 / r2);
+              for (int k = 0; k < ny; ++k)
+                splatRow(out + std::size_t(j0 + k) * W + i0, nx, rowRe.data(), rowIm.data(), rowD2.data(), colRe[k],
+                         colIm[k], colD2[k], rr, invR2, window);
+            });
+  }
+}
+
 void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::size_t n) const {
   evaluateBatch<false>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
 }

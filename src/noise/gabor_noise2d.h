@@ -50,6 +50,19 @@ class GaborNoise2D {
   void evaluate(const float* xs, const float* ys, float* out, std::size_t n) const;
   void evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const;
 
+  // Raster evaluation: the noise at the pixel centres x = ox + (i + 0.5) scale,
+  // y = oy + (j + 0.5) scale of a W x H image (row j = 0 first), into out[j * W + i].
+  // Impulse-centric (splatting): the same impulses and truncated kernels as evaluate()
+  // (Eq. 6 over each cell's impulses, Sec. 4), but each kernel is separable on the pixel
+  // grid, K w e^{-pi a^2 (dx^2 + dy^2)} cos(fx dx + fy dy) = Re[(K w e^{-pi a^2 dx^2} e^{i fx dx})
+  // (e^{-pi a^2 dy^2} e^{i fy dy})], so it costs one row and one column of exp/sincos and
+  // a few multiplies per covered pixel. Agrees with evaluate() to ~1e-4 sigma RMS
+  // (evaluate's exp/cos are fast polynomials), except that a pixel lying on a truncation
+  // circle may fall inside for one and outside for the other (a difference of at most
+  // cutoff K |w|); not bit-identical: use evaluate() where images must match exactly.
+  // Interactive views (gabortrace design) use it while parameters are being dragged.
+  void rasterize(double ox, double oy, double scale, int W, int H, float* out) const;
+
   // Analytic variance of the noise (Eq. 9 summed over layers, with the exact energy of
   // the truncated or windowed kernel and the mode's impulse density and E[W^2]).
   double variance() const { return variance_; }

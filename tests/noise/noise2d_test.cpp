@@ -171,6 +171,55 @@ TEST(GaborNoise2D, WindowMakesNoiseContinuousAtTheCutoff) {
   EXPECT_LT(jumpSmooth, 2e-3);
 }
 
+// rasterize() splats the same impulses and kernels as evaluate() point by point: the
+// images agree up to rounding (RMS), and where a pixel sits on a kernel's truncation
+// circle the two may disagree on whether it is inside, by at most that kernel's value
+// there (cutoff K |w| = 0.05 K).
+TEST(GaborNoise2D, RasterizeEqualsPointEvaluation) {
+  struct Case {
+    NoiseParams p;
+    double ox, oy, scale;
+    int W, H;
+  };
+  std::vector<Case> cases;
+  NoiseParams aniso;
+  aniso.layers[0].impulses = 30;
+  cases.push_back({aniso, 0.0, 0.0, 1.0, 96, 64});
+  NoiseParams iso = aniso;
+  iso.layers[0].band = Band::isotropic(0.1f);
+  iso.seed = 9;
+  cases.push_back({iso, -37.25, 1000.5, 0.7, 80, 50});
+  NoiseParams sector = aniso;
+  sector.layers[0].band = Band::sector(0.04f, 0.09f, 0.0f, 1.5f);
+  sector.layers.push_back(LayerParams{});
+  sector.layers[1].weight = -0.5f;
+  sector.layers[1].a = 0.2f;
+  sector.layers[1].band = Band::anisotropic(0.3f, 2.0f);
+  cases.push_back({sector, 5.0, -3.0, 1.3, 70, 90});
+  NoiseParams fast = aniso;
+  fast.mode = EvalMode::Fast;
+  fast.window = true;
+  fast.period = 4;
+  cases.push_back({fast, 0.0, 0.0, 2.0, 64, 64});
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const Case& k = cases[c];
+    const GaborNoise2D noise(k.p);
+    std::vector<float> raster(std::size_t(k.W) * k.H);
+    noise.rasterize(k.ox, k.oy, k.scale, k.W, k.H, raster.data());
+    double sum2 = 0.0, worst = 0.0;
+    for (int j = 0; j < k.H; ++j)
+      for (int i = 0; i < k.W; ++i) {
+        const float v = noise.evaluate(float(k.ox + (i + 0.5) * k.scale), float(k.oy + (j + 0.5) * k.scale));
+        const double d = double(raster[std::size_t(j) * k.W + i]) - v;
+        sum2 += d * d;
+        worst = std::max(worst, std::fabs(d));
+      }
+    const double rms = std::sqrt(sum2 / raster.size());
+    EXPECT_LT(rms, 1e-3 * noise.sigma()) << "case " << c;
+    EXPECT_LE(worst, 0.051 * 1.5) << "case " << c;  // weights <= 1.5 here, K = 1
+  }
+}
+
 TEST(GaborNoise2D, StateIsSmall) {
   EXPECT_LE(sizeof(Layer2D), 64u);
 }
