@@ -1,12 +1,34 @@
 # The command-line app: argument parsing (CLI11) and the subcommands.
 add_library(gt_app STATIC
   cli_parse.cpp
+  noise_image.cpp
   noise_command.cpp
   render_command.cpp
   study_command.cpp
   points_command.cpp
+  design_api.cpp
+  design_server.cpp
+  design_command.cpp
 )
-target_link_libraries(gt_app PUBLIC gt_noise gt_config gt_imageio gt_texture gt_render gt_scene CLI11::CLI11 TBB::tbb)
+target_link_libraries(gt_app PUBLIC gt_noise gt_config gt_imageio gt_texture gt_render gt_scene CLI11::CLI11 TBB::tbb
+                      PkgConfig::HTTPLIB)
+
+# The design tool's web page: copied beside the executable (found there at run time);
+# the source directory is the fallback for a binary moved elsewhere.
+set(GT_DESIGN_WEB_FILES index.html design.js design.css)
+set(_web_outputs)
+foreach(_f IN LISTS GT_DESIGN_WEB_FILES)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/design_web/${_f}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/design_web/${_f}
+            ${CMAKE_CURRENT_BINARY_DIR}/design_web/${_f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/design_web/${_f}
+    COMMENT "design page: ${_f}")
+  list(APPEND _web_outputs ${CMAKE_CURRENT_BINARY_DIR}/design_web/${_f})
+endforeach()
+add_custom_target(gt_design_web ALL DEPENDS ${_web_outputs})
+set_source_files_properties(design_command.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GABORTRACE_DESIGN_WEB_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/design_web\"")
 
 add_executable(gabortrace main.cpp)
 target_link_libraries(gabortrace PRIVATE gt_app)
+add_dependencies(gabortrace gt_design_web)

@@ -17,5 +17,6 @@ void addNoiseCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 void addPointsCommand(CLI::App& app);
+void addDesignCommand(CLI::App& app);
 
 }  // namespace gt::app

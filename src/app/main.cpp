@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   gt::app::addRenderCommand(app);
   gt::app::addStudyCommand(app);
   gt::app::addPointsCommand(app);
+  gt::app::addDesignCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

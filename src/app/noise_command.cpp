@@ -3,9 +3,7 @@
 // overridden by flags; the flags are merged into the spec's JSON so that one parser
 // (gt::config) validates both and reports errors alike.
 #include <CLI/CLI.hpp>
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -21,6 +19,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/noise_image.h"
 #include "config/noise_json.h"
 #include "imageio/atomic_file.h"
 #include "imageio/image.h"
@@ -313,26 +312,11 @@ void runNoise(const NoiseOptions& o) {
   // exactly (oversubscription is the user's choice).
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   tbb::task_arena arena(threads);
-  arena.execute([&] {
-    // Rows are independent and each is one batch call, so the result does not depend on
-    // how rows are spread over threads.
-    tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const tbb::blocked_range<int>& rows) {
-      std::vector<float> xs(static_cast<std::size_t>(W)), ys(static_cast<std::size_t>(W));
-      for (int i = 0; i < W; ++i) xs[i] = float(ox + (i + 0.5) * o.scale);
-      for (int j = rows.begin(); j != rows.end(); ++j) {
-        std::fill(ys.begin(), ys.end(), float(oy + (j + 0.5) * o.scale));
-        noise.evaluate(xs.data(), ys.data(), &image.pixels[std::size_t(j) * W], std::size_t(W));
-      }
-    });
-  });
+  arena.execute([&] { sampleNoiseImage(noise, W, H, o.scale, ox, oy, image.pixels.data()); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  double mean = 0.0;
-  for (float v : image.pixels) mean += v;
-  mean /= double(image.pixels.size());
-  double variance = 0.0;
-  for (float v : image.pixels) variance += (v - mean) * (v - mean);
-  variance /= double(image.pixels.size());
+  const SampleMoments moments = sampleMoments(image.pixels.data(), image.pixels.size());
+  const double mean = moments.mean, variance = moments.variance;
 
   std::vector<std::string> written;
   try {

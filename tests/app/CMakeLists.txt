@@ -4,3 +4,21 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
   study_command_test.cpp
 )
 target_link_libraries(gt_app_tests PRIVATE gt_imageio gt_config gt_noise)
+
+# The design tool's request handling and HTTP server, in process (no browser).
+gt_add_test_suite(gt_design_tests
+  design_api_test.cpp
+  design_server_test.cpp
+)
+target_link_libraries(gt_design_tests PRIVATE gt_app)
+
+# The design page in a real browser (headless chromium + selenium; pytest). Skipped (77)
+# only when chromium is not installed.
+# Debian's interpreter, where install-deps.sh puts selenium, pytest, numpy and
+# OpenImageIO's module (a python3 earlier on PATH, e.g. pyenv's, would not have them).
+find_program(GT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME design_browser
+  COMMAND ${GT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_browser_tests.py)
+set_tests_properties(design_browser PROPERTIES
+  ENVIRONMENT "GABORTRACE_BIN=$<TARGET_FILE:gabortrace>;GABORTRACE_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  SKIP_RETURN_CODE 77 TIMEOUT 240)
