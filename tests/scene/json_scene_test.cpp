@@ -67,7 +67,7 @@ class SceneOnDisk : public ::testing::Test {
 
 }  // namespace
 
-TEST(JsonScene, DefaultSceneHasSpheresLightAndGround) {
+TEST(JsonScene, DefaultSceneHasNoiseSpheresLightAndGround) {
   const Scene s = defaultScene();
   EXPECT_EQ(s.settings.width, 640);
   EXPECT_EQ(s.settings.height, 480);
@@ -89,7 +89,24 @@ TEST(JsonScene, DefaultSceneHasSpheresLightAndGround) {
     }
   }
   EXPECT_EQ(emissive, 1);
-  EXPECT_EQ(types.size(), 5u);  // diffuse, conductor, glass, plastic, mirror
+  EXPECT_EQ(types.size(), 3u);  // diffuse (ground, light), conductor (brushed), plastic
+  // The first render shows the product: every sphere and the ground wear filtered Gabor
+  // noise, with each band type (anisotropic, isotropic, sector) and both domains.
+  std::set<gabor::BandType> bands;
+  std::set<gt::tex::NoiseDomain> domains;
+  for (const Shape& sh : s.shapes) {
+    const Material& m = s.materials.at(sh.material);
+    if (m.emission.x > 0) continue;
+    EXPECT_FALSE(m.slots.empty()) << sh.name;
+    for (const auto& [param, slot] : m.slots) {
+      const gt::tex::ProceduralTextureDesc& d = s.textureSlots.at(slot);
+      EXPECT_TRUE(d.noise.filter) << slot;
+      domains.insert(d.noise.domain);
+      for (const gabor::LayerParams& L : d.noise.noise.layers) bands.insert(L.band.type);
+    }
+  }
+  EXPECT_EQ(bands.size(), 3u);
+  EXPECT_EQ(domains.size(), 2u);
   // The camera at (0, 2.6, 8) looks down -Z towards the spheres.
   EXPECT_NEAR((apply(s.camera.cameraToWorld, V3f(0)) - V3f(0, 2.6f, 8.0f)).length(), 0.0f, 1e-5f);
   EXPECT_LT(applyDir(s.camera.cameraToWorld, V3f(0, 0, -1)).z, -0.9f);
