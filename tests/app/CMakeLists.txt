@@ -21,4 +21,5 @@ add_test(NAME design_browser
   COMMAND ${GT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_browser_tests.py)
 set_tests_properties(design_browser PROPERTIES
   ENVIRONMENT "GABORTRACE_BIN=$<TARGET_FILE:gabortrace>;GABORTRACE_BUILD_DIR=${CMAKE_BINARY_DIR}"
-  SKIP_RETURN_CODE 77 TIMEOUT 240)
+  SKIP_RETURN_CODE 77 TIMEOUT 240
+  RUN_SERIAL TRUE)  # it measures the live update rate: no other suite on the cores meanwhile

@@ -162,6 +162,23 @@ TEST(DesignApi, PreviewRendersAndRefusesBadRequests) {
   EXPECT_NE(errorOf(badStops)["error"].get<std::string>().find("colormap"), std::string::npos) << badStops.body;
 }
 
+TEST(DesignApi, PreviewPutsTheNoiseIntoTheScenesSlot) {
+  const std::string path = std::string(testEnv("GABORTRACE_SOURCE_DIR")) + "/scenes/granite.json";
+  const DesignApi withScene(gt::config::toJson(gabor::NoiseParams{}), gt::config::readJsonFile(path), path);
+  const json st = json::parse(withScene.state().body);
+  ASSERT_EQ(st["scenes"].size(), 3u);
+  EXPECT_EQ(st["scenes"][2]["slots"], json::array({"granite", "polish"}));
+  const json spec = {{"type", "isotropic"}, {"F0", 0.8}, {"a", 0.9}, {"impulses", 8}};
+  const Reply r = withScene.preview(
+      json{{"spec", spec}, {"scene", "scene"}, {"slot", "granite"}, {"width", 16}, {"height", 12}, {"spp", 1}}.dump());
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.body.size(), 16u * 12 * 3 * 4);
+  EXPECT_EQ(errorOf(withScene.preview(json{{"spec", spec}, {"scene", "scene"}, {"slot", "nope"}}.dump()))["pointer"],
+            "/slot");
+  // Without a scene on the command line there is no "scene" to preview.
+  EXPECT_EQ(errorOf(api().preview(json{{"spec", spec}, {"scene", "scene"}}.dump()))["pointer"], "/scene");
+}
+
 TEST(DesignApi, StateListsColormapsAndScenes) {
   const Reply r = api().state();
   ASSERT_EQ(r.status, 200);

@@ -211,19 +211,25 @@ def test_malformed_spec_gets_400_and_the_page_shows_it(driver, server):
 
 def test_live_update_rate(driver):
     """The whole loop (request, 512^2 noise of one 30-impulse layer, transfer, colour map,
-    draw) measured in the page over 20 sequential updates: the live path shown while
-    dragging (splatted, GaborNoise2D::rasterize) and the exact one shown after."""
+    draw) measured in the page, median of 3 runs of 10 sequential updates: the live path
+    shown while dragging (splatted, GaborNoise2D::rasterize) and the exact one shown after.
+    ctest runs this test alone (RUN_SERIAL), so other suites do not share the cores."""
     set_spec(driver, {"layers": [{"type": "anisotropic", "impulses": 30}]})
     wait_until(driver, "return gtDesign.previewIdle", timeout=60)  # no preview pass competing
-    live = driver.execute_async_script("gtDesign.benchNoise(20, false).then(arguments[arguments.length - 1]);")
-    exact = driver.execute_async_script("gtDesign.benchNoise(20, true).then(arguments[arguments.length - 1]);")
+    def rate(exact):  # median of 3 runs of 10 sequential updates
+        runs = sorted(driver.execute_async_script(
+            f"gtDesign.benchNoise(10, {'true' if exact else 'false'}).then(arguments[arguments.length - 1]);")
+            for _ in range(3))
+        return runs[1], runs
+    live, live_runs = rate(False)
+    exact, exact_runs = rate(True)
     with open(os.path.join(BUILD, "design_update_rate.txt"), "w") as f:
-        f.write(f"live (while dragging): {live:.1f} updates/s; exact: {exact:.1f} updates/s "
-                "(512^2, one 30-impulse layer, 20 sequential updates each in headless chromium)\n")
+        f.write(f"live (while dragging): {live:.1f} updates/s (runs {', '.join(f'{r:.1f}' for r in live_runs)}); "
+                f"exact: {exact:.1f} updates/s (runs {', '.join(f'{r:.1f}' for r in exact_runs)}); "
+                "512^2, one 30-impulse layer, median of 3 runs of 10 sequential updates in headless chromium\n")
     print(f"live noise: {live:.1f} updates/s dragging, {exact:.1f} updates/s exact")
-    # 15/s is the target; under a parallel ctest other suites share the two cores, so
-    # the floor asserted here can be lowered with GT_DESIGN_MIN_RATE (measured rate is
-    # recorded either way).
+    # 15/s is the target (GT_DESIGN_MIN_RATE lowers the floor on a machine busier than
+    # the project's; the measured rate is recorded either way).
     assert live >= float(os.environ.get("GT_DESIGN_MIN_RATE", "15")), live
 
 
