@@ -1,7 +1,5 @@
 #include "app/design_api.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -342,11 +340,7 @@ Reply DesignApi::spectrum(const std::string& body) const {
     const gabor::AnalyticSpectrum analytic(params, /*exact=*/false);
     std::vector<float> out(std::size_t(2) * N * N, 0.0f);
     const double df = 2.0 * fmax / N;
-    tbb::parallel_for(tbb::blocked_range<int>(0, N), [&](const tbb::blocked_range<int>& rows) {
-      for (int y = rows.begin(); y != rows.end(); ++y)
-        for (int x = 0; x < N; ++x)
-          out[std::size_t(y) * N + x] = float(analytic(-fmax + (x + 0.5) * df, -fmax + (y + 0.5) * df));
-    });
+    analytic.grid(-fmax, df, N, out.data());
 
     // Measured: the periodogram of a S x S image of the noise, each cell the mean of the
     // periodogram samples whose frequency falls in it.

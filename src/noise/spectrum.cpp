@@ -216,6 +216,49 @@ double AnalyticSpectrum::operator()(double fx, double fy) const {
   return s;
 }
 
+void AnalyticSpectrum::grid(double f0, double df, int N, float* out) const {
+  if (N <= 0) return;
+  std::vector<double> sum(std::size_t(N) * N, 0.0);
+  std::vector<int> stamp(std::size_t(N) * N, -1);
+  const auto at = [&](int i) { return f0 + (i + 0.5) * df; };
+  for (const Layer& L : layers_) {
+    if (L.type != BandType::Sector) {
+      for (int j = 0; j < N; ++j)
+        for (int i = 0; i < N; ++i) sum[std::size_t(j) * N + i] += layerSpectrum(L, at(i), at(j));
+      continue;
+    }
+    // The quadrature nodes of layerSpectrum (Eq. 12 generalised to the sector).
+    const double wRange = L.w0max - L.w0min, fRange = L.F0max - L.F0min;
+    const int nw = wRange > 0.0 ? int(std::clamp(std::ceil(16.0 * wRange * std::max(L.F0max, L.a) / L.a), 16.0, 4096.0)) : 1;
+    const int nf = fRange > 0.0 ? int(std::clamp(std::ceil(16.0 * fRange / L.a), 4.0, 256.0)) : 1;
+    const double reach = (exact_ ? 12.0 : 3.0) * L.a, norm = L.scale / (double(nf) * nw);
+    int node = 0;
+    std::fill(stamp.begin(), stamp.end(), -1);
+    for (int a = 0; a < nf; ++a) {
+      const double F0 = L.F0min + (a + 0.5) / nf * fRange;
+      for (int b = 0; b < nw; ++b, ++node) {
+        const double w0 = L.w0min + (b + 0.5) / nw * wRange;
+        const double mx = F0 * std::cos(w0), my = F0 * std::sin(w0);
+        const auto box = [&](double cx, double cy) {
+          const int i0 = std::max(0, int(std::floor((cx - reach - f0) / df))), i1 = std::min(N - 1, int(std::ceil((cx + reach - f0) / df)));
+          const int j0 = std::max(0, int(std::floor((cy - reach - f0) / df))), j1 = std::min(N - 1, int(std::ceil((cy + reach - f0) / df)));
+          for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) {
+              const std::size_t c = std::size_t(j) * N + i;
+              if (stamp[c] == node) continue;  // boxes overlap: each cell once per node
+              stamp[c] = node;
+              sum[c] += norm * kernelPower(L, at(i), at(j), F0, w0);
+            }
+        };
+        box(mx, my);
+        box(-mx, -my);
+        if (F0 < reach) box(0.0, 0.0);  // the cross term E(|f - mu|) E(|f + mu|)
+      }
+    }
+  }
+  for (std::size_t c = 0; c < sum.size(); ++c) out[c] = float(sum[c]);
+}
+
 double AnalyticSpectrum::radial(double fr) const {
   double s = 0.0;
   for (const Layer& L : layers_) {

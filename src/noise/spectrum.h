@@ -65,6 +65,13 @@ class AnalyticSpectrum {
   // Angular average over the circle of radius fr: what a radially averaged periodogram
   // estimates. Isotropic layers use Eq. 13 directly (closed form).
   double radial(double fr) const;
+  // operator() on the N x N grid of cell centres f = (f0 + (i + 0.5) df, f0 + (j + 0.5) df),
+  // into out[j * N + i]: what an interactive spectrum view draws. Sector layers are the
+  // expensive ones (hundreds to thousands of quadrature nodes per point); here each node
+  // adds its |G|^2 only where one of its terms is above e^{-2 pi 9} of its peak (within
+  // 3 a of +mu, of -mu, or, for the cross term, of 0; 12 a in exact mode), the same sum
+  // as operator() up to those tails.
+  void grid(double f0, double df, int N, float* out) const;
 
  private:
   struct Layer {

@@ -2,7 +2,9 @@
 // (Rayleigh / Parseval: the total power equals sigma^2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "noise/gabor_noise2d.h"
 #include "noise/spectrum.h"
@@ -120,4 +122,32 @@ TEST(Spectrum, RadialAverageOfIsotropicIsEq13AndPeaksAtF0) {
   }
   // Eq. 13's maximum sits just below F0 (the 1 / sqrt(fr) of I0 pulls it in slightly).
   EXPECT_NEAR(bestF, 0.0625, 0.005);
+}
+
+// The grid evaluator (what the design tool draws) is operator() at the cell centres, its
+// sector layers summed node by node only near their lobes: equal up to those tails.
+TEST(AnalyticSpectrum, GridEqualsPointwise) {
+  NoiseParams p;
+  p.layers.resize(3);
+  p.layers[0].band = Band::sector(0.05f, 0.12f, 0.3f, 1.9f);
+  p.layers[0].a = 0.02f;
+  p.layers[1].band = Band::sector(0.0f, 0.03f, 0.0f, 6.0f);  // lobes overlap at 0: cross term
+  p.layers[1].a = 0.03f;
+  p.layers[1].weight = 0.5f;
+  p.layers[2].band = Band::isotropic(0.08f);
+  for (bool exact : {false, true}) {
+    const AnalyticSpectrum S(p, exact);
+    const int N = 32;
+    const double f0 = -0.2, df = 0.4 / N;
+    std::vector<float> g(std::size_t(N) * N);
+    S.grid(f0, df, N, g.data());
+    double peak = 0.0;
+    for (float v : g) peak = std::max(peak, double(v));
+    ASSERT_GT(peak, 0.0);
+    for (int j = 1; j < N; j += 4)
+      for (int i = 0; i < N; i += 3) {
+        const double want = S(f0 + (i + 0.5) * df, f0 + (j + 0.5) * df);
+        EXPECT_NEAR(g[std::size_t(j) * N + i], want, 1e-6 * want + 1e-9 * peak) << i << "," << j << " exact " << exact;
+      }
+  }
 }
