@@ -412,6 +412,7 @@ Reply DesignApi::preview(const std::string& body) const {
                            std::to_string(limits_.maxPreviewPixels) + " pixels");
     const int spp = integer(j, "spp", 4, 1, limits_.maxPreviewSpp);
     const int seed = integer(j, "seed", 0, 0, 1 << 30);
+    checkWork(parseSpec(j), double(W) * H * spp, limits_, "/spp");
     const bool prefilter = boolean(j, "prefilter", true), filter = boolean(j, "filter", true);
     const double scale = number(j, "scale", 100.0, 1e-4, 1e5);
     if (j.contains("colormap") && !j["colormap"].is_string() && !j["colormap"].is_object())

@@ -468,8 +468,23 @@ void splatRow(float* __restrict out, int n, const float* __restrict re, const fl
 }  // namespace
 
 void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, float* out) const {
-  std::fill(out, out + std::size_t(W) * std::size_t(H), 0.0f);
   if (W <= 0 || H <= 0) return;
+  // Splatting visits every cell reaching the image; when cells are far smaller than
+  // pixels (large a) that is more work than evaluating the pixels, so evaluate them.
+  const double pixels = double(W) * H;
+  for (const Layer2D& L : layers_) {
+    const double span = (std::max(W, H) * scale + 2.0 * std::sqrt(double(L.radius2))) / L.cellSize + 2.0;
+    if (span * span > 4.0 * pixels + 64.0) {
+      std::vector<float> xs(static_cast<std::size_t>(W)), ys(static_cast<std::size_t>(W));
+      for (int i = 0; i < W; ++i) xs[i] = float(ox + (i + 0.5) * scale);
+      for (int j = 0; j < H; ++j) {
+        std::fill(ys.begin(), ys.end(), float(oy + (j + 0.5) * scale));
+        evaluate(xs.data(), ys.data(), out + std::size_t(j) * W, std::size_t(W));
+      }
+      return;
+    }
+  }
+  std::fill(out, out + std::size_t(W) * std::size_t(H), 0.0f);
   std::vector<float> rowRe, rowIm, rowD2, colRe, colIm, colD2;
   for (const Layer2D& L : layers_) {
     const LayerFrame F(L);

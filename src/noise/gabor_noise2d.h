@@ -61,6 +61,8 @@ class GaborNoise2D {
   // circle may fall inside for one and outside for the other (a difference of at most
   // cutoff K |w|); not bit-identical: use evaluate() where images must match exactly.
   // Interactive views (gabortrace design) use it while parameters are being dragged.
+  // Layers whose cells are much smaller than the pixels (splatting would visit more cells
+  // than there are pixels) make it fall back to evaluate() for the whole image.
   void rasterize(double ox, double oy, double scale, int W, int H, float* out) const;
 
   // Analytic variance of the noise (Eq. 9 summed over layers, with the exact energy of

@@ -63,6 +63,15 @@ TEST(DesignApi, VarianceAddsOverLayers) {
   EXPECT_GT(std::stod(header(b, "X-Variance")), std::stod(header(a, "X-Variance")));
 }
 
+TEST(DesignApi, LiveImageOfTinyCellsFinishes) {
+  // a = 1e6: cells of 1e-6 units, so splatting would visit ~1e17 cells; it evaluates
+  // the pixels instead (and the noise is ~0 at pixel centres anyway).
+  const Reply r = api().noise(R"({"spec": {"a": 1000000, "F0": 0}, "size": 64, "exact": false})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const Reply e = api().noise(R"({"spec": {"a": 1000000, "F0": 0}, "size": 64, "exact": true})");
+  EXPECT_EQ(r.body, e.body);
+}
+
 TEST(DesignApi, MalformedJsonIs400WithPosition) {
   const Reply r = api().noise("{\"spec\": {\"a\": 0.05,, }");
   EXPECT_EQ(r.status, 400);
@@ -156,6 +165,12 @@ TEST(DesignApi, PreviewRendersAndRefusesBadRequests) {
   EXPECT_EQ(api().preview(json{{"spec", spec}, {"width", 4000}, {"height", 4000}}.dump()).status, 400);
   EXPECT_EQ(errorOf(api().preview(json{{"spec", spec}, {"scene", "teapot"}}.dump()))["pointer"], "/scene");
   EXPECT_EQ(errorOf(api().preview(json{{"spec", spec}, {"spp", 100000}}.dump()))["pointer"], "/spp");
+  json heavy = json::array();
+  for (int i = 0; i < 64; ++i) heavy.push_back({{"impulses", 2000}});
+  const Reply tooMuch =
+      api().preview(json{{"spec", {{"layers", heavy}}}, {"width", 480}, {"height", 360}, {"spp", 64}}.dump());
+  EXPECT_EQ(tooMuch.status, 400);
+  EXPECT_NE(tooMuch.body.find("more work"), std::string::npos) << tooMuch.body;
   const Reply badStops = api().preview(
       json{{"spec", spec}, {"colormap", {{"stops", json::array({json::array({0, {1, 1, 1}})})}}}}.dump());
   EXPECT_EQ(badStops.status, 400) << badStops.body;
