@@ -61,7 +61,7 @@ void runDesign(const DesignOptions& o) {
     } catch (const config::ConfigError& e) {
       fail(e.what());
     }
-    if (o.spec.empty() && looksLikeScene(doc)) {
+    if (looksLikeScene(doc)) {
       try {
         scene::loadJsonScene(path);  // every error, with its pointer, before serving
       } catch (const scene::SceneError& e) {
@@ -110,7 +110,7 @@ void addDesignCommand(CLI::App& app) {
       "design", "Interactive noise design tool: a local web page (127.0.0.1) with spectral widgets, live noise, "
                 "spectrum and surface preview (docs/DESIGN_TOOL.md)");
   cmd->add_option("file", o->file, "a noise spec or a scene .json to start from (its noise slots go in the preview)");
-  cmd->add_option("--spec", o->spec, "noise spec to start from (docs/NOISE_FORMAT.md)");
+  cmd->add_option("--spec", o->spec, "noise spec (docs/NOISE_FORMAT.md) or scene .json to start from");
   cmd->add_option("--port", o->port, "TCP port on 127.0.0.1; 0 = any free port")->capture_default_str();
   cmd->add_option("--web-dir", o->webDir, "directory holding index.html, design.js, design.css (default: beside the executable)");
   cmd->callback([o] { runDesign(*o); });

@@ -71,7 +71,7 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
 
 void rasterizeNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                          float* out) {
-  constexpr int kTile = 128;  // kernels reaching several tiles are drawn by each
+  constexpr int kTile = 256;  // kernels reaching several tiles are drawn by each
   const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, ty, 0, tx), [&](const tbb::blocked_range2d<int>& r) {
     std::vector<float> tile;

@@ -544,9 +544,16 @@ void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, f
               axis(ox + (i0 + 0.5) * scale - X, nx, fx, amp, rowRe.data(), rowIm.data(), rowD2.data());
               axis(oy + (j0 + 0.5) * scale - Y, ny, fy, 1.0, colRe.data(), colIm.data(), colD2.data());
               const float rr = float(r2), invR2 = float(1.0 / r2);
-              for (int k = 0; k < ny; ++k)
-                splatRow(out + std::size_t(j0 + k) * W + i0, nx, rowRe.data(), rowIm.data(), rowD2.data(), colRe[k],
-                         colIm[k], colD2[k], rr, invR2, window);
+              const double xFirst = ox + (i0 + 0.5) * scale - X;  // offset of pixel i0
+              for (int k = 0; k < ny; ++k) {
+                // Only the chord of the disk on this row (the mask decides its end pixels).
+                const double half = std::sqrt(std::max(0.0, r2 - double(colD2[k])));
+                const int q0 = std::max(0, int(std::floor((-half - xFirst) / scale)));
+                const int q1 = std::min(nx - 1, int(std::ceil((half - xFirst) / scale)));
+                if (q0 > q1) continue;
+                splatRow(out + std::size_t(j0 + k) * W + i0 + q0, q1 - q0 + 1, rowRe.data() + q0, rowIm.data() + q0,
+                         rowD2.data() + q0, colRe[k], colIm[k], colD2[k], rr, invR2, window);
+              }
             });
   }
 }

@@ -156,6 +156,9 @@ function renderGlobals() {
   $('seed').value = S.spec.seed;
   $('period').value = S.spec.period;
   $('tile_size').value = S.spec.tile_size;
+  const fast = S.spec.mode === 'fast';
+  $('window').checked = !!S.spec.window; $('window').disabled = !fast;
+  $('stratified').checked = !!S.spec.stratified; $('stratified').disabled = !fast;
 }
 
 // ---------------------------------------------------------------- spectrum widgets
@@ -637,7 +640,14 @@ const move = (d) => {
 };
 $('layer-up').onclick = () => move(-1);
 $('layer-down').onclick = () => move(1);
-$('mode').onchange = () => { S.spec.mode = $('mode').value; changed(true); };
+$('mode').onchange = () => {
+  S.spec.mode = $('mode').value;
+  // window and stratified exist only in fast mode (the parser refuses them otherwise).
+  if (S.spec.mode !== 'fast') { S.spec.window = false; S.spec.stratified = false; }
+  changed(true);
+};
+$('window').onchange = () => { S.spec.window = $('window').checked; changed(true); };
+$('stratified').onchange = () => { S.spec.stratified = $('stratified').checked; changed(true); };
 const intInput = (id, set) => {
   $(id).onchange = () => {
     const v = Number($(id).value);
