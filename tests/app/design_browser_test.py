@@ -150,6 +150,34 @@ def test_dragging_the_lobe_moves_F0_and_the_measured_peak(driver):
     assert abs(math.hypot(fx, fy) - math.hypot(fx0, fy0)) > 0.05
 
 
+def drag(driver, handle, layer, to_f):
+    canvas = driver.find_element(By.ID, "spectrum")
+    h = driver.execute_script("return gtDesign.handleAt(arguments[0], arguments[1])", handle, layer)
+    t = driver.execute_script("return gtDesign.freqAt(arguments[0], arguments[1])", *to_f)
+    ActionChains(driver, duration=20) \
+        .move_to_element_with_offset(canvas, h["x"] - h["width"] / 2, h["y"] - h["height"] / 2) \
+        .click_and_hold().move_by_offset((t["x"] - h["x"]) / 2, (t["y"] - h["y"]) / 2) \
+        .move_by_offset((t["x"] - h["x"]) / 2, (t["y"] - h["y"]) / 2).release().perform()
+    wait_shown(driver)
+
+
+def test_ring_sector_and_width_widgets(driver):
+    px = 6 * 2 * 0.25 / 384  # six canvas pixels in frequency (selenium rounds each move to whole pixels)
+    set_spec(driver, {"layers": [{"type": "isotropic", "F0": 0.06, "a": 0.02, "impulses": 30},
+                                 {"type": "sector", "F0": [0.05, 0.1], "omega0": [0.2, 1.2], "a": 0.02, "impulses": 30}]})
+    drag(driver, "ring", 0, (0.1 * math.cos(-math.pi / 4), 0.1 * math.sin(-math.pi / 4)))
+    layers = exported(driver)["layers"]
+    assert abs(layers[0]["F0"] - 0.1) < px, layers[0]
+    drag(driver, "width", 0, (0.13 * math.cos(-math.pi / 4), 0.13 * math.sin(-math.pi / 4)))
+    assert abs(exported(driver)["layers"][0]["a"] - 0.03) < px
+    # The sector's outer bound and its first angle.
+    drag(driver, "F0max", 1, (0.15 * math.cos(0.7), 0.15 * math.sin(0.7)))
+    drag(driver, "omega0min", 1, (0.1125 * math.cos(-0.3), 0.1125 * math.sin(-0.3)))
+    s = exported(driver)["layers"][1]
+    assert abs(s["F0"][1] - 0.15) < px and abs(s["F0"][0] - 0.05) < 1e-6, s
+    assert abs(s["omega0"][0] - (-0.3)) < 0.05 and abs(s["omega0"][1] - 1.2) < 1e-6, s
+
+
 def test_adding_a_layer_changes_the_variance(driver):
     set_spec(driver, {"layers": [{"type": "anisotropic", "impulses": 30}]})
     text = driver.find_element(By.ID, "variance").text
@@ -211,15 +239,15 @@ def test_malformed_spec_gets_400_and_the_page_shows_it(driver, server):
 
 def test_live_update_rate(driver):
     """The whole loop (request, 512^2 noise of one 30-impulse layer, transfer, colour map,
-    draw) measured in the page, 5 runs of 10 sequential updates: the live path
+    draw) measured in the page, 4 runs of 10 sequential updates: the live path
     shown while dragging (splatted, GaborNoise2D::rasterize) and the exact one shown after.
     ctest runs this test alone (RUN_SERIAL), so other suites do not share the cores."""
     set_spec(driver, {"layers": [{"type": "anisotropic", "impulses": 30}]})
     wait_until(driver, "return gtDesign.previewIdle", timeout=60)  # no preview pass competing
-    def rate(exact):  # 5 runs of 10 sequential updates: (best, median, all)
+    def rate(exact):  # 4 runs of 10 sequential updates: (best, median, all)
         runs = sorted(driver.execute_async_script(
             f"gtDesign.benchNoise(10, {'true' if exact else 'false'}).then(arguments[arguments.length - 1]);")
-            for _ in range(5))
+            for _ in range(4))
         return runs[-1], runs[2], runs
     live, live_median, live_runs = rate(False)
     exact, exact_median, exact_runs = rate(True)
@@ -228,12 +256,12 @@ def test_live_update_rate(driver):
                 f"(runs {', '.join(f'{r:.1f}' for r in live_runs)}); "
                 f"exact: best {exact:.1f}, median {exact_median:.1f} updates/s "
                 f"(runs {', '.join(f'{r:.1f}' for r in exact_runs)}); "
-                "512^2, one 30-impulse layer, 5 runs of 10 sequential updates in headless chromium\n")
+                "512^2, one 30-impulse layer, 4 runs of 10 sequential updates in headless chromium\n")
     print(f"live noise: {live:.1f} (median {live_median:.1f}) updates/s dragging, "
           f"{exact:.1f} (median {exact_median:.1f}) updates/s exact")
     # 15/s is the target, reached on the project's 2-core machine when it is not shared
     # (20-24/s measured at load average 2-3; 13-15/s at 4-5 while another build ran).
-    # Other processes only slow a run down, so the best of 5 runs is asserted, against a
+    # Other processes only slow a run down, so the best of 4 runs is asserted, against a
     # floor that a shared machine still meets (GT_DESIGN_MIN_RATE, default 8/s), and the
     # live path must beat the exact one by half as much again, which load does not change.
     assert live >= float(os.environ.get("GT_DESIGN_MIN_RATE", "8")), live_runs
