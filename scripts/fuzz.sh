@@ -18,7 +18,7 @@ case "$target" in scene_json | noise_spec | gltf | mesh | point_cloud) ;; *)
   echo "fuzz.sh: unknown target '$target' (scene_json, noise_spec, gltf, mesh, point_cloud)" >&2
   exit 2 ;;
 esac
-command -v clang++-16 >/dev/null || { echo "fuzz.sh: needs clang-16 and libfuzzer-16-dev" >&2; exit 1; }
+command -v clang++-16 >/dev/null || { echo "fuzz.sh: needs clang-16 and libfuzzer-16-dev (bash scripts/install-deps.sh --fuzz)" >&2; exit 1; }
 
 build=build-fuzz
 if [ ! -f "$build/CMakeCache.txt" ]; then

@@ -12,7 +12,13 @@ packages=(
   fonts-dejavu-core
   slurm-wlm munge
   python3-venv
+  libcpp-httplib-dev  # gabortrace design: the local web server
+  # browser tests of the design page (tests/app/design_browser_test.py), run by ctest
+  chromium chromium-driver python3-selenium python3-pytest python3-numpy python3-openimageio
 )
+
+# --fuzz: also the compiler and runtime scripts/fuzz.sh needs (not used by the build or CI).
+if [ "${1:-}" = --fuzz ]; then packages+=(clang-16 libfuzzer-16-dev); fi
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

@@ -30,5 +30,6 @@ void addRenderCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 void addPointsCommand(CLI::App& app);
 void addAssembleCommand(CLI::App& app);
+void addDesignCommand(CLI::App& app);
 
 }  // namespace gt::app

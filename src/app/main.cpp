@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   gt::app::addStudyCommand(app);
   gt::app::addPointsCommand(app);
   gt::app::addAssembleCommand(app);
+  gt::app::addDesignCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
