@@ -49,6 +49,12 @@ case "$target" in
     done ;;
   point_cloud) for f in scenes/meshes/*.ply tests/geometry/data/*.ply; do [ -f "$f" ] && cp "$f" "$seeds/"; done ;;
 esac
+# Seeds over 64 KB (the big sample clouds and meshes) take seconds each under the
+# sanitizers and coverage: they would only be timeouts, not findings. File formats are
+# fuzzed up to 64 KB inputs for the same reason.
+find "$seeds" -type f -size +64k -delete
+len=()
+case "$target" in gltf | mesh | point_cloud) len=(-max_len=65536) ;; esac
 corpus=$build/corpus/$target findings=$build/findings/$target
 mkdir -p "$corpus" "$findings"
 dirs=("$corpus" "$seeds")
@@ -56,4 +62,4 @@ dirs=("$corpus" "$seeds")
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 exec "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=4096 \
-  -artifact_prefix="$findings/" "$@" "${dirs[@]}"
+  -artifact_prefix="$findings/" "${len[@]}" "$@" "${dirs[@]}"

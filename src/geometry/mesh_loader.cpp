@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "geometry/mesh_prescan.h"
@@ -172,7 +174,14 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   std::string log;
   {
     OpenMeshLogCapture capture;
-    const bool ok = OpenMesh::IO::read_mesh(om, path, opt);
+    bool ok = false;
+    try {
+      ok = OpenMesh::IO::read_mesh(om, path, opt);
+    } catch (const std::bad_alloc&) {  // a count the prescan did not catch, taken at face value
+      fail(path, "cannot read mesh: it claims more elements than fit in memory (corrupt counts?)", capture.text());
+    } catch (const std::length_error&) {
+      fail(path, "cannot read mesh: it claims an impossible number of elements (corrupt counts?)", capture.text());
+    }
     log = capture.text();
     if (!ok) fail(path, "cannot read mesh (malformed or truncated file)", log);
   }

@@ -170,8 +170,7 @@ FileCounts prescanOff(const std::string& path) {
   };
   std::vector<std::string> toks;
   if (!nextTokens(toks)) fail(path, "empty file");
-  // The keyword: [ST][C][N][4][n]OFF, optionally followed by BINARY; the counts may
-  // follow on the same line.
+  // The keyword: [ST][C][N][4][n]OFF, optionally followed by BINARY, alone on its line.
   const std::string keyword = toks[0];
   if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0)
     failAt(path, lineNo, "not an OFF file (first keyword '" + keyword + "')");
@@ -181,10 +180,13 @@ FileCounts prescanOff(const std::string& path) {
     // what it read. Nothing more to scan as text.
     return counts;
   }
-  if (toks.size() <= next) {
-    if (!nextTokens(toks)) fail(path, "truncated: missing vertex/face counts");
-    next = 0;
-  }
+  // OpenMesh reads the counts from the line after the keyword: counts on the keyword
+  // line leave its counters uninitialised (found by fuzzing: "OFF 0 0 0" asked for
+  // std::bad_alloc, and hung under the sanitizers).
+  if (toks.size() > next)
+    failAt(path, lineNo, "the vertex/face counts must be on the line after '" + keyword + "', not on it");
+  if (!nextTokens(toks)) fail(path, "truncated: missing vertex/face counts");
+  next = 0;
   long nv, nf;
   if (toks.size() < next + 2 || !parseInt(toks[next], nv) || !parseInt(toks[next + 1], nf) || nv < 0 || nf < 0)
     failAt(path, lineNo, "malformed counts line (expected '<vertices> <faces> <edges>')");
