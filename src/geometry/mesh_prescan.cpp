@@ -92,6 +92,13 @@ std::string stripComment(std::string line) {
 
 }  // namespace
 
+// Text formats hold no NUL bytes. OpenMesh's readers stop a line at one (C strings)
+// while these scans would not, so the two would count different vertices (found by
+// fuzzing: an OBJ whose 'v' lines held NULs overflowed OpenMesh's texcoord array).
+static void requireText(const std::string& path, size_t lineNo, const std::string& line) {
+  if (line.find('\0') != std::string::npos) failAt(path, lineNo, "a NUL byte in a text file (binary data?)");
+}
+
 FileCounts prescanObj(const std::string& path) {
   std::ifstream in = openOrThrow(path);
   FileCounts counts;
@@ -110,6 +117,7 @@ FileCounts prescanObj(const std::string& path) {
   std::vector<long> seen;
   for (std::string raw; std::getline(in, raw);) {
     ++lineNo;
+    requireText(path, lineNo, raw);
     tokens(stripComment(raw), toks);
     if (toks.empty()) continue;
     const std::string& key = toks[0];
@@ -160,6 +168,7 @@ FileCounts prescanOff(const std::string& path) {
   auto nextTokens = [&](std::vector<std::string>& toks) {
     for (std::string raw; std::getline(in, raw);) {
       ++lineNo;
+      requireText(path, lineNo, raw);
       // OpenMesh's OFF reader does not skip comments and would read nothing.
       if (raw.find('#') != std::string::npos)
         failAt(path, lineNo, "comments ('#') are not supported in OFF files");
@@ -463,6 +472,7 @@ FileCounts prescanStl(const std::string& path) {
   bool endSolid = false;
   for (std::string raw; std::getline(in, raw);) {
     ++lineNo;
+    requireText(path, lineNo, raw);
     const std::vector<std::string> toks = tokens(raw);
     if (toks.empty()) continue;
     if (toks[0] == "facet") {

@@ -255,6 +255,12 @@ TEST_F(MeshLoader, MalformedInputsNameFileAndElement) {
       0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x3f, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0xe1,
       0xe1, 0xe1, 0xe1, 0x16, 0xe1, 0xe1, 0x30, 0x20, 0x30, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0x5c, 0xf6};
   expectError(write("fuzzed.off", std::string(reinterpret_cast<const char*>(fuzzed), sizeof fuzzed)), "fuzzed.off");
+  // NUL bytes in a text format: OpenMesh stops a line at one, the prescan did not, and
+  // the two counted different vertices; under ASan OpenMesh's OBJ reader overflowed its
+  // texcoord array (fuzz_mesh, fuzz/corpus/mesh/regression-obj-nul-bytes.0).
+  expectError(write("nul.obj", std::string("v 0 0 0\nv 0\0\0 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", 47)), "nul.obj:2: a NUL byte");
+  expectError(write("nul.off", std::string("OFF\n3 1 0\n0 0\0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 37)), "nul.off:3: a NUL byte");
+  expectError(write("nul.stl", std::string("solid s\nfacet normal 0 0 1\n\0\n", 29)), "nul.stl:3: a NUL byte");
 
   const std::string plyHead =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
