@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -80,6 +81,10 @@ void checkCoordinates(const std::string& path, size_t line, const std::vector<st
     double v;
     if (!parseNumber(toks[k], v)) failAt(path, line, what() + ": cannot parse '" + toks[k] + "' as a number");
     if (!std::isfinite(v)) failAt(path, line, what() + " has a non-finite coordinate (" + toks[k] + ")");
+    // OpenMesh reads floats: a value beyond float's range fails its stream and drops the
+    // vertex, so faces then index vertices it never made (fuzzing: a heap overflow).
+    if (std::abs(v) > double(std::numeric_limits<float>::max()))
+      failAt(path, line, what() + " has a coordinate beyond float range (" + toks[k].substr(0, 40) + ")");
   }
 }
 

@@ -261,6 +261,9 @@ TEST_F(MeshLoader, MalformedInputsNameFileAndElement) {
   expectError(write("nul.obj", std::string("v 0 0 0\nv 0\0\0 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", 47)), "nul.obj:2: a NUL byte");
   expectError(write("nul.off", std::string("OFF\n3 1 0\n0 0\0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 37)), "nul.off:3: a NUL byte");
   expectError(write("nul.stl", std::string("solid s\nfacet normal 0 0 1\n\0\n", 29)), "nul.stl:3: a NUL byte");
+  // A coordinate beyond float range: OpenMesh's float read fails and drops the vertex,
+  // faces then index past its arrays (fuzz/corpus/mesh/regression-obj-float-overflow.0).
+  expectError(write("big.obj", "v 0 0 0\nv 0 3e68 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n"), "big.obj:2: vertex 2 has a coordinate beyond float range");
 
   const std::string plyHead =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
