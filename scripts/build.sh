@@ -10,9 +10,11 @@ cd "$(dirname "$0")/.."
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 if [ "${1:-}" = --sanitize ]; then
-  # Debug info for readable reports; -O1 keeps the suites' run time close to Release.
-  cmake -S . -B build-sanitize "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+  # -O1 -g1: line tables are enough for readable reports and compile much faster than
+  # RelWithDebInfo's -O2 -g (whose flags would also override these); build type None
+  # adds nothing of its own.
+  cmake -S . -B build-sanitize "${generator[@]}" -DCMAKE_BUILD_TYPE=None \
+    -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DGABORTRACE_BUILD_BENCHMARKS=OFF \
     -DGABORTRACE_SANITIZE_SUBSET=ON
   cmake --build build-sanitize --parallel "$(nproc)" \
