@@ -6,7 +6,6 @@
 #include "app/commands.h"
 
 namespace gt::app {
-namespace {
 
 std::vector<std::string> splitCommas(const std::string& text) {
   std::vector<std::string> parts;
@@ -19,8 +18,6 @@ std::vector<std::string> splitCommas(const std::string& text) {
   }
   return parts;
 }
-
-}  // namespace
 
 long parseInt(const std::string& flag, const std::string& text, long lo, long hi) {
   const std::string usage =

@@ -12,14 +12,7 @@ namespace {
 [[noreturn]] void fail(const std::string& message) { throw CommandError(message); }
 
 std::vector<std::string> fourFields(const std::string& flag, const std::string& text, const std::string& usage) {
-  std::vector<std::string> v;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    v.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  std::vector<std::string> v = splitCommas(text);
   if (v.size() != 4) fail(flag + ": " + usage + ", got '" + text + "'");
   return v;
 }
