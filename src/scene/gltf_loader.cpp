@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <new>
 #include <stdexcept>
 #include <map>
 #include <set>
 
+#include "geometry/input_file.h"
 #include "geometry/mesh_validate.h"
 #include "scene/texture_image.h"
 
@@ -68,10 +70,68 @@ class GltfReader {
     if (warnings_) warnings_->push_back(path_ + ": " + what);
   }
 
-  void load() {
+  // tinygltf's file access goes through these: every file it opens (the glTF, its
+  // buffers and images) must be a regular file, and no larger than kMaxInputBytes, so
+  // a symlink to /dev/zero or a 100 GB .bin is refused before it is read.
+  static constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t(1) << 34;  // 16 GiB
+  static bool fileExists(const std::string& path, void*) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path_, ec)) fail("", "cannot open file (no such file)");
+    return std::filesystem::exists(path, ec);
+  }
+  static std::string expandFilePath(const std::string& path, void*) { return path; }  // no shell expansion
+  static bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    GltfReader& self = *static_cast<GltfReader*>(user);
+    std::string why = geom::notARegularFile(path);
+    std::error_code ec;
+    const std::uintmax_t size = why.empty() ? std::filesystem::file_size(path, ec) : 0;
+    if (why.empty() && (ec || size == 0 || size > kMaxInputBytes))
+      why = ec ? "cannot read its size"
+               : size == 0 ? "is empty" : "is " + std::to_string(size >> 20) + " MiB, more than the 16 GiB limit";
+    if (why.empty()) {
+      std::ifstream in(path, std::ios::binary);
+      out->resize(size_t(size));
+      if (size > 0 && !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) why = "cannot read it";
+    }
+    if (why.empty()) return true;
+    if (self.ioError_.empty()) self.ioError_ = path + ": " + why;
+    if (err) *err += path + ": " + why + "\n";
+    return false;
+  }
+  static bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing is not supported\n";
+    return false;
+  }
+
+  // Images are decoded here instead of by tinygltf's stb_image path, which computes
+  // width*height*channels*bytes in int and asks for ~2^63 bytes when it overflows: OIIO
+  // reads the header, and the size is checked against the per-image limit and what is
+  // left of this file's texture budget (kMaxTexelsPerImage in total) before decoding.
+  static bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                          const unsigned char* bytes, int size, void* user) {
+    GltfReader& self = *static_cast<GltfReader*>(user);
+    const std::string name = "image " + std::to_string(index);
+    try {
+      DecodedImage d = decodeImageBytes(name, bytes, size_t(std::max(size, 0)), kMaxTexelsPerImage - self.texels_);
+      self.texels_ += (long long)d.width * d.height;
+      image->width = d.width;
+      image->height = d.height;
+      image->component = d.channels;
+      image->bits = d.bits;
+      image->pixel_type = d.bits == 8 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE : TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+      image->image = std::move(d.data);
+      return true;
+    } catch (const SceneError& e) {
+      if (self.imageError_.empty()) self.imageError_ = "/images/" + std::to_string(index) + ": " + e.what();
+      if (err) *err += std::string(e.what()) + "\n";
+      return false;
+    }
+  }
+
+  void load() {
+    if (std::string why = geom::notARegularFile(path_); !why.empty()) fail("", why);
     tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, this});
+    loader.SetImageLoader(&decodeImage, this);
     std::string err, warn;
     const bool binary = lowerExtension(path_) == ".glb";
     bool ok = false;
@@ -79,11 +139,14 @@ class GltfReader {
       ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
                   : loader.LoadASCIIFromFile(&model_, &err, &warn, path_);
     } catch (const std::bad_alloc&) {
-      // tinygltf allocates what a buffer or image in the file claims before checking it.
-      fail("", "cannot load glTF: a buffer or image in it claims more memory than this machine has (corrupt sizes?)");
+      // Sizes are checked before allocating (above and in the accessors); this is what
+      // is left: tinygltf's JSON parser on a document too large for memory.
+      fail("", "cannot load glTF: it needs more memory than this machine has");
     } catch (const std::length_error&) {
       fail("", "cannot load glTF: a buffer or image in it claims an impossible size (corrupt sizes?)");
     }
+    if (!ok && !imageError_.empty()) fail("", imageError_);
+    if (!ioError_.empty()) fail("", "cannot load glTF: " + ioError_);  // even when tinygltf went on without it
     if (!warn.empty()) this->warn(trim(warn));
     if (!ok) fail("", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
     // External buffers and images are part of the scene's content (render part hashes).
@@ -181,7 +244,7 @@ class GltfReader {
     const tinygltf::Accessor& a = accessor(index, what);
     if (componentCount(a.type) != comps)
       fail(pointer, what + " must have " + std::to_string(comps) + " components");
-    std::vector<float> out(a.count * comps, 0.0f);
+    std::vector<float> out(checkedCount(a, pointer) * comps, 0.0f);
     forEachElement(a, pointer, [&](size_t i, const unsigned char* p) {
       for (int c = 0; c < comps; ++c) out[i * comps + c] = component(a, p, c, pointer, what);
     });
@@ -196,7 +259,7 @@ class GltfReader {
     if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
       fail(pointer, "indices must be unsigned byte/short/int");
-    std::vector<uint32_t> out(a.count, 0);
+    std::vector<uint32_t> out(checkedCount(a, pointer), 0);
     forEachElement(a, pointer, [&](size_t i, const unsigned char* p) {
       if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) out[i] = p[0];
       else if (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { uint16_t v; std::memcpy(&v, p, 2); out[i] = v; }
@@ -209,6 +272,24 @@ class GltfReader {
     if (index < 0 || index >= int(model_.accessors.size()))
       fail("", what + " accessor " + std::to_string(index) + " does not exist");
     return model_.accessors[index];
+  }
+
+  // An accessor's element count, checked before anything is allocated for it: with a
+  // bufferView its elements must lie in the view (and so in the file); without one (all
+  // zeros plus sparse substitutions) at most kMaxZeroElements, since nothing in the file
+  // backs them.
+  static constexpr size_t kMaxZeroElements = size_t(1) << 26;
+  size_t checkedCount(const tinygltf::Accessor& a, const std::string& pointer) const {
+    const size_t elementSize = componentSize(a.componentType) * componentCount(a.type);
+    if (elementSize == 0) fail(pointer, "unsupported accessor type/componentType");
+    if (a.bufferView >= 0) {
+      const size_t stride = a.bufferView < int(model_.bufferViews.size()) ? model_.bufferViews[a.bufferView].byteStride : 0;
+      viewData(a.bufferView, a.byteOffset, a.count, elementSize, stride, pointer);
+    } else if (a.count > kMaxZeroElements) {
+      fail(pointer, "has no bufferView and claims " + std::to_string(a.count) + " elements with nothing in the file behind them; at most " +
+                        std::to_string(kMaxZeroElements) + " are accepted");
+    }
+    return a.count;
   }
 
   static size_t componentSize(int ct) {
@@ -737,6 +818,8 @@ class GltfReader {
   std::string path_;
   std::vector<std::string>* warnings_;
   tinygltf::Model model_;
+  std::string ioError_, imageError_;  // the first refusal of readWholeFile / decodeImage
+  long long texels_ = 0;              // decoded so far, against kMaxTexelsPerImage
   bool takeCamera_ = true, cameraSet_ = false;
   Imath::Box3f bounds_;
   std::map<std::pair<int, int>, int> meshCache_;

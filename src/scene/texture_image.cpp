@@ -1,7 +1,9 @@
 #include "scene/texture_image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,7 +21,7 @@ namespace {
 // Guards against absurd dimensions before allocating (a corrupt header must give an
 // error, not an out-of-memory crash): 16k x 16k is far beyond any scene asset here.
 void checkSize(const std::string& name, long long width, long long height, int channels) {
-  if (width <= 0 || height <= 0 || channels <= 0 || channels > 4 || width * height > (1ll << 28))
+  if (width <= 0 || height <= 0 || channels <= 0 || channels > 4 || width * height > kMaxTexelsPerImage)
     throw SceneError(name + ": unsupported image size " + std::to_string(width) + "x" + std::to_string(height) +
                      " with " + std::to_string(channels) + " channels");
 }
@@ -84,6 +86,49 @@ Texture textureFromPixels(const std::string& name, int width, int height, int ch
     }
   }
   return toRgb(name, width, height, channels, values.data(), srgb);
+}
+
+DecodedImage decodeImageBytes(const std::string& name, const unsigned char* bytes, std::size_t size,
+                              long long maxTexels) {
+  // glTF 2.0 core images are PNG or JPEG (3.8.1); the magic number picks OIIO's reader,
+  // whatever the mimeType says.
+  const char* ext = nullptr;
+  if (size >= 8 && std::memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0) ext = "image.png";
+  else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) ext = "image.jpg";
+  if (!ext) throw SceneError(name + ": not a PNG or JPEG image");
+  OIIO::Filesystem::IOMemReader reader(bytes, size);
+  auto in = OIIO::ImageInput::open(ext, nullptr, &reader);
+  if (!in) {
+    std::string err = OIIO::geterror();
+    throw SceneError(name + ": cannot decode image" + (err.empty() ? "" : " (" + err + ")"));
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  DecodedImage out;
+  out.channels = std::min(spec.nchannels, 4);
+  checkSize(name, spec.width, spec.height, out.channels);
+  const long long texels = (long long)spec.width * spec.height;
+  if (texels > maxTexels)
+    throw SceneError(name + ": image of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                     " texels exceeds what is left of the texture budget (" + std::to_string(maxTexels) +
+                     " texels)");
+  out.width = spec.width;
+  out.height = spec.height;
+  out.bits = spec.format.basetype == OIIO::TypeDesc::UINT8 ? 8 : 16;
+  // Against the encoded size: deflate expands at most 1032:1 and a flat JPEG about
+  // 300:1, so a header promising more than 2048 bytes per encoded byte is a lie (a
+  // 100-byte file claiming 16384x16384 RGBA16 would otherwise take 2 GiB first).
+  const double decodedBytes = double(texels) * out.channels * (out.bits / 8);
+  if (decodedBytes > 2048.0 * double(size) + 65536.0)
+    throw SceneError(name + ": its header claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                     " texels (" + std::to_string((long long)(decodedBytes / 1048576)) + " MiB decoded) from " +
+                     std::to_string(size) + " encoded bytes, more than any PNG or JPEG can hold (corrupt header?)");
+  out.data.resize(size_t(texels) * out.channels * (out.bits / 8));
+  const OIIO::TypeDesc type = out.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
+  if (!in->read_image(0, 0, 0, out.channels, type, out.data.data())) {
+    std::string err = in->geterror();
+    throw SceneError(name + ": cannot decode image pixels" + (err.empty() ? "" : " (" + err + ")"));
+  }
+  return out;
 }
 
 }  // namespace gt::scene

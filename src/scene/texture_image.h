@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -21,5 +22,18 @@ Texture loadTextureFile(const std::string& path);
 // top row first) into 3-channel linear RGB, decoding sRGB when `srgb`.
 Texture textureFromPixels(const std::string& name, int width, int height, int channels, int bits,
                           const unsigned char* data, std::size_t size, bool srgb);
+
+// A PNG or JPEG held in memory (a glTF image), decoded by OpenImageIO to 8 or 16 bits
+// per channel (at most 4 channels). Its header is checked before any pixel memory is
+// taken: more than `maxTexels` texels (or the per-image limit) is refused.
+struct DecodedImage {
+  int width = 0, height = 0, channels = 0, bits = 8;
+  std::vector<unsigned char> data;
+};
+DecodedImage decodeImageBytes(const std::string& name, const unsigned char* bytes, std::size_t size,
+                              long long maxTexels);
+
+// The most texels one image may have (2^28: 3 GiB as linear float RGB).
+constexpr long long kMaxTexelsPerImage = 1ll << 28;
 
 }  // namespace gt::scene

@@ -438,3 +438,98 @@ TEST_F(Gltf, SparseAccessorsSubstituteElements) {
   Scene bad;
   EXPECT_THROW(appendGltf(bad, path), SceneError);
 }
+
+namespace {
+
+// A PNG of just a signature, an IHDR claiming width x height (RGBA, `bits` per channel)
+// and IEND: a header that promises far more than the file holds.
+std::string lyingPng(uint32_t width, uint32_t height, uint8_t bits) {
+  auto crc32 = [](const std::string& s) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : s) {
+      c ^= b;
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  auto be32 = [](uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    return be32(uint32_t(data.size())) + type + data + be32(crc32(type + data));
+  };
+  const std::string ihdr = be32(width) + be32(height) + std::string{char(bits), 6, 0, 0, 0};
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", "") + chunk("IEND", "");
+}
+
+}  // namespace
+
+// Issue 14: sizes a file claims are checked before anything is allocated for them, and
+// every file tinygltf opens must be a regular file. Each case names the file and the
+// element, and none reaches the user as a raw C++ exception (std::bad_alloc).
+TEST_F(Gltf, ClaimedSizesAreCheckedBeforeAllocating) {
+  const std::string path = save(makeModel(), "claims.gltf", false);
+  const nlohmann::json good = nlohmann::json::parse(std::ifstream(path));
+  auto expectError = [&](const nlohmann::json& doc, const std::string& part) {
+    std::ofstream(path, std::ios::trunc) << doc.dump();
+    try {
+      Scene s;
+      appendGltf(s, path);
+      ADD_FAILURE() << part << ": no error";
+    } catch (const SceneError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
+      EXPECT_NE(msg.find(part), std::string::npos) << msg;
+      EXPECT_EQ(msg.find("std::"), std::string::npos) << msg;
+    }
+  };
+  // 16-bit RGBA 16384^2: 2^28 texels pass the per-image limit, but w*h*comp in int
+  // overflowed in tinygltf's own decoder (the 2^63-byte request); 2 GiB from ~60 bytes.
+  std::ofstream((dir_ / "lying16.png").string(), std::ios::binary) << lyingPng(16384, 16384, 16);
+  nlohmann::json doc = good;
+  doc["images"][0] = {{"uri", "lying16.png"}};
+  expectError(doc, "/images/0: image 0: its header claims 16384x16384 texels (2048 MiB decoded) from ");
+  // Beyond the per-image limit whatever the file size.
+  std::ofstream((dir_ / "huge.png").string(), std::ios::binary) << lyingPng(200000, 200000, 8);
+  doc["images"][0] = {{"uri", "huge.png"}};
+  expectError(doc, "/images/0: image 0: unsupported image size 200000x200000");
+  // Not an image at all.
+  std::ofstream((dir_ / "text.png").string()) << "hello";
+  doc["images"][0] = {{"uri", "text.png"}};
+  expectError(doc, "/images/0: image 0: not a PNG or JPEG image");
+  // Devices behind symlinks: an image and a buffer pointing at /dev/zero.
+  fs::create_symlink("/dev/zero", dir_ / "zero.png");
+  doc["images"][0] = {{"uri", "zero.png"}};
+  expectError(doc, "zero.png: is not a regular file");
+  fs::create_symlink("/dev/zero", dir_ / "zero.bin");
+  doc = good;
+  doc["buffers"][0]["uri"] = "zero.bin";
+  expectError(doc, "zero.bin: is not a regular file");
+  // An accessor with no bufferView claiming 2^40 zero elements.
+  doc = good;
+  const int acc = doc["meshes"][0]["primitives"][1]["attributes"]["POSITION"].get<int>();
+  doc["accessors"][acc].erase("bufferView");
+  doc["accessors"][acc].erase("byteOffset");
+  doc["accessors"][acc]["count"] = 1ull << 40;
+  expectError(doc, "/accessors/" + std::to_string(acc) + ": has no bufferView and claims 1099511627776 elements");
+  // The same count with a bufferView is refused by the view's bounds, before allocating.
+  doc = good;
+  doc["accessors"][acc]["count"] = 1ull << 40;
+  expectError(doc, "1099511627776 elements do not fit in bufferView");
+}
+
+// A file's images share one texture budget: two images whose headers pass one by one
+// but not together are refused at the second (checked without the PNGs' real pixels:
+// the encoded-size check is what stops each one here, so use a real small PNG for the
+// first and check the budget arithmetic through decodeImageBytes directly).
+TEST(TextureImage, DecodeRefusesWhatIsLeftOfTheBudget) {
+  const std::string png = lyingPng(64, 64, 8);
+  try {
+    decodeImageBytes("img", reinterpret_cast<const unsigned char*>(png.data()), png.size(), 1000);
+    ADD_FAILURE() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("img: image of 64x64 texels exceeds what is left of the texture budget (1000 texels)"),
+              std::string::npos)
+        << e.what();
+  }
+}
