@@ -50,6 +50,25 @@ double besselI0Scaled(double x) {
 
 }  // namespace
 
+double besselJ0(double x) {
+  x = std::fabs(x);
+  if (x < 20.0) return std::cyl_bessel_j(0.0, x);
+  // J0(x) = sqrt(2 / (pi x)) (P cos chi - Q sin chi), chi = x - pi/4, with
+  // P = sum_k (-1)^k a_2k / x^2k and Q = sum_k (-1)^k a_2k+1 / x^2k+1, where
+  // a_k / a_k-1 = -(2k - 1)^2 / (8k) for order 0. The terms fall until k ~ 2x, so at
+  // x >= 20 they reach 1e-17 well before the series turns.
+  double P = 1.0, Q = 0.0, t = 1.0;
+  for (int k = 1; k < 60; ++k) {
+    t *= -double((2 * k - 1) * (2 * k - 1)) / (8.0 * k * x);  // a_k / x^k
+    const double signed_t = ((k / 2) % 2 ? -t : t);          // (-1)^floor(k/2)
+    if (k % 2) Q += signed_t;
+    else P += signed_t;
+    if (std::fabs(t) < 1e-17) break;
+  }
+  const double chi = x - 0.25 * kPi;
+  return std::sqrt(2.0 / (kPi * x)) * (P * std::cos(chi) - Q * std::sin(chi));
+}
+
 double truncationRadius(double a, double cutoff) { return std::sqrt(-std::log(cutoff) / kPi) / a; }
 
 LayerGrid layerGrid(const LayerParams& lp, const NoiseParams& noise, std::size_t index) {
@@ -94,11 +113,30 @@ double kernelEnergyUntruncated(double K, double a, double F0) {
 }
 
 double kernelEnergy(double K, double a, double F0, double R, bool win) {
-  auto f = [&](double rho) {
+  // Eq. 9's energy of the truncated (and optionally windowed) kernel, split as
+  // pi K^2 (int_0^R g rho drho + int_0^R g J0(b rho) rho drho), g = e^{-p rho^2} w^2.
+  const double p = 2.0 * kPi * a * a, b = 4.0 * kPi * F0;
+  auto g = [&](double rho) {
     const double w = win ? window(rho, R) : 1.0;
-    return std::exp(-2.0 * kPi * a * a * rho * rho) * w * w * (1.0 + std::cyl_bessel_j(0.0, 4.0 * kPi * F0 * rho)) * rho;
+    return std::exp(-p * rho * rho) * w * w;
   };
-  return kPi * K * K * integrate(f, 0.0, R, piecesFor(R, 2.0 * F0));
+  const double envelope = integrate([&](double rho) { return g(rho) * rho; }, 0.0, R, 64);
+  double oscillating;
+  if (2.0 * F0 * R <= 64.0) {
+    oscillating = integrate([&](double rho) { return g(rho) * besselJ0(b * rho) * rho; }, 0.0, R, piecesFor(R, 2.0 * F0));
+  } else {
+    // Over 32 periods of J0 in [0, R], quadrature would take up to 10^5 Bessel values
+    // per call (and a sector band averages hundreds of calls). Write the integral as
+    // int_0^inf minus the tail. The first is the Gaussian's Hankel transform
+    // e^{-b^2/4p}/2p (b^2/4p = 2 pi F0^2/a^2 > 27 here even for a cutoff of 1e-300,
+    // > 6000 at the default 0.05). Integrating the tail by parts with
+    // rho J0(b rho) = d/drho[rho J1(b rho)/b] leaves its end point, g(R) R J1(bR)/b,
+    // with a remainder O(|g'(R)| R / b^2): a fraction 2 p R^2 / (bR) < 2 % of a term
+    // that is itself < 1e-5 of the energy. With the window g(R) = 0 and its transform
+    // falls as fast as the Gaussian's, so both terms vanish.
+    oscillating = win ? 0.0 : std::exp(-b * b / (4.0 * p)) / (2.0 * p) + g(R) * R * std::cyl_bessel_j(1.0, b * R) / b;
+  }
+  return kPi * K * K * (envelope + oscillating);
 }
 
 double layerVariance(const LayerParams& lp, const NoiseParams& noise, std::size_t index) {
@@ -168,7 +206,7 @@ AnalyticSpectrum::AnalyticSpectrum(const NoiseParams& noise, bool exact) : exact
         const double q = i * L.dq;
         auto f = [&](double rho) {
           return std::exp(-kPi * lp.a * lp.a * rho * rho) * (win ? window(rho, R) : 1.0) *
-                 std::cyl_bessel_j(0.0, 2.0 * kPi * q * rho) * rho;
+                 besselJ0(2.0 * kPi * q * rho) * rho;
         };
         L.envelope[i] = 2.0 * kPi * lp.K * integrate(f, 0.0, R, piecesFor(R, q));
       }

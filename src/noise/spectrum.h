@@ -38,6 +38,13 @@ Density layerDensity(const LayerParams& layer, const NoiseParams& noise, std::si
 // Energy of one Gabor kernel, the integral of g^2 over the plane.
 // Eq. 9's closed form, untruncated: K^2 / (4 a^2) (1 + exp(-2 pi F0^2 / a^2)).
 double kernelEnergyUntruncated(double K, double a, double F0);
+
+// J0(x), the Bessel function of the first kind of order 0, to ~1e-15 absolute. Past
+// x = 20 it uses Hankel's asymptotic expansion (Abramowitz & Stegun 9.2.5, 9.2.9-10),
+// ~40 ns, where std::cyl_bessel_j runs a continued fraction of ~x steps: kernelEnergy
+// evaluates it millions of times for a sector band of small a and large F0 (fuzzing
+// found a spec whose noise took 20 s to construct).
+double besselJ0(double x);
 // Exact energy of the kernel cut at `radius`, optionally times the C1 window W:
 // pi K^2 int_0^r e^{-2 pi a^2 rho^2} W(rho)^2 (1 + J0(4 pi F0 rho)) rho d rho
 // (the angular integral of cos^2 gives pi (1 + J0)).

@@ -151,3 +151,58 @@ TEST(AnalyticSpectrum, GridEqualsPointwise) {
       }
   }
 }
+
+// besselJ0's asymptotic branch (x >= 20) against 30-digit values (mpmath.besselj), and
+// against libstdc++ over [0, 4000] (4 pi F0 R for F0 = 5, a = 0.03). libstdc++'s
+// continued fraction drifts to ~4e-13 near x = 1000 (at 966.44 it is off by 2.3e-13,
+// ours by 1e-15), so the broad comparison allows 1e-12 and the exact points 1e-14
+// (the argument's own rounding, ulp(966) ~ 1e-13, moves J0 by |J1| ulp ~ 3e-15).
+TEST(Spectrum, BesselJ0MatchesTheStandardLibrary) {
+  EXPECT_NEAR(besselJ0(20.0), 0.16702466434058315473, 1e-14);
+  EXPECT_NEAR(besselJ0(500.0), -0.0341005568807319982651, 1e-14);
+  EXPECT_NEAR(besselJ0(966.44), -0.00964536241162192046834, 1e-14);
+  EXPECT_NEAR(besselJ0(3000.0), -0.00779184526188989955152, 1e-14);
+  double worst = 0;
+  for (double x = 0; x < 4000; x += 0.37) worst = std::max(worst, std::fabs(besselJ0(x) - std::cyl_bessel_j(0.0, x)));
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_DOUBLE_EQ(besselJ0(-25.0), besselJ0(25.0));
+}
+
+// Found by fuzzing (fuzz/corpus/noise_spec/regression-slow-sector.json): a sector band
+// of small a and large F0 took 20 s to construct, nearly all in std::cyl_bessel_j. Its
+// variance is still the F0-average of Eq. 9's energy, which the truncation (cutoff
+// 0.05: the envelope's energy beyond R is cutoff^2 of it) lowers by under 0.3 %.
+TEST(Spectrum, SectorBandOfManyOscillationsIsQuickAndRight) {
+  NoiseParams p;
+  p.layers[0].a = 0.03f;
+  p.layers[0].impulses = 48;
+  p.layers[0].band = Band{BandType::Sector, 0.03f, 5.09f, 0.0f, 1.5707963f, 1.570796327f, 1.570796327f};
+  const Density d = layerDensity(p.layers[0], p, 0);
+  double energy = 0;
+  for (int i = 0; i < 4000; ++i) energy += kernelEnergyUntruncated(1, 0.03, 0.03 + (i + 0.5) / 4000 * 5.06) / 4000;
+  const double expected = d.lambda * d.meanSquareWeight * energy;
+  EXPECT_NEAR(noiseVariance(p) / expected, 1.0, 0.003);
+  EXPECT_LT(noiseVariance(p), expected);
+}
+
+// kernelEnergy's end-point formula (over 32 periods of J0 within R) against brute-force
+// quadrature just past the switch, with and without the window: the formula's stated
+// remainder is < 1e-7 of the energy; the reference (composite Simpson, 200 points per
+// period) is exact to ~1e-12 there.
+TEST(Spectrum, KernelEnergyOfManyOscillationsMatchesQuadrature) {
+  const double a = 0.05, R = truncationRadius(a, 0.05);
+  for (bool win : {false, true})
+    for (double periods : {66.0, 1000.0}) {
+      const double F0 = periods / (2 * R), b = 4 * M_PI * F0;
+      const int n = int(periods * 200) * 2;
+      const double h = R / n;
+      double sum = 0;
+      for (int i = 0; i <= n; ++i) {
+        const double rho = i * h, t = 1 - rho * rho / (R * R), w = win ? t * t : 1.0;
+        const double f = std::exp(-2 * M_PI * a * a * rho * rho) * w * w * (1 + besselJ0(b * rho)) * rho;
+        sum += f * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
+      }
+      const double reference = M_PI * sum * h / 3;
+      EXPECT_NEAR(kernelEnergy(1, a, F0, R, win) / reference, 1.0, 1e-7) << "window " << win << ", periods " << periods;
+    }
+}
