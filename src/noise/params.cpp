@@ -1,5 +1,7 @@
 #include "noise/params.h"
 
+#include "noise/spectrum.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -69,6 +71,9 @@ void validate(const NoiseParams& p) {
   if (p.tileSize > 0.0f && p.period > 0) throw ParamError("/tile_size", "give either period or tile_size, not both");
   if (p.mode == EvalMode::Classic && (p.window || p.stratified))
     throw ParamError(p.window ? "/window" : "/stratified", "only available in fast mode");
+  // The impulse grid of each layer (cells per tile, impulses per cell): refused here, by
+  // the parsers, rather than later by a noise constructor (fuzzing found the gap).
+  for (std::size_t i = 0; i < p.layers.size(); ++i) layerGrid(p.layers[i], p, i);
 }
 
 const char* toString(BandType t) {

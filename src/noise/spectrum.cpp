@@ -81,7 +81,9 @@ LayerGrid layerGrid(const LayerParams& lp, const NoiseParams& noise, std::size_t
     if (cells < 1.0)
       throw ParamError("/tile_size", "smaller than the kernel radius " + std::to_string(g.radius) + " of layer " +
                                          std::to_string(index));
-    if (cells > 65536.0) throw ParamError("/tile_size", "more than 65536 cells per tile side");
+    if (cells > 65536.0)
+      throw ParamError("/tile_size", "more than 65536 cells per tile side for layer " + std::to_string(index) +
+                                         " (kernel radius " + std::to_string(g.radius) + ")");
     g.period = uint32_t(cells);
     g.cellSize = double(noise.tileSize) / cells;
   }

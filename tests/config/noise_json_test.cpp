@@ -148,6 +148,11 @@ TEST(NoiseJson, ValidateErrorsKeepTheUsersPointers) {
   expectError(R"({"impulses": 1e6})", "/impulses", "at most");
   expectError(R"({"layers":[{"impulses": 1e6}]})", "/layers/0/impulses", "at most");
   expectError(R"({"period": 4, "tile_size": 100})", "/tile_size", "not both");
+  // Found by fuzzing (fuzz/corpus/noise_spec/regression-tile-cells.json): a tile of more
+  // cells than the grid allows passed the parser and threw later, in the noise's
+  // constructor; it is now refused here, naming the layer.
+  expectError(R"({"tile_size": 2e6, "layers": [{"a": 0.02}, {"a": 64}]})", "/tile_size",
+              "more than 65536 cells per tile side for layer 1");
   expectError(R"({"window": true})", "/window", "fast mode");
   expectError(R"({"type":"sector","F0":[0.2,0.1],"omega0":[0,1]})", "/F0", "range is empty");
 }
