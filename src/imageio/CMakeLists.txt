@@ -8,6 +8,7 @@ add_library(gt_imageio STATIC
   montage.cpp
   content_hash.cpp
   assemble.cpp
+  statistical_compare.cpp
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_imageio PUBLIC OpenImageIO::OpenImageIO)

@@ -58,7 +58,7 @@ std::vector<uint8_t> quantise8(const std::vector<float>& pixels) {
 
 }  // namespace
 
-void writeImage(const std::string& path, const Image& image) {
+void writeImage(const std::string& path, const Image& image, bool half) {
   checkShape(path, image);
   requireParentDirectory(path);
   // Probe the format before touching the disk, so an unknown extension is a clear error.
@@ -73,7 +73,7 @@ void writeImage(const std::string& path, const Image& image) {
     if (!out) throw IoError("cannot write '" + path + "': " + OIIO::geterror());
     const bool floatFormat = isFloatFormat(out->format_name());
     OIIO::ImageSpec spec(image.width, image.height, image.channels,
-                         floatFormat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+                         floatFormat ? (half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT) : OIIO::TypeDesc::UINT8);
     spec.channelnames = image.channelNames;
     if (floatFormat) {
       if (image.isPart()) {

@@ -44,7 +44,9 @@ class IoError : public std::runtime_error {
 // Format from the extension. EXR keeps 32-bit float channels and names, the data and
 // display windows and the string attributes; 8-bit formats (PNG, JPEG, TGA) take values
 // in [0,1] (clamped, quantised, no transfer curve applied) and write the pixels alone.
-void writeImage(const std::string& path, const Image& image);
+// `half`: EXR channels stored as 16-bit floats (for data needing ~3 digits, such as a
+// variance image); ignored by 8-bit formats.
+void writeImage(const std::string& path, const Image& image, bool half = false);
 
 // `image` with its channels in the order `names` (matched by name: an EXR read back has
 // them in the file's order); window and attributes kept. Throws IoError if one is missing.
