@@ -10,6 +10,7 @@ add_library(gt_app STATIC
   memory_budget.cpp
   assemble_command.cpp
   study_command.cpp
+  study_modes.cpp
   points_command.cpp
   design_api.cpp
   design_server.cpp

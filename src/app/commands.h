@@ -28,6 +28,7 @@ class CommandExit : public std::runtime_error {
 void addNoiseCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
+void addStudyModesCommand(CLI::App& study);  // `study modes`, registered by addStudyCommand
 void addPointsCommand(CLI::App& app);
 void addAssembleCommand(CLI::App& app);
 void addDesignCommand(CLI::App& app);

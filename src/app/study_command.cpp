@@ -245,6 +245,7 @@ void addStudyCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->type_name("N");
   cmd->add_flag("--quiet", o->quiet, "no progress or summary");
   cmd->callback([o] { run(*o); });
+  addStudyModesCommand(*study);
 }
 
 }  // namespace gt::app

@@ -1,0 +1,255 @@
+// `gabortrace study modes`: quality against impulse density for the classic and fast
+// modes (issue 9, item 5), and their speed at equal quality. After Tavernier et al. 2019,
+// quality is how close the noise process is to the Gaussian process it converges to:
+//  - Gaussianity of the values at independent points (spaced beyond twice the kernel
+//    radius, where truncated kernels share no impulse): excess kurtosis and the
+//    Cramer-von Mises distance of the standardised values to N(0, 1);
+//  - the spectrum: relative L2 distance of the averaged periodogram to the analytic
+//    spectrum (Eq. 10, 13 and the windowed kernel's), in 8x8-frequency blocks, beside
+//    the distance that estimation noise alone gives.
+// Speed: the 2D batch path (GaborNoise2D::rasterize), one thread, ns per evaluation.
+// docs/NOISE.md reports what it found.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli_parse.h"
+#include "app/commands.h"
+#include "imageio/atomic_file.h"
+#include "imageio/image.h"
+#include "imageio/periodogram.h"
+#include "noise/gabor_noise2d.h"
+#include "noise/spectrum.h"
+
+namespace gt::app {
+namespace {
+
+struct ModesOptions {
+  std::string out = "study_modes";
+  std::vector<float> densities = {1, 2, 4, 8, 16, 32, 64, 128};
+  int points = 65536;  // independent points per configuration (Gaussianity)
+  int size = 256;      // periodogram images, pixels (1 unit per pixel)
+  int seeds = 8;       // periodogram realisations
+  bool quiet = false;
+};
+
+struct ModeConfig {
+  const char* name;
+  gabor::EvalMode mode;
+  bool window, stratified;
+};
+const ModeConfig kModes[] = {{"classic", gabor::EvalMode::Classic, false, false},
+                             {"fast", gabor::EvalMode::Fast, false, false},
+                             {"fast+window", gabor::EvalMode::Fast, true, false},
+                             {"fast+window+stratified", gabor::EvalMode::Fast, true, true}};
+
+struct BandConfig {
+  const char* name;
+  gabor::Band band;
+};
+const BandConfig kBands[] = {{"anisotropic", gabor::Band::anisotropic(0.0625f, 0.785398163f)},
+                             {"isotropic", gabor::Band::isotropic(0.0625f)}};
+
+struct Row {
+  std::string band, mode;
+  float impulses = 0;
+  double kurtosis = 0, cvm = 0, varianceRatio = 0, spectrumError = 0, spectrumNoise = 0, ns = 0;
+};
+
+double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+// Excess kurtosis and Cramer-von Mises omega^2 = W^2 / n of values standardised by their
+// own mean and variance (shape only: the variance is checked against Eq. 9 separately).
+void gaussianity(std::vector<float> v, double& kurtosis, double& cvm, double& variance) {
+  const double n = double(v.size());
+  double mean = 0;
+  for (float x : v) mean += x;
+  mean /= n;
+  double m2 = 0, m4 = 0;
+  for (float x : v) {
+    const double d = x - mean;
+    m2 += d * d;
+    m4 += d * d * d * d;
+  }
+  m2 /= n;
+  m4 /= n;
+  variance = m2;
+  kurtosis = m4 / (m2 * m2) - 3.0;
+  std::sort(v.begin(), v.end());
+  double w2 = 1.0 / (12.0 * n);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double F = normalCdf((v[i] - mean) / std::sqrt(m2)), e = (2.0 * double(i) + 1.0) / (2.0 * n);
+    w2 += (F - e) * (F - e);
+  }
+  cvm = w2 / n;
+}
+
+Row measure(const BandConfig& band, const ModeConfig& mode, float impulses, const ModesOptions& o) {
+  gabor::NoiseParams p;
+  p.layers[0].band = band.band;
+  p.layers[0].impulses = impulses;
+  p.mode = mode.mode;
+  p.window = mode.window;
+  p.stratified = mode.stratified;
+  Row row{band.name, mode.name, impulses};
+  const double R = gabor::truncationRadius(p.layers[0].a, p.cutoff);
+
+  // Gaussianity: a grid of points 2.02 R apart (no kernel reaches two of them), in
+  // realisations of 4096 points each (different seeds), so that the grid's extent stays
+  // within float precision.
+  std::vector<float> values;
+  const int side = 64, perSeed = side * side;
+  for (int s = 0; values.size() < std::size_t(o.points); ++s) {
+    p.seed = 1000u + unsigned(s);
+    const gabor::GaborNoise2D noise(p);
+    std::vector<float> xs(perSeed), ys(perSeed), out(perSeed);
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        xs[j * side + i] = float((i + 0.5) * 2.02 * R);
+        ys[j * side + i] = float((j + 0.5) * 2.02 * R);
+      }
+    noise.evaluate(xs.data(), ys.data(), out.data(), perSeed);
+    const int take = std::min(perSeed, o.points - int(values.size()));
+    values.insert(values.end(), out.begin(), out.begin() + take);
+    if (s == 0) row.varianceRatio = noise.variance();  // analytic, replaced below
+  }
+  double variance = 0;
+  gaussianity(values, row.kurtosis, row.cvm, variance);
+  row.varianceRatio = variance / row.varianceRatio;
+
+  // Spectrum: periodograms of `seeds` images, averaged, against the analytic spectrum,
+  // both averaged over 8x8 blocks of frequencies.
+  const int N = o.size, B = 8;
+  io::Image mean(N, N, {"Y"});
+  std::vector<float> img(std::size_t(N) * N);
+  double seconds = 1e30;
+  for (int s = 0; s < o.seeds; ++s) {
+    p.seed = 5000u + unsigned(s);
+    const gabor::GaborNoise2D noise(p);
+    // The time of an image is the least of 3 (the machine is shared: the minimum is
+    // the run least disturbed), and of all images.
+    for (int rep = 0; rep < (s == 0 ? 3 : 1); ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      noise.rasterize(0.0, 0.0, 1.0, N, N, img.data());
+      seconds = std::min(seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    io::Image mono(N, N, {"Y"});
+    mono.pixels = img;
+    const io::Image psd = io::periodogram(mono, 1.0);
+    for (std::size_t i = 0; i < psd.pixels.size(); ++i) mean.pixels[i] += psd.pixels[i] / float(o.seeds);
+  }
+  row.ns = seconds * 1e9 / (double(N) * N);
+  const gabor::AnalyticSpectrum S(p, true);
+  std::vector<float> exact(std::size_t(N) * N);
+  // Periodogram pixel i holds frequency (i - N/2) / N: grid cell centres f0 + (i + 0.5) df.
+  S.grid(-0.5 - 0.5 / N, 1.0 / N, N, exact.data());
+  double num = 0, den = 0;
+  for (int by = 0; by < N / B; ++by)
+    for (int bx = 0; bx < N / B; ++bx) {
+      double est = 0, ref = 0;
+      for (int j = 0; j < B; ++j)
+        for (int i = 0; i < B; ++i) {
+          const std::size_t k = std::size_t(by * B + j) * N + (bx * B + i);
+          est += mean.pixels[k];
+          ref += exact[k];
+        }
+      num += (est - ref) * (est - ref);
+      den += ref * ref;
+    }
+  row.spectrumError = std::sqrt(num / den);
+  // A periodogram value is S times an exponential variable (sd = mean), independent
+  // across frequencies (up to the symmetry S(-f) = S(f), which halves the independent
+  // ones): a block mean of B^2 values over `seeds` images has relative sd
+  // 1 / sqrt(B^2 seeds / 2).
+  row.spectrumNoise = 1.0 / std::sqrt(double(B * B) * o.seeds / 2.0);
+  return row;
+}
+
+void run(const ModesOptions& o) {
+  if (o.points < 1000 || o.points > 10000000) throw CommandError("--points must be in 1000..10000000");
+  if (o.size < 32 || o.size > 2048 || o.size % 8) throw CommandError("--size must be a multiple of 8 in 32..2048");
+  if (o.seeds < 1 || o.seeds > 256) throw CommandError("--seeds must be in 1..256");
+  for (float d : o.densities)
+    if (!(d >= 0.5f && d <= 1024.0f)) throw CommandError("--densities must be in 0.5..1024");
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // timings on one thread
+  std::vector<Row> rows;
+  for (const BandConfig& band : kBands)
+    for (const ModeConfig& mode : kModes)
+      for (float d : o.densities) {
+        rows.push_back(measure(band, mode, d, o));
+        const Row& r = rows.back();
+        if (!o.quiet)
+          std::fprintf(stderr, "%-11s %-22s N=%-5g kurtosis %+.3f  CvM %.2e  var/Eq.9 %.3f  spectrum %.3f (noise %.3f)  %.0f ns\n",
+                       r.band.c_str(), r.mode.c_str(), r.impulses, r.kurtosis, r.cvm, r.varianceRatio, r.spectrumError,
+                       r.spectrumNoise, r.ns);
+      }
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) throw CommandError("cannot create " + o.out + ": " + ec.message());
+  std::ostringstream csv;
+  csv << "band,mode,impulses,excess_kurtosis,cvm_omega2,variance_over_eq9,spectrum_rel_l2,spectrum_noise_floor,ns_per_eval\n";
+  for (const Row& r : rows)
+    csv << r.band << ',' << r.mode << ',' << r.impulses << ',' << r.kurtosis << ',' << r.cvm << ',' << r.varianceRatio
+        << ',' << r.spectrumError << ',' << r.spectrumNoise << ',' << r.ns << '\n';
+  io::writeTextFile(o.out + "/results.csv", csv.str());
+
+  // Equal quality: for each kurtosis target, each mode's cheapest tested density that
+  // reaches it (|kurtosis| within the target), and its time. The standard error of the
+  // kurtosis of n Gaussian values is sqrt(24 / n).
+  std::ostringstream md;
+  md << "# Classic vs fast at equal quality\n\n" << o.points << " independent points per configuration (kurtosis standard error "
+     << std::sqrt(24.0 / o.points) << "), " << o.seeds << " periodograms of " << o.size << "^2; one thread.\n\n";
+  md << "| band | target abs(excess kurtosis) | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|\n";
+  // (classic first in kModes, so its time is known when the fast modes are listed)
+  for (const BandConfig& band : kBands)
+    for (double target : {0.5, 0.2, 0.1, 0.05}) {
+      double classicNs = 0;
+      for (const ModeConfig& mode : kModes) {
+        const Row* best = nullptr;
+        for (const Row& r : rows)
+          if (r.band == band.name && r.mode == mode.name && std::fabs(r.kurtosis) <= target && (!best || r.ns < best->ns))
+            best = &r;
+        if (mode.mode == gabor::EvalMode::Classic && best) classicNs = best->ns;
+        md << "| " << band.name << " | " << target << " | " << mode.name << " | ";
+        if (!best) {
+          md << "not reached | | |\n";
+          continue;
+        }
+        char ratio[64] = "";
+        if (classicNs > 0 && mode.mode != gabor::EvalMode::Classic)
+          std::snprintf(ratio, sizeof ratio, classicNs >= best->ns ? "%.1fx faster" : "%.1fx slower",
+                        classicNs >= best->ns ? classicNs / best->ns : best->ns / classicNs);
+        md << best->impulses << " | " << long(best->ns + 0.5) << " | " << ratio << " |\n";
+      }
+    }
+  io::writeTextFile(o.out + "/summary.md", md.str());
+  if (!o.quiet) std::printf("%s", md.str().c_str());
+}
+
+}  // namespace
+
+void addStudyModesCommand(CLI::App& study) {
+  auto o = std::make_shared<ModesOptions>();
+  CLI::App* cmd = study.add_subcommand(
+      "modes",
+      "Quality (Gaussianity, spectrum error) against impulse density for the classic and fast modes, and their "
+      "speed at equal quality; writes results.csv and summary.md.");
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--densities", o->densities, "impulses per kernel area, comma-separated")->delimiter(',')->capture_default_str();
+  cmd->add_option("--points", o->points, "independent points per configuration")->capture_default_str();
+  cmd->add_option("--size", o->size, "periodogram image size (pixels)")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds, "periodograms averaged per configuration")->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress or summary");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace gt::app
