@@ -74,7 +74,7 @@ void runDesign(const DesignOptions& o) {
         if (doc.contains(section) && doc[section].is_object())
           for (auto it = doc[section].begin(); it != doc[section].end(); ++it)
             if (startSpec == config::toJson(gabor::NoiseParams{}) && it.value().contains("noise"))
-              startSpec = config::toJson(config::parseNoiseSpec(it.value()["noise"]));
+              startSpec = config::toJson(config::parseNoiseSpec(it.value()["noise"], "", config::kSceneDefaultMode));
     } else {
       try {
         startSpec = config::toJson(config::parseNoiseSpec(doc));

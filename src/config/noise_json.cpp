@@ -202,7 +202,7 @@ std::string pointerToken(const std::string& key) {
   return out;
 }
 
-gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix) {
+gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix, gabor::EvalMode defaultMode) {
   if (!j.is_object()) fail(prefix, "a noise spec must be a JSON object, got " + got(j));
   const bool hasLayers = j.contains("layers");
   for (const auto& item : j.items()) {
@@ -220,6 +220,7 @@ gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix) {
     fail(prefix + "/comment", "must be a string, got " + got(j["comment"]));
 
   gabor::NoiseParams p;
+  p.mode = defaultMode;
   if (j.contains("mode")) {
     const json& m = j["mode"];
     const std::string s = m.is_string() ? m.get<std::string>() : std::string();

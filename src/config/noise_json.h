@@ -24,8 +24,15 @@ class ConfigError : public std::runtime_error {
 };
 
 // Parses and validates (gabor::validate) a spec. Every pointer in an error message starts
-// with `pointerPrefix` (e.g. "/objects/2/noise" when a scene embeds the spec).
-gabor::NoiseParams parseNoiseSpec(const nlohmann::json& spec, const std::string& pointerPrefix = "");
+// with `pointerPrefix` (e.g. "/objects/2/noise" when a scene embeds the spec). A spec
+// without "mode" gets `defaultMode`.
+gabor::NoiseParams parseNoiseSpec(const nlohmann::json& spec, const std::string& pointerPrefix = "",
+                                  gabor::EvalMode defaultMode = gabor::EvalMode::Classic);
+
+// The mode of a scene's noise when its spec does not say: fast, which `gabortrace study
+// modes` measured 5-17x faster than classic at equal Gaussianity (docs/NOISE.md). The
+// `noise` command and bare specs keep the paper's classic mode.
+constexpr gabor::EvalMode kSceneDefaultMode = gabor::EvalMode::Fast;
 
 // Parses JSON text strictly (duplicate keys are errors). `source` names the text in
 // messages: "<source>:<line>:<column>: syntax error: ...".

@@ -57,7 +57,7 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
   }
   ProceduralTextureDesc d;
   if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec (docs/NOISE_FORMAT.md)");
-  d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise");
+  d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise", kSceneDefaultMode);
   if (j.contains("domain")) {
     const json& v = j["domain"];
     if (v == "surface") d.noise.domain = NoiseDomain::Surface;
