@@ -202,24 +202,36 @@ void run(const ModesOptions& o) {
         << ',' << r.spectrumError << ',' << r.spectrumNoise << ',' << r.ns << '\n';
   io::writeTextFile(o.out + "/results.csv", csv.str());
 
-  // Equal quality: for each kurtosis target, each mode's cheapest tested density that
-  // reaches it (|kurtosis| within the target), and its time. The standard error of the
-  // kurtosis of n Gaussian values is sqrt(24 / n).
+  // Equal quality: for each target of a measure, each mode's cheapest tested density
+  // that reaches it, and its time. Two measures, since kurtosis alone can be near zero by
+  // cancellation: |excess kurtosis| (standard error sqrt(24 / n) for n Gaussian values)
+  // and the Cramer-von Mises omega^2 (about 0.05 / n for Gaussian values standardised by
+  // their own mean and variance).
   std::ostringstream md;
   md << "# Classic vs fast at equal quality\n\n" << o.points << " independent points per configuration (kurtosis standard error "
-     << std::sqrt(24.0 / o.points) << "), " << o.seeds << " periodograms of " << o.size << "^2; one thread.\n\n";
-  md << "| band | target abs(excess kurtosis) | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|\n";
-  // (classic first in kModes, so its time is known when the fast modes are listed)
+     << std::sqrt(24.0 / o.points) << ", CvM floor ~" << 0.05 / o.points << "), " << o.seeds << " periodograms of " << o.size
+     << "^2; one thread.\n\n";
+  md << "| band | target | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|\n";
+  struct Target {
+    const char* name;
+    double value;
+    bool cvm;
+  };
+  const Target targets[] = {{"abs(kurtosis) <= 0.5", 0.5, false}, {"abs(kurtosis) <= 0.2", 0.2, false},
+                            {"abs(kurtosis) <= 0.1", 0.1, false}, {"abs(kurtosis) <= 0.05", 0.05, false},
+                            {"CvM <= 1e-4", 1e-4, true},          {"CvM <= 2e-5", 2e-5, true},
+                            {"CvM <= 5e-6", 5e-6, true}};
   for (const BandConfig& band : kBands)
-    for (double target : {0.5, 0.2, 0.1, 0.05}) {
-      double classicNs = 0;
+    for (const Target& target : targets) {
+      double classicNs = 0;  // classic comes first in kModes
       for (const ModeConfig& mode : kModes) {
         const Row* best = nullptr;
-        for (const Row& r : rows)
-          if (r.band == band.name && r.mode == mode.name && std::fabs(r.kurtosis) <= target && (!best || r.ns < best->ns))
-            best = &r;
+        for (const Row& r : rows) {
+          const double q = target.cvm ? r.cvm : std::fabs(r.kurtosis);
+          if (r.band == band.name && r.mode == mode.name && q <= target.value && (!best || r.ns < best->ns)) best = &r;
+        }
         if (mode.mode == gabor::EvalMode::Classic && best) classicNs = best->ns;
-        md << "| " << band.name << " | " << target << " | " << mode.name << " | ";
+        md << "| " << band.name << " | " << target.name << " | " << mode.name << " | ";
         if (!best) {
           md << "not reached | | |\n";
           continue;
