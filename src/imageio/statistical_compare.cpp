@@ -12,11 +12,14 @@ void requireSameShape(const Image& a, const Image& b, const char* what) {
     throw std::invalid_argument(std::string(what) + ": images differ in size or channels");
 }
 
-// One channel's two-sided p-value; zero variance only matches the mean itself.
-double channelP(double x, double mean, double variance, int renders) {
+// One channel's two-sided p-value; zero variance only matches the mean itself (within
+// its storage rounding r).
+double channelP(double x, double mean, double variance, int renders, double r) {
   if (!std::isfinite(x)) return 0.0;
-  if (variance <= 0.0) return std::fabs(x - mean) <= 1e-6 * std::max(1.0, std::fabs(mean)) ? 1.0 : 0.0;
-  const double t = (x - mean) / std::sqrt(variance * (1.0 + 1.0 / renders));
+  const double rounding = r * std::fabs(mean);
+  if (variance <= 0.0)
+    return std::fabs(x - mean) <= std::max(rounding, 1e-6 * std::max(1.0, std::fabs(mean))) ? 1.0 : 0.0;
+  const double t = (x - mean) / std::sqrt(variance * (1.0 + 1.0 / renders) + rounding * rounding / 3.0);
   return studentTwoSidedP(t, renders - 1);
 }
 
@@ -90,7 +93,7 @@ StatisticalComparison compareStatistically(const Image& test, const ReferenceMom
       for (int c = 0; c < C; ++c) {
         const double v = test.at(x, y, c), mu = ref.mean.at(x, y, c);
         out.difference.at(x, y, c) = float(v - mu);
-        least = std::min(least, channelP(v, mu, ref.variance.at(x, y, c), M));
+        least = std::min(least, channelP(v, mu, ref.variance.at(x, y, c), M, ref.relativeRounding));
       }
       out.pValue.at(x, y, 0) = float(least);
       if (least < out.pixelLevel) ++out.pixelsFailed;
@@ -111,7 +114,8 @@ StatisticalComparison compareStatistically(const Image& test, const ReferenceMom
             smu += ref.mean.at(x, y, c);
             svar += ref.variance.at(x, y, c);
           }
-        least = std::min(least, channelP(sx / n, smu / n, svar / (n * n), M));
+        // The rounding errors of 64 stored means average out like noise: / n.
+        least = std::min(least, channelP(sx / n, smu / n, svar / (n * n), M, ref.relativeRounding / std::sqrt(n)));
       }
       if (least < out.blockLevel) ++out.blocksFailed;
       if (least < out.worstBlockP) {

@@ -14,7 +14,8 @@ namespace gt::io {
 // shape: the same render with different seeds). Throws std::invalid_argument otherwise.
 struct ReferenceMoments {
   Image mean, variance;
-  int renders = 0;  // M
+  int renders = 0;               // M
+  double relativeRounding = 0;   // of the stored mean: 2^-11 for half floats, 0 for float
 };
 ReferenceMoments momentsOf(const std::vector<Image>& renders);
 
@@ -45,7 +46,9 @@ struct StatisticalComparison {
 // block means, with var = sum var / block^4, since no pixel reads another's samples;
 // block means of hundreds of samples are close to Gaussian, which pixels at low spp
 // (fireflies) are not, so callers allow a fraction of failing pixels but few blocks.
-// A channel of zero variance passes only if x equals the mean to 1e-6 relative.
+// A mean stored rounded (relativeRounding r) adds the rounding's variance (r mean)^2 / 3
+// (uniform within +-r |mean|). A channel of zero variance passes only if x equals the
+// mean to within that rounding (or 1e-6 relative).
 StatisticalComparison compareStatistically(const Image& test, const ReferenceMoments& reference, double alpha,
                                            int block);
 

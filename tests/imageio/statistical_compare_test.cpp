@@ -125,3 +125,18 @@ TEST(StatisticalCompare, ZeroVarianceMustMatchExactly) {
   nan.pixels[0] = NAN;
   EXPECT_EQ(compareStatistically(nan, ref, 0.01, 1).pixelsFailed, 1u);
 }
+
+// A mean stored as half floats: rounding within 2^-11 relative passes, also where the
+// renders did not vary; a difference beyond it does not.
+TEST(StatisticalCompare, StoredRoundingIsAllowedFor) {
+  Image a(2, 1, {"Y"});
+  a.pixels = {0.8f, 0.8f};
+  ReferenceMoments ref = momentsOf({a, a});
+  ref.relativeRounding = std::ldexp(1.0, -11);
+  Image test = a;
+  test.pixels[0] = 0.8f * (1 + 0.0004f);  // within 2^-11 = 0.00049
+  test.pixels[1] = 0.8f * (1 + 0.002f);   // beyond it
+  const StatisticalComparison r = compareStatistically(test, ref, 0.01, 1);
+  EXPECT_EQ(r.pValue.pixels[0], 1.0f);
+  EXPECT_EQ(r.pValue.pixels[1], 0.0f);
+}
