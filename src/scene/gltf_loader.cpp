@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -110,6 +111,21 @@ class GltfReader {
                           const unsigned char* bytes, int size, void* user) {
     GltfReader& self = *static_cast<GltfReader*>(user);
     const std::string name = "image " + std::to_string(index);
+    // tinygltf hands over an image's bufferView bytes without checking that the view lies
+    // in its buffer (fuzzing: an ASan read past the end). model_ already holds the buffers
+    // and views (tinygltf fills it in place and checked the indices), so check here.
+    if (image->bufferView >= 0 && size_t(image->bufferView) < self.model_.bufferViews.size()) {
+      const tinygltf::BufferView& view = self.model_.bufferViews[size_t(image->bufferView)];
+      const size_t have = size_t(view.buffer) < self.model_.buffers.size() ? self.model_.buffers[size_t(view.buffer)].data.size() : 0;
+      if (view.byteOffset > have || view.byteLength > have - view.byteOffset || view.byteLength > size_t(INT_MAX)) {
+        if (self.imageError_.empty())
+          self.imageError_ = "/bufferViews/" + std::to_string(image->bufferView) + ": extends past the end of buffer " +
+                             std::to_string(view.buffer) + " (" + std::to_string(have) + " bytes), read by /images/" +
+                             std::to_string(index);
+        if (err) *err += self.imageError_ + "\n";
+        return false;
+      }
+    }
     try {
       DecodedImage d = decodeImageBytes(name, bytes, size_t(std::max(size, 0)), kMaxTexelsPerImage - self.texels_);
       self.texels_ += (long long)d.width * d.height;

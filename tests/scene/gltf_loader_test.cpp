@@ -505,6 +505,13 @@ TEST_F(Gltf, ClaimedSizesAreCheckedBeforeAllocating) {
   doc = good;
   doc["buffers"][0]["uri"] = "zero.bin";
   expectError(doc, "zero.bin: is not a regular file");
+  // An image read from a bufferView that runs past its buffer: tinygltf passes the bytes
+  // on unchecked (found by fuzzing: an ASan read past the end).
+  doc = good;
+  const int views = int(doc["bufferViews"].size());
+  doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 1000000}});
+  doc["images"][0] = {{"bufferView", views}, {"mimeType", "image/png"}};
+  expectError(doc, "/bufferViews/" + std::to_string(views) + ": extends past the end of buffer 0");
   // An accessor with no bufferView claiming 2^40 zero elements.
   doc = good;
   const int acc = doc["meshes"][0]["primitives"][1]["attributes"]["POSITION"].get<int>();
