@@ -1,31 +1,30 @@
 #!/usr/bin/env bash
-# Regenerates the render regression references in tests/render/references/.
+# Regenerates the statistical render references in tests/render/references/:
+# for the built-in default scene and every scenes/*.json, the per-pixel mean and
+# variance of 24 renders (160x120, 8 spp, seeds 1..24) as <name>.mean.exr and
+# <name>.variance.exr, plus <name>.png, the mean as the preview shows it.
 #
 # Run this DELIBERATELY, and only after checking that a change of the rendered images is
-# intended (look at the PNG previews it writes beside the EXRs, and say why in the commit
-# message). The regression test (tests/render/regression_test.cpp) never writes
-# references itself: a missing or different image is a test failure.
+# intended: look at the PNGs, and say why in the commit message. The regression test
+# (tests/render/regression_test.cpp, which does the rendering here too, so that flags
+# and channels cannot drift apart) never writes references on its own: a missing or
+# different image is a test failure.
 #
-# Usage: scripts/regenerate-references.sh [path/to/gabortrace]
-# Renders the built-in default scene and every scenes/*.json at 64x48, 16 spp, seed 0
-# with the same flags the test uses (keep REGRESSION_FLAGS in sync with the test).
+# Usage: scripts/regenerate-references.sh [SCENE_NAME] [BUILD_DIR]
+#   SCENE_NAME: one case only ("default", "snake", ...); all when empty or "all".
+# Takes ~15 minutes for all on 2 cores.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bin="${1:-$root/build/src/app/gabortrace}"
-if [[ ! -x "$bin" ]]; then
-  echo "error: gabortrace binary not found at '$bin' (build it, or pass its path)" >&2
+only="${1:-all}"
+build="${2:-$root/build}"
+tests="$build/tests/render/gt_render_tests"
+if [[ ! -x "$tests" || ! -x "$build/src/app/gabortrace" ]]; then
+  echo "error: $tests or $build/src/app/gabortrace not found (build first: scripts/build.sh)" >&2
   exit 1
 fi
-refs="$root/tests/render/references"
-mkdir -p "$refs"
-REGRESSION_FLAGS=(--res 64x48 --spp 16 --seed 0 --quiet)
-
-"$bin" render "${REGRESSION_FLAGS[@]}" -o "$refs/default.exr"
-echo "wrote $refs/default.exr"
-shopt -s nullglob
-for scene in "$root"/scenes/*.json; do
-  name="$(basename "$scene" .json)"
-  "$bin" render "$scene" "${REGRESSION_FLAGS[@]}" -o "$refs/$name.exr"
-  echo "wrote $refs/$name.exr"
-done
+[[ "$only" == all ]] && only=""
+cd "$build/tests/render"
+GABORTRACE_REGENERATE_REFERENCES=1 GABORTRACE_REGRESSION_ONLY="$only" \
+  GABORTRACE_BIN="$build/src/app/gabortrace" GABORTRACE_SOURCE_DIR="$root" \
+  "$tests" --gtest_filter='Regression.*'

@@ -114,8 +114,9 @@ StatisticalComparison compareStatistically(const Image& test, const ReferenceMom
             smu += ref.mean.at(x, y, c);
             svar += ref.variance.at(x, y, c);
           }
-        // The rounding errors of 64 stored means average out like noise: / n.
-        least = std::min(least, channelP(sx / n, smu / n, svar / (n * n), M, ref.relativeRounding / std::sqrt(n)));
+        // Stored means' rounding does not average out over a block: where the image is
+        // flat every pixel's mean rounds the same way. Keep it whole.
+        least = std::min(least, channelP(sx / n, smu / n, svar / (n * n), M, ref.relativeRounding));
       }
       if (least < out.blockLevel) ++out.blocksFailed;
       if (least < out.worstBlockP) {
