@@ -96,6 +96,22 @@ DecodedImage decodeImageBytes(const std::string& name, const unsigned char* byte
   if (size >= 8 && std::memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0) ext = "image.png";
   else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) ext = "image.jpg";
   if (!ext) throw SceneError(name + ": not a PNG or JPEG image");
+  if (ext[6] == 'p') {
+    // Every chunk must lie in the data, up to IEND. OIIO's in-memory PNG reader meets a
+    // short read with png_error, whose longjmp leaks the message string it was given
+    // (found by fuzzing, LeakSanitizer); with the chunks checked no read comes up short.
+    std::size_t at = 8;
+    for (;;) {
+      if (size - at < 12) throw SceneError(name + ": truncated PNG (no IEND chunk)");
+      const std::size_t length = (std::size_t(bytes[at]) << 24) | (std::size_t(bytes[at + 1]) << 16) |
+                                 (std::size_t(bytes[at + 2]) << 8) | std::size_t(bytes[at + 3]);
+      if (length > size - at - 12)
+        throw SceneError(name + ": truncated PNG (a chunk of " + std::to_string(length) + " bytes runs past the end)");
+      const bool iend = std::memcmp(bytes + at + 4, "IEND", 4) == 0;
+      at += 12 + length;
+      if (iend) break;
+    }
+  }
   OIIO::Filesystem::IOMemReader reader(bytes, size);
   auto in = OIIO::ImageInput::open(ext, nullptr, &reader);
   if (!in) {

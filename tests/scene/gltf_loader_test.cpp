@@ -493,6 +493,13 @@ TEST_F(Gltf, ClaimedSizesAreCheckedBeforeAllocating) {
   std::ofstream((dir_ / "huge.png").string(), std::ios::binary) << lyingPng(200000, 200000, 8);
   doc["images"][0] = {{"uri", "huge.png"}};
   expectError(doc, "/images/0: image 0: unsupported image size 200000x200000");
+  // A PNG cut short (found by fuzzing: OIIO's in-memory reader leaked on the short read).
+  {
+    const std::string whole = lyingPng(4, 4, 8);
+    std::ofstream((dir_ / "cut.png").string(), std::ios::binary) << whole.substr(0, whole.size() - 6);
+  }
+  doc["images"][0] = {{"uri", "cut.png"}};
+  expectError(doc, "/images/0: image 0: truncated PNG");
   // Not an image at all.
   std::ofstream((dir_ / "text.png").string()) << "hello";
   doc["images"][0] = {{"uri", "text.png"}};
