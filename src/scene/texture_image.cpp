@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 
 #include "scene/scene_error.h"
@@ -44,9 +45,39 @@ Texture toRgb(const std::string& name, int width, int height, int channels, cons
   return t;
 }
 
+// Every chunk of a PNG must lie in its data, up to IEND. OIIO's PNG reader meets a short
+// read with png_error, whose longjmp leaks the message string it was given (found by
+// fuzzing, LeakSanitizer); with the chunks checked no read comes up short. `read(at,
+// out, n)` copies n bytes at offset `at`, false if they are not there.
+template <class Read>
+void checkPngChunks(const std::string& name, Read&& read) {
+  std::size_t at = 8;
+  unsigned char head[8];
+  for (;;) {
+    if (!read(at, head, 8)) throw SceneError(name + ": truncated PNG (no IEND chunk)");
+    const std::size_t length = (std::size_t(head[0]) << 24) | (std::size_t(head[1]) << 16) |
+                               (std::size_t(head[2]) << 8) | std::size_t(head[3]);
+    unsigned char crc[4];
+    if (!read(at + 8 + length, crc, 4))
+      throw SceneError(name + ": truncated PNG (a chunk of " + std::to_string(length) + " bytes runs past the end)");
+    at += 12 + length;
+    if (std::memcmp(head + 4, "IEND", 4) == 0) return;
+  }
+}
+
 }  // namespace
 
 Texture loadTextureFile(const std::string& path) {
+  {
+    std::ifstream file(path, std::ios::binary);
+    unsigned char magic[8] = {};
+    if (file.read(reinterpret_cast<char*>(magic), 8) && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0)
+      checkPngChunks(path, [&](std::size_t at, unsigned char* out, std::size_t n) {
+        file.clear();
+        file.seekg(std::streamoff(at));
+        return bool(file.read(reinterpret_cast<char*>(out), std::streamsize(n)));
+      });
+  }
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     std::string err = OIIO::geterror();
@@ -96,22 +127,11 @@ DecodedImage decodeImageBytes(const std::string& name, const unsigned char* byte
   if (size >= 8 && std::memcmp(bytes, "\x89PNG\r\n\x1a\n", 8) == 0) ext = "image.png";
   else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) ext = "image.jpg";
   if (!ext) throw SceneError(name + ": not a PNG or JPEG image");
-  if (ext[6] == 'p') {
-    // Every chunk must lie in the data, up to IEND. OIIO's in-memory PNG reader meets a
-    // short read with png_error, whose longjmp leaks the message string it was given
-    // (found by fuzzing, LeakSanitizer); with the chunks checked no read comes up short.
-    std::size_t at = 8;
-    for (;;) {
-      if (size - at < 12) throw SceneError(name + ": truncated PNG (no IEND chunk)");
-      const std::size_t length = (std::size_t(bytes[at]) << 24) | (std::size_t(bytes[at + 1]) << 16) |
-                                 (std::size_t(bytes[at + 2]) << 8) | std::size_t(bytes[at + 3]);
-      if (length > size - at - 12)
-        throw SceneError(name + ": truncated PNG (a chunk of " + std::to_string(length) + " bytes runs past the end)");
-      const bool iend = std::memcmp(bytes + at + 4, "IEND", 4) == 0;
-      at += 12 + length;
-      if (iend) break;
-    }
-  }
+  if (ext[6] == 'p') checkPngChunks(name, [&](std::size_t at, unsigned char* out, std::size_t n) {
+    if (at > size || n > size - at) return false;
+    std::memcpy(out, bytes + at, n);
+    return true;
+  });
   OIIO::Filesystem::IOMemReader reader(bytes, size);
   auto in = OIIO::ImageInput::open(ext, nullptr, &reader);
   if (!in) {

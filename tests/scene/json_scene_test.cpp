@@ -353,6 +353,21 @@ TEST_F(SceneOnDisk, ImageFilesForEnvironmentAndMaterialTextures) {
   EXPECT_NEAR(t.pixels[0], 0.5029f, 1e-3f);
   EXPECT_FLOAT_EQ(t.pixels[4], 1.0f);
 
+  // A PNG cut short is refused before OIIO reads it (its reader leaks on a short read).
+  {
+    std::ifstream in(png, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream((dir_ / "cut.png").string(), std::ios::binary) << bytes.substr(0, bytes.size() - 5);
+  }
+  const std::string cut = write("cut.json", R"({"materials": {"m": {"type": "plastic", "texture": "cut.png"}},
+      "shapes": [{"type": "sphere", "material": "m"}]})");
+  try {
+    loadScene(cut);
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.png: truncated PNG"), std::string::npos) << e.what();
+  }
+
   const std::string broken = write("broken.json", R"({"environment": {"map": "scene.json"}})");
   try {
     loadScene(broken);
