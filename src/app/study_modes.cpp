@@ -119,11 +119,10 @@ Row measure(const BandConfig& band, const ModeConfig& mode, float impulses, cons
     noise.evaluate(xs.data(), ys.data(), out.data(), perSeed);
     const int take = std::min(perSeed, o.points - int(values.size()));
     values.insert(values.end(), out.begin(), out.begin() + take);
-    if (s == 0) row.varianceRatio = noise.variance();  // analytic, replaced below
   }
   double variance = 0;
   gaussianity(values, row.kurtosis, row.cvm, variance);
-  row.varianceRatio = variance / row.varianceRatio;
+  row.varianceRatio = variance / gabor::noiseVariance(p);  // Eq. 9 (the seed does not change it)
 
   // Spectrum: periodograms of `seeds` images, averaged, against the analytic spectrum,
   // both averaged over 8x8 blocks of frequencies.
