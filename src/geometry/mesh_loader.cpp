@@ -217,18 +217,13 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   CornerUvs corners;
   if (cornerUvs) corners.record(om);
   om.triangulate();
-  bool normals = false;
-  if (!options.faceted) {
-    if (fileNormals) {
-      normals = true;
-    } else if (options.computeNormals) {
-      om.request_face_normals();
-      om.update_normals();  // face normals, then vertex normals from adjacent faces
-      normals = true;
-    }
-  }
+  const bool normals = !options.faceted && fileNormals;
   TriangleMesh mesh = convert(om, cornerUvs ? &corners : nullptr, vertexUvs, normals);
   mesh.name = path;
+  // Averaging across a cube's edges would tilt its shading normals away from the
+  // viewer and leave dark wedges: computed normals stay sharp beyond the crease angle.
+  if (!options.faceted && !fileNormals && options.computeNormals && options.creaseAngle > 0.0f)
+    computeCreaseNormals(mesh, options.creaseAngle);
   validateMesh(mesh, warnings);
   return mesh;
 }

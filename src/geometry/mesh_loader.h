@@ -1,10 +1,12 @@
 // Triangle meshes from OBJ, PLY, OFF and STL files through OpenMesh: polygons are
-// triangulated by OpenMesh, smooth vertex normals computed by OpenMesh when the file
-// has none, uvs kept when present (per-corner uvs split vertices along seams).
+// triangulated by OpenMesh, vertex normals computed with a crease angle when the file
+// has none (geometry/crease_normals.h), uvs kept when present (per-corner uvs split
+// vertices along seams).
 #pragma once
 #include <string>
 #include <vector>
 
+#include "geometry/crease_normals.h"
 #include "geometry/mesh_error.h"
 #include "geometry/triangle_mesh.h"
 
@@ -12,7 +14,10 @@ namespace gt::geom {
 
 struct MeshLoadOptions {
   bool faceted = false;  // drop vertex normals (the file's and computed ones): flat shading
-  bool computeNormals = true;  // smooth normals via OpenMesh when the file has none
+  bool computeNormals = true;  // compute normals when the file has none
+  // Faces meeting at more than this (degrees) keep a sharp edge in the computed normals;
+  // <= 0 computes none (faceted). Normals stored in the file are used as they are.
+  float creaseAngle = kDefaultCreaseAngle;
 };
 
 // True for the extensions loadMesh reads: .obj .ply .off .stl (case-insensitive).

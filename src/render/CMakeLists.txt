@@ -3,6 +3,7 @@
 add_library(gt_render STATIC
   camera.cpp
   surface_hit.cpp
+  shading_normal.cpp
   embree_scene.cpp
   implicit_geometry.cpp
   point_geometry.cpp

@@ -1,5 +1,7 @@
 #include "render/integrator.h"
 
+#include "render/shading_normal.h"
+
 namespace gt::render {
 
 V3f offsetOrigin(const SurfaceHit& hit, const V3f& dir) {
@@ -62,6 +64,10 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
     if (depth >= maxDepth_) break;
 
     const V3f wo = -ray.d;
+    // Opaque surfaces: a shading normal that hides wo would black out the pixel (the
+    // cube-corner wedges); transmissive ones keep theirs, refraction decides the side.
+    if (params.type != scene::MaterialType::Dielectric && params.type != scene::MaterialType::Glass)
+      ensureValidShadingNormal(hit, wo);
     Bsdf bsdf(params, hit, wo);
     if (!bsdf.isDelta()) {
       auto addDirect = [&](const LightSample& ls) {

@@ -1,4 +1,5 @@
 #include "render/procedural_materials.h"
+#include "render/shading_normal.h"
 
 #include "render/bsdf.h"
 
@@ -87,14 +88,7 @@ void ProceduralMaterials::apply(const scene::Material& m, SurfaceHit& hit, Mater
   if (const auto* t = slot(m, "bump")) {
     const V3f n = fromVec(t->bumpedNormal(sp));
     if (std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && dot(n, n) > 0.0f) {
-      hit.ns = n;
-      // Re-orthogonalise the shading frame around the tilted normal.
-      V3f s = hit.shading.s - n * dot(hit.shading.s, n);
-      if (!(dot(s, s) > 1e-12f)) s = std::abs(n.x) < 0.9f ? cross(V3f(1, 0, 0), n) : cross(V3f(0, 1, 0), n);
-      s = normalize(s);
-      hit.shading.n = n;
-      hit.shading.s = s;
-      hit.shading.t = cross(n, s);
+      setShadingNormal(hit, n);
     }
   }
   if (const auto* t = slot(m, "baseColor")) p.baseColor = fromRgb(t->color(sp));

@@ -415,22 +415,25 @@ class JsonSceneParser : JsonReader {
       key << ":" << r << ":" << seg;
       shape.mesh = builtinMesh(key.str(), [&] { return geom::makeDisk(r, seg); }, ptr);
     } else if (type == "mesh") {
-      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "faceted"});
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "faceted", "crease_angle"});
       const std::string path = existingFile(required(j, "file", ptr), ptr + "/file");
       shape.faceted = boolean(j, "faceted", ptr, false);
-      auto it = meshCache_.find("file:" + path);
+      geom::MeshLoadOptions load;
+      load.creaseAngle = number(j, "crease_angle", ptr, geom::kDefaultCreaseAngle, 0.0f, 180.0f);
+      const std::string cacheKey = "file:" + path + ":" + std::to_string(load.creaseAngle);
+      auto it = meshCache_.find(cacheKey);
       if (it != meshCache_.end()) {
         shape.mesh = it->second;  // instancing: one mesh, several transforms
       } else {
         std::vector<std::string> meshWarnings;
         try {
-          scene_.meshes.push_back(geom::loadMesh(path, {}, &meshWarnings));
+          scene_.meshes.push_back(geom::loadMesh(path, load, &meshWarnings));
         } catch (const geom::MeshError& e) {
           fail(ptr + "/file", e.what());
         }
         for (const auto& w : meshWarnings) warn(source_ + ": " + ptr + "/file: " + w);
         shape.mesh = int(scene_.meshes.size()) - 1;
-        meshCache_["file:" + path] = shape.mesh;
+        meshCache_[cacheKey] = shape.mesh;
       }
     } else if (type == "implicit") {
       shape.kind = ShapeKind::Implicit;

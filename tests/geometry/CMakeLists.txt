@@ -2,6 +2,7 @@ gt_add_test_suite(gt_geometry_tests
   shapes_test.cpp
   implicit_surface_test.cpp
   mesh_loader_test.cpp
+  crease_normals_test.cpp
   mesh_robustness_test.cpp
   point_cloud_test.cpp
 )

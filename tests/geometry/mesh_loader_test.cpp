@@ -88,7 +88,7 @@ TEST_F(MeshLoader, ObjPolygonIsTriangulatedWithUvsAndComputedNormals) {
   EXPECT_EQ(m.triangleCount(), 2u);
   EXPECT_NEAR(area(m), 1.0, 1e-6);
   expectUvEqualsXy(m);
-  ASSERT_EQ(m.normals.size(), 4u);  // computed by OpenMesh: the plane's normal
+  ASSERT_EQ(m.normals.size(), 4u);  // computed: the plane's normal, no split along the diagonal
   for (const V3f& n : m.normals) EXPECT_NEAR((n - V3f(0, 0, 1)).length(), 0.0f, 1e-6f);
 }
 
@@ -103,11 +103,20 @@ TEST_F(MeshLoader, ObjKeepsItsOwnNormals) {
   EXPECT_TRUE(flat.normals.empty());
 }
 
-TEST_F(MeshLoader, SmoothNormalsAverageAdjacentFaces) {
-  // Two triangles folded 90 degrees along the x axis: the shared edge's vertices get
-  // the normalised sum of the two face normals, the others their face's normal.
+TEST_F(MeshLoader, SmoothNormalsAverageAdjacentFacesWithinTheCreaseAngle) {
+  // Two triangles folded 90 degrees along the x axis. Past the default crease angle
+  // (30 degrees) the edge stays sharp: the shared vertices are split, every corner
+  // keeps its face's normal.
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\n";
-  const TriangleMesh m = loadMesh(write("fold.obj", obj));
+  const TriangleMesh sharp = loadMesh(write("fold.obj", obj));
+  ASSERT_EQ(sharp.positions.size(), 6u);
+  for (size_t c = 0; c < 6; ++c)
+    EXPECT_EQ(sharp.normals[sharp.indices[c]], c < 3 ? V3f(0, 0, 1) : V3f(0, 1, 0)) << "corner " << c;
+  // With crease_angle 180 the shared edge's vertices get the normalised sum of the two
+  // face normals (equal corner angles, so equal weights), the others their face's.
+  MeshLoadOptions smooth;
+  smooth.creaseAngle = 180.0f;
+  const TriangleMesh m = loadMesh(write("fold.obj", obj), smooth);
   ASSERT_EQ(m.positions.size(), 4u);
   const float s = std::sqrt(0.5f);
   for (size_t i = 0; i < 4; ++i) {
@@ -171,11 +180,11 @@ TEST_F(MeshLoader, OffTetrahedron) {
       "OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
       "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   const TriangleMesh m = loadMesh(write("tet.off", off));
-  EXPECT_EQ(m.positions.size(), 4u);
+  EXPECT_EQ(m.positions.size(), 12u);  // edges sharper than 30 degrees: corners split
   EXPECT_EQ(m.triangleCount(), 4u);
   EXPECT_NEAR(area(m), 1.5 + 0.5 * std::sqrt(3.0), 1e-5);
-  // Outward winding: the computed normal at the origin points away from the centroid.
-  for (size_t i = 0; i < 4; ++i)
+  // Outward winding: each computed normal points away from the centroid.
+  for (size_t i = 0; i < m.positions.size(); ++i)
     EXPECT_LT(m.normals[i].dot(V3f(0.25f) - m.positions[i]), 0.0f);
 }
 
