@@ -5,6 +5,7 @@ add_library(gt_geometry STATIC
   mesh_prescan.cpp
   mesh_loader.cpp
   crease_normals.cpp
+  tangents.cpp
   implicit_surface.cpp
   implicit_tessellate.cpp
   point_cloud_ply.cpp point_cloud_estimate.cpp point_cloud_loader.cpp point_cloud_sample.cpp

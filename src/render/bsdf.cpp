@@ -1,6 +1,7 @@
 #include "render/bsdf.h"
 
 #include "render/procedural_materials.h"
+#include "render/shading_normal.h"
 #include "render/texture.h"
 
 namespace gt::render {
@@ -21,12 +22,35 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   p.roughness = m.roughness;
   p.metallic = std::clamp(m.metallic, 0.0f, 1.0f);
   p.ior = m.ior > 0.0f ? m.ior : 1.5f;
-  if (m.baseColorTexture >= 0 && m.baseColorTexture < int(scene.textures.size()))
-    p.baseColor = mul(p.baseColor, sampleBilinear(scene.textures[m.baseColorTexture], hit.uv));
-  if (hit.hasVertexColor)  // point colours tint the base colour
+  // glTF 2.0 (3.9.2): factors times textures; metallic in B, roughness in G.
+  if (m.baseColorMap.present()) {
+    const Imath::V4f c = sampleTexture(scene, m.baseColorMap, hit.uv);
+    p.baseColor = mul(p.baseColor, C3f(c.x, c.y, c.z));
+  }
+  if (m.metallicRoughnessMap.present()) {
+    const Imath::V4f mr = sampleTexture(scene, m.metallicRoughnessMap, hit.uv);
+    p.roughness = std::clamp(p.roughness * mr.y, 0.0f, 1.0f);
+    p.metallic = std::clamp(p.metallic * mr.z, 0.0f, 1.0f);
+  }
+  if (hit.hasVertexColor)  // point and vertex colours (COLOR_0) tint the base colour
     p.baseColor = mul(p.baseColor, scene::C3f(hit.vertexColor.x, hit.vertexColor.y, hit.vertexColor.z));
   return p;
 }
+
+namespace {
+
+// glTF 2.0 (3.9.3): the normal texture holds a tangent-space normal, xy scaled by
+// normalTexture.scale, in the frame (tangent, bitangent = w cross(n, t), n).
+void applyNormalMap(const scene::Scene& scene, const scene::Material& m, SurfaceHit& hit) {
+  if (!m.normalMap.present() || !hit.hasUv) return;
+  const Imath::V4f c = sampleTexture(scene, m.normalMap, hit.uv);
+  const V3f local((2.0f * c.x - 1.0f) * m.normalScale, (2.0f * c.y - 1.0f) * m.normalScale, 2.0f * c.z - 1.0f);
+  const V3f b = cross(hit.ns, hit.shading.s) * hit.tangentSign;
+  const V3f n = hit.shading.s * local.x + b * local.y + hit.ns * local.z;
+  if (dot(n, n) > 1e-12f && std::isfinite(n.x + n.y + n.z)) setShadingNormal(hit, normalize(n));
+}
+
+}  // namespace
 
 MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMaterials* procedural, SurfaceHit& hit,
                                float uMix) {
@@ -42,7 +66,8 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMateri
     return p;
   }
   MaterialParams p = resolveMaterial(scene, hit);
-  if (procedural) procedural->apply(m, hit, p);
+  applyNormalMap(scene, m, hit);
+  if (procedural) procedural->apply(m, hit, p);  // a bump slot tilts the mapped normal
   return p;
 }
 

@@ -2,6 +2,7 @@
 
 #include "render/implicit_geometry.h"
 #include "render/point_geometry.h"
+#include "render/texture.h"
 
 #include <cmath>
 #include <cstring>
@@ -51,6 +52,16 @@ void EmbreeScene::build(const scene::Scene& scene) {
   for (const auto& shape : scene.shapes)
     if (shape.mesh >= 0 && shape.mesh < meshCount) used[shape.mesh] = true;
 
+  // Meshes some shape draws with a material that is not simply there for every ray:
+  // glTF alpha mask or blend, or single-sided (culled from behind).
+  std::vector<bool> filtered(meshCount, false);
+  for (const auto& shape : scene.shapes)
+    if (shape.mesh >= 0 && shape.mesh < meshCount && shape.material >= 0 &&
+        shape.material < int(scene.materials.size())) {
+      const scene::Material& mat = scene.materials[shape.material];
+      if (mat.alphaMode != scene::AlphaMode::Opaque || !mat.doubleSided) filtered[shape.mesh] = true;
+    }
+
   meshScenes_.assign(meshCount, nullptr);
   meshGeometry_.assign(meshCount, nullptr);
   meshVertices_.assign(meshCount, nullptr);
@@ -82,6 +93,11 @@ void EmbreeScene::build(const scene::Scene& scene) {
     throwIfEmbreeError(device, "allocating mesh '" + mesh.name + "'");
     uploadVertices(m);
     std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+    if (filtered[m]) {
+      rtcSetGeometryUserData(g, this);
+      rtcSetGeometryIntersectFilterFunction(g, surfaceFilter);
+      rtcSetGeometryOccludedFilterFunction(g, surfaceFilter);
+    }
     rtcCommitGeometry(g);
     rtcCommitScene(s);
     throwIfEmbreeError(device, "building mesh '" + mesh.name + "'");
@@ -294,6 +310,68 @@ void EmbreeScene::worldTriangle(int shape, int prim, V3f& p0, V3f& p1, V3f& p2) 
   p2 = xformPoint(pl.toWorld, pl.mesh->positions[tri[2]]);
 }
 
+namespace {
+
+uint64_t mixBits(uint64_t h, uint64_t x) {
+  h ^= x + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return h * 0xBF58476D1CE4E5B9ull;
+}
+
+}  // namespace
+
+void EmbreeScene::surfaceFilter(const RTCFilterFunctionNArguments* args) {
+  const auto* self = static_cast<const EmbreeScene*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned shape = RTCHitN_instID(args->hit, N, i, 0);
+    if (shape == RTC_INVALID_GEOMETRY_ID || shape >= self->placed_.size()) continue;
+    // The ray as the instanced mesh sees it: in the shape's object space, like the
+    // mesh's own vertices (so winding needs no correction for the transform).
+    const V3f o(RTCRayN_org_x(args->ray, N, i), RTCRayN_org_y(args->ray, N, i), RTCRayN_org_z(args->ray, N, i));
+    const V3f d(RTCRayN_dir_x(args->ray, N, i), RTCRayN_dir_y(args->ray, N, i), RTCRayN_dir_z(args->ray, N, i));
+    const unsigned prim = RTCHitN_primID(args->hit, N, i);
+    // A hash of the ray and the primitive: the same ray always makes the same choice at
+    // a blended surface (Embree may test a primitive more than once), other rays others.
+    uint64_t h = 0x243F6A8885A308D3ull;
+    for (float f : {o.x, o.y, o.z, d.x, d.y, d.z}) {
+      uint32_t bits;
+      std::memcpy(&bits, &f, 4);
+      h = mixBits(h, bits);
+    }
+    h = mixBits(mixBits(h, prim), shape);
+    if (!self->surfacePresent(int(shape), int(prim), RTCHitN_u(args->hit, N, i), RTCHitN_v(args->hit, N, i), d, h))
+      args->valid[i] = 0;
+  }
+}
+
+bool EmbreeScene::surfacePresent(int shape, int prim, float b1, float b2, const V3f& dirObject,
+                                 uint64_t rayHash) const {
+  const Placed& pl = placed_[shape];
+  if (!pl.mesh || pl.material < 0 || pl.material >= int(scene_.materials.size())) return true;
+  const scene::Material& m = scene_.materials[pl.material];
+  if (!m.doubleSided) {
+    // glTF: counter-clockwise winding is the front (in object space, whatever the
+    // determinant of the transform: a mirroring transform keeps the same side in front).
+    const uint32_t* tri = &pl.mesh->indices[3 * std::size_t(prim)];
+    const V3f& p0 = pl.mesh->positions[tri[0]];
+    const V3f n = cross(pl.mesh->positions[tri[1]] - p0, pl.mesh->positions[tri[2]] - p0);
+    if (dot(n, dirObject) > 0.0f) return false;
+  }
+  if (m.alphaMode == scene::AlphaMode::Opaque) return true;
+  float alpha = m.alpha;
+  if (m.baseColorMap.present()) alpha *= sampleTexture(scene_, m.baseColorMap, uvAt(shape, prim, b1, b2)).w;
+  if (m.alphaMode == scene::AlphaMode::Mask) return alpha >= m.alphaCutoff;
+  return double(rayHash >> 11) * 0x1.0p-53 < alpha;  // Blend: stochastic transparency
+}
+
+V2f EmbreeScene::uvAt(int shape, int prim, float b1, float b2) const {
+  const geom::TriangleMesh& mesh = *placed_[shape].mesh;
+  if (!mesh.hasUvs()) return {b1, b2};
+  const uint32_t* tri = &mesh.indices[3 * std::size_t(prim)];
+  return mesh.uvs[tri[0]] * (1.0f - b1 - b2) + mesh.uvs[tri[1]] * b1 + mesh.uvs[tri[2]] * b2;
+}
+
 V3f EmbreeScene::orientedNormal(int shape, int prim, float b1, float b2) const {
   const Placed& pl = placed_[shape];
   V3f p0, p1, p2;
@@ -437,6 +515,8 @@ SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
     const auto& t = mesh.tangents;
     Imath::V4f ti = t[tri[0]] * b0 + t[tri[1]] * b1 + t[tri[2]] * b2;
     tangent = xformDir(pl.toWorld, V3f(ti.x, ti.y, ti.z));
+    // A mirroring transform flips cross(n, t) but not the transformed bitangent.
+    s.tangentSign = (ti.w < 0.0f) != pl.mirrored ? -1.0f : 1.0f;
   } else if (s.hasUv) {
     tangent = s.dpdu;
   }
@@ -445,6 +525,7 @@ SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
     s.shading.n = ns;
     s.shading.s = normalize(tangent);
     s.shading.t = cross(ns, s.shading.s);
+    if (!mesh.hasTangents()) s.tangentSign = dot(s.shading.t, s.dpdv) > 0.0f ? -1.0f : 1.0f;
   } else {
     s.shading.n = ns;
     orthonormalBasis(ns, s.shading.s, s.shading.t);

@@ -83,6 +83,9 @@ class EmbreeScene {
   // The geometric normal at barycentrics (b1, b2) of that triangle, oriented as
   // SurfaceHit::ng is (it defines the emitting side of area lights).
   V3f orientedNormal(int shape, int prim, float b1, float b2) const;
+  // The uv at barycentrics (b1, b2) of that triangle: the mesh's uvs interpolated, or
+  // (b1, b2) when it has none (as SurfaceHit::uv).
+  V2f uvAt(int shape, int prim, float b1, float b2) const;
   int shapeCount() const { return int(placed_.size()); }
   bool shapePresent(int shape) const { return placed_[shape].present; }
 
@@ -95,6 +98,10 @@ class EmbreeScene {
   void restAttributes(const Placed& pl, const uint32_t* tri, float b0, float b1, float b2, const V3f& p0,
                       const V3f& p1, const V3f& p2, SurfaceHit& s) const;
   void updateBounds();
+  // Embree's intersection and occlusion filter on meshes with glTF alpha modes or
+  // single-sided materials: rejects hits where the surface is not there for this ray.
+  static void surfaceFilter(const RTCFilterFunctionNArguments* args);
+  bool surfacePresent(int shape, int prim, float b1, float b2, const V3f& dirObject, uint64_t rayHash) const;
 
   struct Placed {
     bool present = false;

@@ -179,6 +179,10 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
   if (cosLight <= 0.0f) return false;  // one-sided: the back emits nothing
   out.Li = a.radiance;
   const scene::Material& m = scene_.materials[scene_.shapes[a.shape].material];
+  if (m.emissiveMap.present()) {
+    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, embree_.uvAt(a.shape, prim, b1, b2));
+    out.Li = mul(out.Li, C3f(c.x, c.y, c.z));
+  }
   if (procedural_ && procedural_->hasEmissionSlot(m)) {
     // The emission texture at the sampled point; no footprint here, so unfiltered.
     SurfaceHit h;
@@ -204,6 +208,10 @@ C3f LightSet::emitted(const SurfaceHit& hit) const {
     if (isBlack(L)) return L;
   }
   const scene::Material& m = scene_.materials[scene_.shapes[hit.shapeId].material];
+  if (m.emissiveMap.present()) {  // glTF: emissiveFactor x emissiveTexture
+    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, hit.uv);
+    L = mul(L, C3f(c.x, c.y, c.z));
+  }
   if (procedural_ && procedural_->hasEmissionSlot(m))
     L = mul(L, procedural_->emissionScale(m, procedural_->shadingPoint(hit)));  // filtered by the hit's footprint
   return L;

@@ -24,6 +24,10 @@ struct SurfaceHit {
   // increasing u, projected onto the tangent plane), else an arbitrary orthonormal frame
   // (Duff et al. 2017). t then runs along +v or -v depending on the uv layout.
   Frame shading;
+  // Handedness of the tangent frame in glTF's convention: the normal map's +y (the
+  // bitangent, towards decreasing v) is tangentSign * cross(ns, shading.s). From the
+  // mesh's tangent w when it has tangents, else from the sign of -dp/dv.
+  float tangentSign = 1.0f;
   // Parametrisation: the mesh's uvs, or the triangle's barycentrics (b1, b2) when it has
   // none (hasUv false). dpdu/dpdv and the shading-normal derivatives dndu/dndv are with
   // respect to that parametrisation; specular differential propagation uses dndx/dndy.

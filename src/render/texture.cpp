@@ -31,4 +31,68 @@ C3f sampleBilinear(const scene::Texture& tex, const V2f& uv) {
   return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty;
 }
 
+namespace {
+
+using Imath::V4f;
+
+// Texel index i (any integer, as a double so huge uvs cannot overflow) wrapped into
+// [0, n) by the sampler's mode (glTF 2.0, 3.8.4.3, as OpenGL defines the modes).
+int wrapIndex(double i, int n, scene::TextureWrap mode) {
+  switch (mode) {
+    case scene::TextureWrap::ClampToEdge:
+      return int(std::clamp(i, 0.0, double(n - 1)));
+    case scene::TextureWrap::MirroredRepeat: {
+      double m = std::fmod(i, 2.0 * n);
+      if (m < 0) m += 2.0 * n;
+      return int(m < n ? m : 2.0 * n - 1.0 - m);
+    }
+    case scene::TextureWrap::Repeat:
+    default: {
+      double m = std::fmod(i, double(n));
+      if (m < 0) m += n;
+      return std::min(int(m), n - 1);
+    }
+  }
+}
+
+V4f rgba(const scene::Texture& t, int x, int y) {
+  const float* p = &t.pixels[(std::size_t(y) * t.width + x) * t.channels];
+  switch (t.channels) {
+    case 1: return {p[0], p[0], p[0], 1.0f};
+    case 2: return {p[0], p[0], p[0], p[1]};
+    case 3: return {p[0], p[1], p[2], 1.0f};
+    default: return {p[0], p[1], p[2], p[3]};
+  }
+}
+
+}  // namespace
+
+V2f transformUv(const scene::TextureRef& ref, const V2f& uv) {
+  if (ref.rotation == 0.0f && ref.scale == V2f(1, 1) && ref.offset == V2f(0, 0)) return uv;
+  // KHR_texture_transform: T * R * S, with the README's GLSL rotation
+  // mat3(cos, sin, 0, -sin, cos, 0, 0, 0, 1) read column by column.
+  const float c = std::cos(ref.rotation), s = std::sin(ref.rotation);
+  const V2f v(uv.x * ref.scale.x, uv.y * ref.scale.y);
+  return {ref.offset.x + c * v.x - s * v.y, ref.offset.y + s * v.x + c * v.y};
+}
+
+V4f sampleTexture(const scene::Scene& scene, const scene::TextureRef& ref, const V2f& uvIn) {
+  if (ref.texture < 0 || ref.texture >= int(scene.textures.size())) return V4f(1.0f);
+  const scene::Texture& t = scene.textures[ref.texture];
+  if (t.width <= 0 || t.height <= 0 || t.channels <= 0 ||
+      t.pixels.size() < std::size_t(t.width) * t.height * t.channels)
+    return V4f(1.0f);
+  const V2f uv = transformUv(ref, uvIn);
+  double x = double(uv.x) * t.width - 0.5, y = double(uv.y) * t.height - 0.5;
+  if (!std::isfinite(x) || !std::isfinite(y)) return rgba(t, 0, 0);
+  if (ref.nearest)
+    return rgba(t, wrapIndex(std::floor(x + 0.5), t.width, ref.wrapS), wrapIndex(std::floor(y + 0.5), t.height, ref.wrapT));
+  const double fx = std::floor(x), fy = std::floor(y);
+  const float tx = float(x - fx), ty = float(y - fy);
+  const int x0 = wrapIndex(fx, t.width, ref.wrapS), x1 = wrapIndex(fx + 1, t.width, ref.wrapS);
+  const int y0 = wrapIndex(fy, t.height, ref.wrapT), y1 = wrapIndex(fy + 1, t.height, ref.wrapT);
+  return (rgba(t, x0, y0) * (1 - tx) + rgba(t, x1, y0) * tx) * (1 - ty) +
+         (rgba(t, x0, y1) * (1 - tx) + rgba(t, x1, y1) * tx) * ty;
+}
+
 }  // namespace gt::render

@@ -18,6 +18,7 @@
 
 #include "geometry/input_file.h"
 #include "geometry/mesh_validate.h"
+#include "geometry/tangents.h"
 #include "scene/texture_image.h"
 
 namespace gt::scene {
@@ -69,6 +70,10 @@ class GltfReader {
   }
   void warn(const std::string& what) {
     if (warnings_) warnings_->push_back(path_ + ": " + what);
+  }
+  // Once per file for each `key`: features ignored on every material that has them.
+  void warnOnce(const std::string& key, const std::string& what) {
+    if (warnedOnce_.insert(key).second) warn(what);
   }
 
   // tinygltf's file access goes through these: every file it opens (the glTF, its
@@ -173,7 +178,8 @@ class GltfReader {
     for (const auto& i : model_.images)
       if (!i.uri.empty() && i.uri.rfind("data:", 0) != 0) scene_.inputFiles.push_back((dir / i.uri).string());
     // Extensions change what a file means; say which ones are not honoured.
-    static const std::set<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_materials_ior"};
+    static const std::set<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_materials_ior",
+                                                     "KHR_texture_transform"};
     for (const std::string& ext : model_.extensionsRequired)
       if (!kSupported.count(ext)) fail("/extensionsRequired", "required extension " + ext + " is not supported");
     for (const std::string& ext : model_.extensionsUsed)
@@ -426,6 +432,15 @@ class GltfReader {
         throw SceneError(path_ + ": " + e.what());
       }
       for (const auto& w : meshWarnings) warn(w);
+      // Normal maps need tangents; the spec asks for MikkTSpace's when the file has none.
+      // Generating them may split vertices, which morph targets (per original vertex)
+      // cannot follow: those keep per-triangle frames from the uv gradient.
+      const bool normalMapped = prim.material >= 0 && prim.material < int(model_.materials.size()) &&
+                                model_.materials[prim.material].normalTexture.index >= 0;
+      if (normalMapped && !mesh.hasTangents() && mesh.hasNormals() && mesh.hasUvs()) {
+        if (prim.targets.empty()) geom::generateTangents(mesh);
+        else warn(pointer + ": normal map on a morphing mesh without TANGENT: tangents follow each triangle's uvs");
+      }
       result = int(scene_.meshes.size());
       if (!prim.targets.empty()) readTargets(prim, m, mesh, pointer, result);
       scene_.meshes.push_back(std::move(mesh));
@@ -501,6 +516,7 @@ class GltfReader {
       mat.baseColor = C3f(1.0f);
       mat.metallic = 1.0f;
       mat.roughness = 1.0f;
+      mat.doubleSided = false;
     } else {
       if (index >= int(model_.materials.size())) fail("", "material " + std::to_string(index) + " does not exist");
       const std::string pointer = "/materials/" + std::to_string(index);
@@ -525,14 +541,30 @@ class GltfReader {
         if (!std::isfinite(v) || v < 0.0f) fail(pointer, "material factors must be finite and >= 0");
       mat.metallic = std::min(mat.metallic, 1.0f);
       mat.roughness = std::min(mat.roughness, 1.0f);
-      if (pbr.baseColorTexture.index >= 0) {
-        if (pbr.baseColorTexture.texCoord != 0)
-          warn(pointer + ": baseColorTexture uses TEXCOORD_" + std::to_string(pbr.baseColorTexture.texCoord) +
-               ", only TEXCOORD_0 is supported; using TEXCOORD_0");
-        mat.baseColorTexture = sceneTexture(pbr.baseColorTexture.index, pointer + "/pbrMetallicRoughness/baseColorTexture");
-      }
-      if (m.emissiveTexture.index >= 0) warn(pointer + ": emissiveTexture ignored (emissiveFactor used)");
-      if (pbr.metallicRoughnessTexture.index >= 0) warn(pointer + ": metallicRoughnessTexture ignored (factors used)");
+      if (pbr.baseColorFactor.size() >= 4) mat.alpha = float(pbr.baseColorFactor[3]);
+      if (!(mat.alpha >= 0.0f && mat.alpha <= 1.0f)) fail(pointer + "/pbrMetallicRoughness/baseColorFactor", "alpha must be in [0, 1]");
+      const std::string textures = pointer + "/pbrMetallicRoughness";
+      mat.baseColorMap = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                    pbr.baseColorTexture.extensions, true, textures + "/baseColorTexture");
+      mat.metallicRoughnessMap =
+          textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                     pbr.metallicRoughnessTexture.extensions, false, textures + "/metallicRoughnessTexture");
+      mat.emissiveMap = textureRef(m.emissiveTexture.index, m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
+                                   true, pointer + "/emissiveTexture");
+      mat.normalMap = textureRef(m.normalTexture.index, m.normalTexture.texCoord, m.normalTexture.extensions, false,
+                                 pointer + "/normalTexture");
+      mat.normalScale = float(m.normalTexture.scale);
+      if (!std::isfinite(mat.normalScale)) fail(pointer + "/normalTexture/scale", "must be finite");
+      if (m.occlusionTexture.index >= 0)
+        warnOnce("occlusionTexture", "occlusionTexture is ignored: a path tracer computes the occlusion it "
+                                     "approximates (docs/SCENE_FORMAT.md)");
+      if (m.alphaMode == "MASK") mat.alphaMode = AlphaMode::Mask;
+      else if (m.alphaMode == "BLEND") mat.alphaMode = AlphaMode::Blend;
+      else if (!m.alphaMode.empty() && m.alphaMode != "OPAQUE")
+        fail(pointer + "/alphaMode", "unknown alphaMode '" + m.alphaMode + "' (expected OPAQUE, MASK or BLEND)");
+      mat.alphaCutoff = float(m.alphaCutoff);
+      if (!(mat.alphaCutoff >= 0.0f)) fail(pointer + "/alphaCutoff", "must be a number >= 0");
+      mat.doubleSided = m.doubleSided;
     }
     const int result = int(scene_.materials.size());
     scene_.materials.push_back(std::move(mat));
@@ -540,26 +572,71 @@ class GltfReader {
     return result;
   }
 
-  int sceneTexture(int index, const std::string& from) {
+  // A material's texture with its sampler and KHR_texture_transform; none when
+  // index < 0. Colour textures are sRGB-encoded (glTF 2.0, 3.9.2), data ones linear.
+  TextureRef textureRef(int index, int texCoord, const tinygltf::ExtensionMap& extensions, bool srgb,
+                        const std::string& from) {
+    TextureRef ref;
+    if (index < 0) return ref;
+    ref.texture = sceneTexture(index, srgb, from);
+    if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+      const tinygltf::Value& t = it->second;
+      auto pair = [&](const char* key, V2f& out) {
+        if (!t.Has(key)) return;
+        const tinygltf::Value& v = t.Get(key);
+        if (!v.IsArray() || v.ArrayLen() != 2) fail(from + "/extensions/KHR_texture_transform/" + key, "must be 2 numbers");
+        out = V2f(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
+      };
+      pair("offset", ref.offset);
+      pair("scale", ref.scale);
+      if (t.Has("rotation")) ref.rotation = float(t.Get("rotation").GetNumberAsDouble());
+      if (t.Has("texCoord")) texCoord = t.Get("texCoord").GetNumberAsInt();
+      for (float v : {ref.offset.x, ref.offset.y, ref.scale.x, ref.scale.y, ref.rotation})
+        if (!std::isfinite(v)) fail(from + "/extensions/KHR_texture_transform", "values must be finite");
+    }
+    if (texCoord != 0)
+      warn(from + ": uses TEXCOORD_" + std::to_string(texCoord) + ", only TEXCOORD_0 is supported; using TEXCOORD_0");
+    const int sampler = model_.textures[index].sampler;
+    if (sampler >= int(model_.samplers.size()))
+      fail("/textures/" + std::to_string(index) + "/sampler", "sampler " + std::to_string(sampler) + " does not exist");
+    if (sampler >= 0) {
+      const tinygltf::Sampler& smp = model_.samplers[sampler];
+      auto wrap = [&](int mode, const char* axis) {
+        switch (mode) {
+          case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureWrap::ClampToEdge;
+          case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureWrap::MirroredRepeat;
+          case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureWrap::Repeat;
+          default:
+            fail("/samplers/" + std::to_string(sampler) + "/" + axis, "unknown wrap mode " + std::to_string(mode));
+        }
+      };
+      ref.wrapS = wrap(smp.wrapS, "wrapS");
+      ref.wrapT = wrap(smp.wrapT, "wrapT");
+      ref.nearest = smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+    return ref;
+  }
+
+  int sceneTexture(int index, bool srgb, const std::string& from) {
     if (index < 0 || index >= int(model_.textures.size())) fail(from, "texture " + std::to_string(index) + " does not exist");
     const int source = model_.textures[index].source;
     if (source < 0 || source >= int(model_.images.size()))
       fail("/textures/" + std::to_string(index), "image " + std::to_string(source) + " does not exist");
-    auto it = textureCache_.find(source);
+    // One image may serve as colour (sRGB) and as data (linear): one texture per use.
+    auto it = textureCache_.find({source, srgb});
     if (it != textureCache_.end()) return it->second;
     const tinygltf::Image& img = model_.images[source];
     const std::string name = path_ + "#" + (img.name.empty() ? (img.uri.empty() ? "image" + std::to_string(source) : img.uri) : img.name);
     if (img.image.empty()) fail("/images/" + std::to_string(source), "image was not decoded");
     Texture tex;
     try {
-      // Base colour textures are sRGB-encoded (glTF 2.0, 3.9.2).
-      tex = textureFromPixels(name, img.width, img.height, img.component, img.bits, img.image.data(), img.image.size(), true);
+      tex = textureFromPixels(name, img.width, img.height, img.component, img.bits, img.image.data(), img.image.size(), srgb);
     } catch (const SceneError& e) {
       fail("/images/" + std::to_string(source), e.what());
     }
     const int result = int(scene_.textures.size());
     scene_.textures.push_back(std::move(tex));
-    textureCache_[source] = result;
+    textureCache_[{source, srgb}] = result;
     return result;
   }
 
@@ -839,7 +916,9 @@ class GltfReader {
   bool takeCamera_ = true, cameraSet_ = false;
   Imath::Box3f bounds_;
   std::map<std::pair<int, int>, int> meshCache_;
-  std::map<int, int> materialCache_, textureCache_;
+  std::map<int, int> materialCache_;
+  std::set<std::string> warnedOnce_;
+  std::map<std::pair<int, bool>, int> textureCache_;  // (image, sRGB) -> Scene::textures
   std::map<int, Morph> morphs_;                    // by scene mesh
   std::vector<std::pair<int, int>> shapeNodes_;    // (scene shape, glTF node)
 };

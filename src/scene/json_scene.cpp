@@ -267,7 +267,7 @@ class JsonSceneParser : JsonReader {
       } catch (const SceneError& e) {
         fail(ptr + "/texture", e.what());
       }
-      m.baseColorTexture = int(scene_.textures.size()) - 1;
+      m.baseColorMap.texture = int(scene_.textures.size()) - 1;
     }
     if (j.contains("slots")) {
       const json& s = j["slots"];

@@ -25,12 +25,34 @@ using Imath::M44f;
 using Imath::V2f;
 using Imath::V3f;
 
-// An RGB float texture (base colour); sampled with bilinear filtering and repeat wrap.
+// A float texture: RGB, plus alpha (channels 4) when the image has one. Colour data
+// is linear (sRGB images are decoded on load); alpha and data textures (metallic-
+// roughness, normal maps) are stored as they are.
 struct Texture {
   std::string name;  // file path or glTF image name, for messages
   int width = 0, height = 0, channels = 0;
   std::vector<float> pixels;  // linear RGB(A), row-major, top row first
 };
+
+// How a texture is applied to one material parameter: glTF's textureInfo with its
+// sampler's wrap modes and magnification filter, and KHR_texture_transform. JSON
+// scene textures use the defaults (repeat, bilinear, identity transform).
+enum class TextureWrap : uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+struct TextureRef {
+  int texture = -1;  // index into Scene::textures, or -1 (none)
+  TextureWrap wrapS = TextureWrap::Repeat, wrapT = TextureWrap::Repeat;
+  bool nearest = false;  // sampler magFilter NEAREST (9728); else bilinear
+  // KHR_texture_transform: uv' = offset + R(rotation) (scale * uv), R as the
+  // extension's README defines it (render/texture.cpp).
+  V2f offset{0, 0}, scale{1, 1};
+  float rotation = 0.0f;
+  bool present() const { return texture >= 0; }
+};
+
+// glTF alphaMode. Blend is rendered as stochastic transparency: a ray passes the
+// surface with probability 1 - alpha (deterministically per ray), which converges to
+// alpha blending without sorting.
+enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
 
 enum class MaterialType : uint8_t {
   Diffuse,     // Lambertian, albedo = baseColor
@@ -51,7 +73,20 @@ struct Material {
   float metallic = 0.0f;
   float ior = 1.5f;
   C3f emission{0.0f, 0.0f, 0.0f};  // radiance emitted by surfaces with this material
-  int baseColorTexture = -1;       // index into Scene::textures, or -1
+  // glTF 2.0 metallic-roughness materials (3.9): factors above times these textures
+  // (the JSON `texture` is a baseColorMap with the defaults).
+  TextureRef baseColorMap;         // sRGB colour x baseColor, alpha x `alpha`
+  TextureRef metallicRoughnessMap; // linear: G = roughness, B = metallic
+  TextureRef emissiveMap;          // sRGB colour x emission
+  TextureRef normalMap;            // linear tangent-space normal, xy scaled by normalScale
+  float normalScale = 1.0f;
+  float alpha = 1.0f;              // baseColorFactor's alpha
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;        // Mask: opaque where alpha >= cutoff
+  // False: the back of a surface (the side its winding faces away from) is invisible
+  // to every ray, as glTF's doubleSided false culls it. JSON scene materials are
+  // double-sided.
+  bool doubleSided = true;
   int mixA = -1, mixB = -1;        // Mix: the two materials (indices into Scene::materials)
   // Procedural textures: parameter name ("baseColor", "roughness", "metallic",
   // "emission", "bump", "mask") -> slot name in Scene::textureSlots.

@@ -27,20 +27,25 @@ void checkSize(const std::string& name, long long width, long long height, int c
                      " with " + std::to_string(channels) + " channels");
 }
 
+// RGB, plus alpha when the source has one (grey+alpha or RGBA); alpha is never
+// sRGB-decoded.
 Texture toRgb(const std::string& name, int width, int height, int channels, const float* src, bool srgb) {
   Texture t;
   t.name = name;
   t.width = width;
   t.height = height;
-  t.channels = 3;
-  t.pixels.resize(size_t(width) * height * 3);
+  const bool alpha = channels == 2 || channels == 4;
+  t.channels = alpha ? 4 : 3;
+  t.pixels.resize(size_t(width) * height * t.channels);
   for (size_t i = 0; i < size_t(width) * height; ++i) {
     const float* p = src + i * channels;
+    float* q = &t.pixels[i * t.channels];
     for (int c = 0; c < 3; ++c) {
       float v = channels >= 3 ? p[c] : p[0];  // grey (+alpha) replicates the first channel
       if (!std::isfinite(v)) v = 0.0f;         // a NaN texel must not reach the film
-      t.pixels[i * 3 + c] = srgb ? srgbToLinear(v) : v;
+      q[c] = srgb ? srgbToLinear(v) : v;
     }
+    if (alpha) q[3] = std::isfinite(p[channels - 1]) ? std::clamp(p[channels - 1], 0.0f, 1.0f) : 1.0f;
   }
   return t;
 }

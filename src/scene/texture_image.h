@@ -12,14 +12,14 @@ namespace gt::scene {
 // sRGB transfer function to linear (IEC 61966-2-1).
 float srgbToLinear(float v);
 
-// Reads an image file with OpenImageIO into 3-channel linear RGB (grey is replicated,
-// alpha dropped). 8/16-bit integer images (PNG, JPEG, ...) are taken as sRGB-encoded
+// Reads an image file with OpenImageIO into linear RGB (grey is replicated), plus
+// alpha as a 4th channel when the image has one. 8/16-bit integer images (PNG, JPEG, ...) are taken as sRGB-encoded
 // and decoded unless OIIO reports a linear colour space; float images (EXR, HDR) are
 // linear. Throws SceneError("<path>: ...") when the file cannot be read.
 Texture loadTextureFile(const std::string& path);
 
 // Converts decoded pixels (`bits` 8 or 16 per channel, `channels` 1..4, row-major,
-// top row first) into 3-channel linear RGB, decoding sRGB when `srgb`.
+// top row first) into linear RGB (+ alpha), decoding sRGB colour when `srgb`.
 Texture textureFromPixels(const std::string& name, int width, int height, int channels, int bits,
                           const unsigned char* data, std::size_t size, bool srgb);
 

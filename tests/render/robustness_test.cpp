@@ -71,7 +71,7 @@ TEST(Materials, BaseColourTextureModulatesTheAlbedo) {
   t.channels = 3;
   t.pixels = {0.2f, 0.4f, 0.8f};
   s.textures.push_back(t);
-  s.materials[0].baseColorTexture = 0;
+  s.materials[0].baseColorMap.texture = 0;
   RenderResult r = render(s, smallOptions(16, 16, 1, 1));
   // Centre pixel: albedo AOV = factor x texel.
   EXPECT_FLOAT_EQ(r.image.at(8, 8, 3), 0.1f);

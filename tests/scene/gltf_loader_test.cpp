@@ -221,8 +221,8 @@ void checkImported(const Scene& s, const GltfImport& imp) {
   EXPECT_FLOAT_EQ(mat.metallic, 0.3f);
   EXPECT_FLOAT_EQ(mat.roughness, 0.6f);
   EXPECT_EQ(mat.emission, C3f(1, 2, 3));
-  ASSERT_GE(mat.baseColorTexture, 0);
-  const Texture& t = s.textures.at(mat.baseColorTexture);
+  ASSERT_GE(mat.baseColorMap.texture, 0);
+  const Texture& t = s.textures.at(mat.baseColorMap.texture);
   EXPECT_EQ(t.width, 2);
   EXPECT_EQ(t.height, 1);
   EXPECT_EQ(t.channels, 3);
@@ -231,7 +231,7 @@ void checkImported(const Scene& s, const GltfImport& imp) {
   EXPECT_FLOAT_EQ(t.pixels[3], 1.0f);
   EXPECT_FLOAT_EQ(t.pixels[4], 0.0f);
   const Material& def = s.materials.at(s.shapes[1].material);
-  EXPECT_EQ(def.baseColorTexture, -1);
+  EXPECT_EQ(def.baseColorMap.texture, -1);
   EXPECT_FLOAT_EQ(def.metallic, 1.0f);  // glTF default material
 
   // Bounds cover the placed quads: the child's spans x in [9, 11], y in [-1, 1].

@@ -348,7 +348,7 @@ TEST_F(SceneOnDisk, ImageFilesForEnvironmentAndMaterialTextures) {
   EXPECT_FLOAT_EQ(s.environment.map->pixels[5], 1.25f);
   EXPECT_FLOAT_EQ(s.environment.scale, 2.0f);
   const Material& m = s.materials.at(s.shapes[0].material);
-  ASSERT_EQ(m.baseColorTexture, 0);
+  ASSERT_EQ(m.baseColorMap.texture, 0);
   const Texture& t = s.textures.at(0);
   EXPECT_NEAR(t.pixels[0], 0.5029f, 1e-3f);
   EXPECT_FLOAT_EQ(t.pixels[4], 1.0f);
