@@ -10,6 +10,7 @@ find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
 find_package(OpenMesh REQUIRED)         # target `OpenMeshCore` (no namespace)
 find_package(nanoflann REQUIRED)       # target nanoflann::nanoflann (header-only kd-tree)
 find_package(TinyGLTF REQUIRED)         # target TinyGLTF::TinyGLTF (shared lib, no IMPLEMENTATION)
+find_package(draco 1.5 REQUIRED)        # target draco::draco (shared): glTF KHR_draco_mesh_compression
 
 # Debian's OpenImageIO targets list /usr/include/opencv4, which does not exist
 # unless OpenCV's headers are installed; CMake refuses missing include dirs.

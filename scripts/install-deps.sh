@@ -8,6 +8,7 @@ packages=(
   libembree-dev
   libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
+  libdraco-dev  # glTF KHR_draco_mesh_compression
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev
   fonts-dejavu-core
   slurm-wlm munge

@@ -2,6 +2,7 @@
 add_library(gt_scene STATIC
   texture_image.cpp
   gltf_loader.cpp
+  gltf_draco.cpp
   json_scene.cpp
   json_implicit.cpp
   json_points.cpp
@@ -14,4 +15,4 @@ target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_scene
   PUBLIC gt_geometry gt_texture Imath::Imath
   PRIVATE gt_config
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO draco::draco)

@@ -15,9 +15,12 @@
 #include <stdexcept>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "geometry/input_file.h"
 #include "geometry/mesh_validate.h"
+#include "geometry/point_cloud_loader.h"
+#include "scene/gltf_draco.h"
 #include "scene/texture_image.h"
 
 namespace gt::scene {
@@ -59,7 +62,7 @@ class GltfReader {
     importAnimations(placement);
     result.cameraSet = cameraSet_;
     result.worldBounds = bounds_;
-    if (result.shapeCount == 0) fail("", "no triangle meshes in the scene");
+    if (result.shapeCount == 0) fail("", "no triangle meshes or points in the scene");
     return result;
   }
 
@@ -92,6 +95,16 @@ class GltfReader {
       std::ifstream in(path, std::ios::binary);
       out->resize(size_t(size));
       if (size > 0 && !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) why = "cannot read it";
+    }
+    if (why.empty() && self.prepassPending_) {
+      // The first file tinygltf reads is the glTF itself: see gltf_draco.h.
+      self.prepassPending_ = false;
+      self.prepass_ = detail::prepassGltf(*out, self.binary_);
+      for (const std::string& ext : self.prepass_.extensionsRequired)
+        if (!supportedExtensions().count(ext)) {
+          self.requiredError_ = "required extension " + ext + " is not supported";
+          return false;
+        }
     }
     if (why.empty()) return true;
     if (self.ioError_.empty()) self.ioError_ = path + ": " + why;
@@ -149,7 +162,8 @@ class GltfReader {
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, this});
     loader.SetImageLoader(&decodeImage, this);
     std::string err, warn;
-    const bool binary = lowerExtension(path_) == ".glb";
+    const bool binary = binary_ = lowerExtension(path_) == ".glb";
+    prepassPending_ = true;
     bool ok = false;
     try {
       ok = binary ? loader.LoadBinaryFromFile(&model_, &err, &warn, path_)
@@ -161,10 +175,16 @@ class GltfReader {
     } catch (const std::length_error&) {
       fail("", "cannot load glTF: a buffer or image in it claims an impossible size (corrupt sizes?)");
     }
+    if (!requiredError_.empty()) fail("/extensionsRequired", requiredError_);
     if (!ok && !imageError_.empty()) fail("", imageError_);
     if (!ioError_.empty()) fail("", "cannot load glTF: " + ioError_);  // even when tinygltf went on without it
     if (!warn.empty()) this->warn(trim(warn));
     if (!ok) fail("", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
+    try {
+      detail::decodeDracoPrimitives(model_, prepass_);
+    } catch (const SceneError& e) {
+      fail("", e.what());
+    }
     // External buffers and images are part of the scene's content (render part hashes).
     scene_.inputFiles.push_back(path_);
     const std::filesystem::path dir = std::filesystem::path(path_).parent_path();
@@ -173,11 +193,16 @@ class GltfReader {
     for (const auto& i : model_.images)
       if (!i.uri.empty() && i.uri.rfind("data:", 0) != 0) scene_.inputFiles.push_back((dir / i.uri).string());
     // Extensions change what a file means; say which ones are not honoured.
-    static const std::set<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_materials_ior"};
     for (const std::string& ext : model_.extensionsRequired)
-      if (!kSupported.count(ext)) fail("/extensionsRequired", "required extension " + ext + " is not supported");
-    for (const std::string& ext : model_.extensionsUsed)
-      if (!kSupported.count(ext)) this->warn("extension " + ext + " is ignored");
+      if (!supportedExtensions().count(ext)) fail("/extensionsRequired", "required extension " + ext + " is not supported");
+    for (const std::string& ext : std::set<std::string>(model_.extensionsUsed.begin(), model_.extensionsUsed.end()))
+      if (!supportedExtensions().count(ext)) this->warn("extension " + ext + " is ignored");
+  }
+
+  static const std::set<std::string>& supportedExtensions() {
+    static const std::set<std::string> supported = {"KHR_materials_emissive_strength", "KHR_materials_ior",
+                                                    detail::kDracoExtension};
+    return supported;
   }
 
   static std::string trim(std::string s) {
@@ -488,6 +513,83 @@ class GltfReader {
     return mesh;
   }
 
+  // Builds (once) the point cloud of points primitive `p` (mode 0) of glTF mesh `m`:
+  // its vertices (those its indices name, if it has indices) as discs, with the file's
+  // normals if it has them, else estimated ones, and radii from the point spacing
+  // (geometry/point_cloud_estimate.h), since glTF points have no size.
+  int scenePoints(int m, int p) {
+    const auto key = std::make_pair(m, p);
+    if (auto it = pointsCache_.find(key); it != pointsCache_.end()) return it->second;
+    const std::string pointer = "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p);
+    const tinygltf::Primitive& prim = model_.meshes[m].primitives[p];
+    auto attr = [&](const char* name) {
+      auto it = prim.attributes.find(name);
+      return it == prim.attributes.end() ? -1 : it->second;
+    };
+    const int pos = attr("POSITION");
+    if (pos < 0) fail(pointer, "primitive has no POSITION attribute");
+    const std::vector<float> p3 = readFloats(pos, 3, pointer + "/attributes/POSITION");
+    const size_t n = p3.size() / 3;
+    std::vector<float> n3, c4;
+    int colorComps = 0;
+    if (const int a = attr("NORMAL"); a >= 0) n3 = readFloats(a, 3, pointer + "/attributes/NORMAL");
+    if (const int a = attr("COLOR_0"); a >= 0) {
+      colorComps = componentCount(accessor(a, pointer + "/attributes/COLOR_0").type) == 4 ? 4 : 3;
+      c4 = readFloats(a, colorComps, pointer + "/attributes/COLOR_0");
+    }
+    for (const auto& [v, comps, name] : {std::tuple(&n3, 3, "NORMAL"), std::tuple(&c4, colorComps, "COLOR_0")})
+      if (!v->empty() && v->size() / size_t(comps) != n)
+        fail(pointer + "/attributes/" + name, "has " + std::to_string(v->size() / comps) + " elements for " + std::to_string(n) + " positions");
+    std::vector<uint32_t> order;
+    if (prim.indices >= 0) {
+      order = readIndices(prim.indices);
+      for (uint32_t i : order)
+        if (i >= n) fail("/accessors/" + std::to_string(prim.indices), "index " + std::to_string(i) + " out of range (" + std::to_string(n) + " positions)");
+    } else {
+      order.resize(n);
+      for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+    }
+    geom::PointCloud cloud;
+    cloud.name = pointer + (model_.meshes[m].name.empty() ? "" : " ('" + model_.meshes[m].name + "')");
+    for (uint32_t i : order) {
+      const V3f q(p3[3 * i], p3[3 * i + 1], p3[3 * i + 2]);
+      if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+        fail(pointer + "/attributes/POSITION", "non-finite position at element " + std::to_string(i));
+      cloud.positions.push_back(q);
+      if (!n3.empty()) {
+        const V3f nn(n3[3 * i], n3[3 * i + 1], n3[3 * i + 2]);
+        const float len = nn.length();
+        if (!std::isfinite(len) || !(len > 1e-12f))
+          fail(pointer + "/attributes/NORMAL", "zero or non-finite normal at element " + std::to_string(i));
+        cloud.normals.push_back(nn / len);
+      }
+      if (!c4.empty()) {
+        V3f c(c4[colorComps * i], c4[colorComps * i + 1], c4[colorComps * i + 2]);
+        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+          fail(pointer + "/attributes/COLOR_0", "non-finite colour at element " + std::to_string(i));
+        cloud.colors.emplace_back(std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f), std::clamp(c.z, 0.0f, 1.0f));
+      }
+    }
+    if (cloud.positions.empty()) fail(pointer, "points primitive has no points");
+    if (!prim.targets.empty()) warn(pointer + ": morph targets of a points primitive ignored");
+    const bool fileNormals = !cloud.normals.empty();
+    try {
+      geom::completePointCloud(cloud, {}, nullptr);  // Auto: the file's normals, estimated radii
+    } catch (const geom::MeshError& e) {
+      fail("", std::string("points primitive: ") + e.what());
+    }
+    if (!pointsWarned_) {
+      pointsWarned_ = true;
+      warn(pointer + ": points primitive (mode 0) rendered as a point cloud: discs with radii estimated from the point spacing, " +
+           (fileNormals ? std::string("oriented by the file's normals") : std::string("normals estimated from the points")) +
+           " (further points primitives likewise)");
+    }
+    const int result = int(scene_.pointClouds.size());
+    scene_.pointClouds.push_back(std::move(cloud));
+    pointsCache_[key] = result;
+    return result;
+  }
+
   // --- materials and textures ----------------------------------------------------
 
   int sceneMaterial(int index) {
@@ -568,15 +670,22 @@ class GltfReader {
       fail("/nodes/" + std::to_string(nodeIndex) + "/mesh", "mesh " + std::to_string(node.mesh) + " does not exist");
     const tinygltf::Mesh& m = model_.meshes[node.mesh];
     for (size_t p = 0; p < m.primitives.size(); ++p) {
-      const int meshIndex = sceneMesh(node.mesh, int(p));
-      if (meshIndex < 0) continue;
       Shape shape;
+      const std::vector<V3f>* positions = nullptr;
+      if (m.primitives[p].mode == TINYGLTF_MODE_POINTS) {
+        shape.kind = ShapeKind::Points;
+        shape.points = scenePoints(node.mesh, int(p));
+        positions = &scene_.pointClouds[shape.points].positions;
+      } else {
+        shape.mesh = sceneMesh(node.mesh, int(p));
+        if (shape.mesh < 0) continue;
+        positions = &scene_.meshes[shape.mesh].positions;
+      }
       shape.name = (node.name.empty() ? "node" + std::to_string(nodeIndex) : node.name) +
                    (m.primitives.size() > 1 ? "/" + std::to_string(p) : "");
-      shape.mesh = meshIndex;
       shape.material = sceneMaterial(m.primitives[p].material);
       shape.objectToWorld = toWorld;
-      for (const V3f& pos : scene_.meshes[meshIndex].positions) {
+      for (const V3f& pos : *positions) {
         V3f w;
         toWorld.multVecMatrix(pos, w);
         bounds_.extendBy(w);
@@ -835,10 +944,14 @@ class GltfReader {
   std::vector<std::string>* warnings_;
   tinygltf::Model model_;
   std::string ioError_, imageError_;  // the first refusal of readWholeFile / decodeImage
+  std::string requiredError_;         // an unsupported extensionsRequired, found by the prepass
+  bool binary_ = false, prepassPending_ = false;
+  detail::GltfPrepass prepass_;
   long long texels_ = 0;              // decoded so far, against kMaxTexelsPerImage
   bool takeCamera_ = true, cameraSet_ = false;
   Imath::Box3f bounds_;
-  std::map<std::pair<int, int>, int> meshCache_;
+  std::map<std::pair<int, int>, int> meshCache_, pointsCache_;
+  bool pointsWarned_ = false;
   std::map<int, int> materialCache_, textureCache_;
   std::map<int, Morph> morphs_;                    // by scene mesh
   std::vector<std::pair<int, int>> shapeNodes_;    // (scene shape, glTF node)

@@ -4,7 +4,10 @@
 // camera, PBR metallic-roughness materials with base-colour textures, morph targets
 // (POSITION/NORMAL deltas; node or mesh "weights" baked in when not animated) and animations
 // (translation/rotation/scale/weights channels; LINEAR, STEP, CUBICSPLINE read as
-// LINEAR through its key values), which are added to Scene::animation.
+// LINEAR through its key values), which are added to Scene::animation. Draco-compressed
+// primitives (KHR_draco_mesh_compression) are decoded (scene/gltf_draco.h); points
+// primitives (mode 0) become point clouds (normals from the file or estimated, radii
+// estimated); an extensionsRequired entry not supported is refused by name.
 #pragma once
 #include <Imath/ImathBox.h>
 
@@ -24,7 +27,7 @@ struct GltfImport {
 };
 
 // Loads `path` and appends meshes, materials (MaterialType::PbrMetalRough), textures
-// and one shape per (node, primitive) to `scene`; several nodes using one glTF mesh
+// and one shape per (node, primitive) to `scene` (a Points shape for a points primitive); several nodes using one glTF mesh
 // share the scene meshes (instancing), except that a node posing a morphed mesh with
 // other weights (its own "weights" channel or node "weights") gets its own copy of
 // it. Every node transform is followed by
