@@ -51,4 +51,16 @@ PointCloud loadPointCloud(const std::string& path, const PointCloudOptions& opti
   return cloud;
 }
 
+PointCloud loadFacelessPly(const std::string& path, std::vector<std::string>* warnings) {
+  PointCloud cloud = readPointCloudPly(path, warnings);
+  const bool fileNormals = !cloud.normals.empty(), fileRadii = !cloud.radii.empty();
+  completePointCloud(cloud, {}, nullptr);
+  if (warnings)
+    warnings->push_back(path + ": has vertices and no faces, so it is rendered as a point cloud (discs; normals " +
+                        (fileNormals ? "from the file" : "estimated from the points") + ", radii " +
+                        (fileRadii ? "from the file" : "estimated from the point spacing") +
+                        "); a scene's \"points\" shape controls both");
+  return cloud;
+}
+
 }  // namespace gt::geom

@@ -31,4 +31,9 @@ void completePointCloud(PointCloud& cloud, const PointCloudOptions& options, std
 PointCloud loadPointCloud(const std::string& path, const PointCloudOptions& options = {},
                           std::vector<std::string>* warnings = nullptr);
 
+// A PLY with vertices and no faces (plyIsPointCloud) given where a mesh file was
+// expected: loaded with the default options, with one warning saying that it is drawn
+// as a point cloud and where its normals and radii came from.
+PointCloud loadFacelessPly(const std::string& path, std::vector<std::string>* warnings = nullptr);
+
 }  // namespace gt::geom

@@ -2,6 +2,7 @@
 #include "geometry/input_file.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -55,6 +56,36 @@ float linearToSrgb(float c) {
 }
 
 }  // namespace
+
+bool plyIsPointCloud(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".ply" || !notARegularFile(path).empty()) return false;
+  std::ifstream in(path, std::ios::in | std::ios::binary);
+  std::string line;
+  size_t read = 0, vertices = 0;
+  bool first = true;
+  constexpr size_t kMaxHeader = size_t(1) << 20;
+  while (read < kMaxHeader && std::getline(in, line)) {
+    read += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (first) {
+      if (line != "ply") return false;
+      first = false;
+      continue;
+    }
+    std::istringstream ls(line);
+    std::string key, name;
+    size_t count = 0;
+    if (!(ls >> key)) continue;
+    if (key == "end_header") return vertices > 0;
+    if (key != "element") continue;
+    if (!(ls >> name >> count)) return false;
+    if (name == "vertex") vertices = count;
+    else if ((name == "face" || name == "tristrips") && count > 0) return false;
+  }
+  return false;
+}
 
 PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* warnings) {
   if (const std::string why = notARegularFile(path); !why.empty()) fail(path, why);

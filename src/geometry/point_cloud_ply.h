@@ -24,6 +24,13 @@ namespace gt::geom {
 // outside 0..1, or no points. The cloud's name is `path`.
 PointCloud readPointCloudPly(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
+// True when `path` is named *.ply (any case) and has a PLY header declaring vertices and no faces (no "face" or
+// "tristrips" element with items): such a file is a point cloud, and mesh-file callers
+// (a mesh given to `gabortrace render`, a scene's "mesh" shape) render it as one. Reads
+// only the header, up to 1 MiB; false for anything else, including a malformed header,
+// which the mesh loader then reports.
+bool plyIsPointCloud(const std::string& path);
+
 // Writes `cloud` as binary little-endian PLY: float x y z, then float nx ny nz and
 // float radius when present, then uchar red green blue (linear -> sRGB) when present.
 // Writes `path` directly; callers wanting an atomic replacement write to a temporary

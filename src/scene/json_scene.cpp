@@ -16,6 +16,8 @@
 
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validate.h"
+#include "geometry/point_cloud_loader.h"
+#include "geometry/point_cloud_ply.h"
 #include "geometry/shapes.h"
 #include "scene/gltf_loader.h"
 #include "scene/json_reader.h"
@@ -421,6 +423,21 @@ class JsonSceneParser : JsonReader {
       auto it = meshCache_.find("file:" + path);
       if (it != meshCache_.end()) {
         shape.mesh = it->second;  // instancing: one mesh, several transforms
+      } else if (auto pc = meshCache_.find("points-file:" + path); pc != meshCache_.end()) {
+        shape.kind = ShapeKind::Points;  // a PLY of vertices only, met before
+        shape.points = pc->second;
+      } else if (geom::plyIsPointCloud(path)) {
+        // A PLY of vertices only is drawn as the point cloud it is (with a warning).
+        std::vector<std::string> cloudWarnings;
+        try {
+          scene_.pointClouds.push_back(geom::loadFacelessPly(path, &cloudWarnings));
+        } catch (const geom::MeshError& e) {
+          fail(ptr + "/file", e.what());
+        }
+        for (const auto& w : cloudWarnings) warn(source_ + ": " + ptr + "/file: " + w);
+        shape.kind = ShapeKind::Points;
+        shape.points = int(scene_.pointClouds.size()) - 1;
+        meshCache_["points-file:" + path] = shape.points;
       } else {
         std::vector<std::string> meshWarnings;
         try {

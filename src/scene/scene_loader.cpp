@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "geometry/mesh_loader.h"
+#include "geometry/point_cloud_loader.h"
+#include "geometry/point_cloud_ply.h"
 #include "geometry/shapes.h"
 #include "scene/gltf_loader.h"
 
@@ -134,8 +136,11 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
   if (gltf) {
     haveCamera = appendGltf(scene, path, M44f(), true, warnings).cameraSet;
   } else {
+    // A PLY of vertices only is a point cloud, not a mesh without triangles.
+    const bool points = geom::plyIsPointCloud(path);
     try {
-      scene.meshes.push_back(geom::loadMesh(path, {}, warnings));
+      if (points) scene.pointClouds.push_back(geom::loadFacelessPly(path, warnings));
+      else scene.meshes.push_back(geom::loadMesh(path, {}, warnings));
     } catch (const geom::MeshError& e) {
       throw SceneError(e.what());
     }
@@ -147,7 +152,12 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
     scene.materials.push_back(m);
     Shape s;
     s.name = std::filesystem::path(path).filename().string();
-    s.mesh = 0;
+    if (points) {
+      s.kind = ShapeKind::Points;
+      s.points = 0;
+    } else {
+      s.mesh = 0;
+    }
     s.material = 0;
     scene.shapes.push_back(s);
   }

@@ -1,6 +1,8 @@
 gt_add_test_suite(gt_scene_tests
   json_scene_test.cpp
   gltf_loader_test.cpp
+  gltf_extensions_test.cpp
+  mesh_file_points_test.cpp
   animation_test.cpp
 )
 target_link_libraries(gt_scene_tests PRIVATE gt_scene TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
