@@ -2,6 +2,8 @@
 // by name, KHR_draco_mesh_compression decoded (against a file made by Draco's own
 // transcoder, tests/scene/data/make_draco_globe.sh), malformed Draco data refused
 // cleanly, and points primitives (mode 0) read as point clouds.
+#include <draco/compression/encode.h>
+#include <draco/point_cloud/point_cloud_builder.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
@@ -10,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "test_env.h"
@@ -364,4 +367,62 @@ TEST_F(GltfExtensions, BadPointsPrimitivesAreCleanErrors) {
     EXPECT_NE(loadError(path).find("/meshes/0/primitives/0/attributes/NORMAL: zero or non-finite normal at element 0"),
               std::string::npos);
   }
+}
+
+TEST_F(GltfExtensions, DracoPointCloudPrimitiveDecodes) {
+  // A points primitive whose positions and normals are a Draco point-cloud stream made
+  // by libdraco's encoder (positions quantised to 14 bits over the extent 2).
+  const size_t n = 1000;
+  const tinygltf::Model plain = pointsModel(n, true);
+  std::vector<float> pos(3 * n), nrm(3 * n);
+  std::memcpy(pos.data(), plain.buffers[0].data.data(), pos.size() * 4);
+  std::memcpy(nrm.data(), plain.buffers[0].data.data() + pos.size() * 4, nrm.size() * 4);
+  draco::PointCloudBuilder builder;
+  builder.Start(uint32_t(n));
+  const int pa = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  const int na = builder.AddAttribute(draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32);
+  builder.SetAttributeValuesForAllPoints(pa, pos.data(), 0);
+  builder.SetAttributeValuesForAllPoints(na, nrm.data(), 0);
+  std::unique_ptr<draco::PointCloud> pc = builder.Finalize(false);
+  ASSERT_TRUE(pc);
+  draco::Encoder encoder;
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 14);
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, 10);
+  draco::EncoderBuffer encoded;
+  ASSERT_TRUE(encoder.EncodePointCloudToBuffer(*pc, &encoded).ok());
+
+  tinygltf::Model m = plain;
+  m.buffers[0].data.assign(encoded.data(), encoded.data() + encoded.size());
+  m.bufferViews.resize(1);
+  m.bufferViews[0].byteOffset = 0;
+  m.bufferViews[0].byteLength = encoded.size();
+  for (auto& a : m.accessors) a.bufferView = -1;  // Draco accessors have no bufferView
+  tinygltf::Value::Object attributes{{"POSITION", tinygltf::Value(int(pc->attribute(pa)->unique_id()))},
+                                     {"NORMAL", tinygltf::Value(int(pc->attribute(na)->unique_id()))}};
+  m.meshes[0].primitives[0].extensions["KHR_draco_mesh_compression"] =
+      tinygltf::Value(tinygltf::Value::Object{{"bufferView", tinygltf::Value(0)}, {"attributes", tinygltf::Value(attributes)}});
+  m.extensionsUsed = m.extensionsRequired = {"KHR_draco_mesh_compression"};
+  const std::string path = savePoints(m, file("dots_draco.glb"));
+
+  Scene s;
+  std::vector<std::string> warnings;
+  appendGltf(s, path, M44f(), true, &warnings);
+  ASSERT_EQ(s.pointClouds.size(), 1u);
+  const gt::geom::PointCloud& c = s.pointClouds[0];
+  ASSERT_EQ(c.size(), n);
+  EXPECT_FALSE(c.normalsEstimated);  // the stream's normals
+  EXPECT_EQ(countContaining(warnings, "oriented by the file's normals"), 1);
+  // The encoder may reorder points: each decoded point is within half a quantisation
+  // step per axis, sqrt(3) * 0.5 * 2 / (2^14 - 1), of an original one.
+  const float tol = std::sqrt(3.0f) * 0.5f * 2.0f / 16383.0f + 1e-6f;
+  float worst = 0.0f;
+  for (const V3f& q : c.positions) {
+    float best = 1e30f;
+    for (size_t i = 0; i < n; ++i) best = std::min(best, (V3f(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]) - q).length());
+    worst = std::max(worst, best);
+  }
+  EXPECT_LE(worst, tol);
+  // Normals of a unit sphere are the positions; 10-bit octahedral normals are good to
+  // well under a degree.
+  for (size_t i = 0; i < n; ++i) EXPECT_GT(c.normals[i].dot(c.positions[i].normalized()), std::cos(1.0 * M_PI / 180.0));
 }
