@@ -274,7 +274,14 @@ GltfPrepass prepassGltf(std::vector<unsigned char>& bytes, bool binary) {
   const std::string_view view(text, length);
   if (view.find(kDracoExtension) == std::string_view::npos && view.find("extensionsRequired") == std::string_view::npos)
     return out;  // nothing to do: spare the second parse
-  nlohmann::json j = nlohmann::json::parse(text, text + length, nullptr, false);
+  // Parsing is iterative, but dumping is recursive: a document nested deeper than any
+  // real glTF is read for its extensionsRequired but not rewritten.
+  bool deep = false;
+  const nlohmann::json::parser_callback_t depth = [&deep](int d, nlohmann::json::parse_event_t, nlohmann::json&) {
+    deep = deep || d > 256;
+    return true;
+  };
+  nlohmann::json j = nlohmann::json::parse(text, text + length, depth, false);
   if (j.is_discarded() || !j.is_object()) return out;
   if (auto it = j.find("extensionsRequired"); it != j.end() && it->is_array())
     for (const auto& e : *it)
@@ -301,7 +308,7 @@ GltfPrepass prepassGltf(std::vector<unsigned char>& bytes, bool binary) {
       }
     }
   }
-  if (!changed) return out;
+  if (!changed || deep) return out;
   std::string json = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (!binary) {
     bytes.assign(json.begin(), json.end());
