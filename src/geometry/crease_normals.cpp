@@ -137,7 +137,7 @@ void computeCreaseNormals(TriangleMesh& mesh, float creaseDegrees) {
 
   // Split vertices whose corners got different normals.
   TriangleMesh out;
-  const bool uvs = mesh.hasUvs(), tangents = mesh.hasTangents(), rest = mesh.deforming();
+  const bool uvs = mesh.hasUvs(), tangents = mesh.hasTangents(), colors = mesh.hasColors(), rest = mesh.deforming();
   std::vector<std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>>> copies(mesh.positions.size());
   for (size_t c = 0; c < corners; ++c) {
     const uint32_t v = mesh.indices[c];
@@ -151,6 +151,7 @@ void computeCreaseNormals(TriangleMesh& mesh, float creaseDegrees) {
       out.normals.push_back(cornerNormal[c]);
       if (uvs) out.uvs.push_back(mesh.uvs[v]);
       if (tangents) out.tangents.push_back(mesh.tangents[v]);
+      if (colors) out.colors.push_back(mesh.colors[v]);
       if (rest) out.restPositions.push_back(mesh.restPositions[v]);
       copies[v].emplace_back(key, index);
     }

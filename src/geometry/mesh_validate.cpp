@@ -36,6 +36,7 @@ void validateMesh(TriangleMesh& m, std::vector<std::string>* warnings) {
   checkSize(m, m.normals, "normals");
   checkSize(m, m.uvs, "uvs");
   checkSize(m, m.tangents, "tangents");
+  checkSize(m, m.colors, "colours");
   for (size_t i = 0; i < n; ++i)
     if (!finite(m.positions[i])) fail(m, "vertex " + std::to_string(i) + " has a non-finite coordinate");
   for (size_t i = 0; i < m.normals.size(); ++i)
@@ -47,6 +48,11 @@ void validateMesh(TriangleMesh& m, std::vector<std::string>* warnings) {
     const auto& t = m.tangents[i];
     if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z) || !std::isfinite(t.w))
       fail(m, "vertex " + std::to_string(i) + " has a non-finite tangent");
+  }
+  for (size_t i = 0; i < m.colors.size(); ++i) {
+    const auto& c = m.colors[i];
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
+      fail(m, "vertex " + std::to_string(i) + " has a non-finite colour");
   }
   for (size_t k = 0; k < m.indices.size(); ++k)
     if (m.indices[k] >= n) {

@@ -68,6 +68,7 @@ void generateTangents(TriangleMesh& mesh) {
     out.positions.push_back(mesh.positions[v]);
     out.normals.push_back(mesh.normals[v]);
     out.uvs.push_back(mesh.uvs[v]);
+    if (mesh.hasColors()) out.colors.push_back(mesh.colors[v]);
     if (rest) out.restPositions.push_back(mesh.restPositions[v]);
     if (rest && !mesh.restNormals.empty()) out.restNormals.push_back(mesh.restNormals[v]);
     const V3f& nv = mesh.normals[v];

@@ -21,6 +21,9 @@ struct TriangleMesh {
   // per vertex, xyz = direction of increasing u, w = +-1 handedness as in glTF:
   // bitangent = w * cross(normal, xyz) points towards decreasing v (image "up").
   std::vector<Imath::V4f> tangents;    // empty = none
+  // per vertex linear RGBA (glTF COLOR_0, PLY/OBJ vertex colours): multiplies the base
+  // colour, alpha multiplies the material's alpha. Empty = none.
+  std::vector<Imath::V4f> colors;
   std::vector<uint32_t> indices;       // 3 per triangle, each < positions.size()
   // Rest pose of a deforming mesh (animation): the undeformed positions and normals,
   // which positions/normals are recomputed from every frame. Empty = not deforming.
@@ -32,6 +35,7 @@ struct TriangleMesh {
   bool hasNormals() const { return !normals.empty(); }
   bool hasUvs() const { return !uvs.empty(); }
   bool hasTangents() const { return !tangents.empty(); }
+  bool hasColors() const { return !colors.empty(); }
   bool deforming() const { return !restPositions.empty(); }
 };
 

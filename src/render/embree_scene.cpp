@@ -361,6 +361,11 @@ bool EmbreeScene::surfacePresent(int shape, int prim, float b1, float b2, const 
   if (m.alphaMode == scene::AlphaMode::Opaque) return true;
   float alpha = m.alpha;
   if (m.baseColorMap.present()) alpha *= sampleTexture(scene_, m.baseColorMap, uvAt(shape, prim, b1, b2)).w;
+  if (pl.mesh->hasColors()) {  // COLOR_0's alpha multiplies too (glTF 2.0, 3.9.2)
+    const uint32_t* tri = &pl.mesh->indices[3 * std::size_t(prim)];
+    const auto& c = pl.mesh->colors;
+    alpha *= c[tri[0]].w * (1.0f - b1 - b2) + c[tri[1]].w * b1 + c[tri[2]].w * b2;
+  }
   if (m.alphaMode == scene::AlphaMode::Mask) return alpha >= m.alphaCutoff;
   return double(rayHash >> 11) * 0x1.0p-53 < alpha;  // Blend: stochastic transparency
 }
@@ -508,6 +513,12 @@ SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
   s.ng = ng;
   s.ns = ns;
   s.frontFace = dot(ray.d, ng) < 0.0f;
+
+  if (mesh.hasColors()) {
+    const Imath::V4f c = mesh.colors[tri[0]] * b0 + mesh.colors[tri[1]] * b1 + mesh.colors[tri[2]] * b2;
+    s.hasVertexColor = true;
+    s.vertexColor = V3f(c.x, c.y, c.z);
+  }
 
   // Tangent frame.
   V3f tangent(0, 0, 0);

@@ -501,6 +501,17 @@ class GltfReader {
       sameCount(v, 2, "TEXCOORD_0");
       for (size_t i = 0; i < n; ++i) mesh.uvs.emplace_back(v[2 * i], v[2 * i + 1]);  // glTF convention, kept
     }
+    if (const int a = attr("COLOR_0"); a >= 0) {
+      // VEC3 or VEC4, float or normalized integers (glTF 2.0, 3.7.2.1); linear.
+      const int comps = componentCount(accessor(a, pointer + "/attributes/COLOR_0").type) == 4 ? 4 : 3;
+      const std::vector<float> v = readFloats(a, comps, pointer + "/attributes/COLOR_0");
+      sameCount(v, comps, "COLOR_0");
+      for (size_t i = 0; i < n; ++i) {
+        const float* c = &v[comps * i];
+        mesh.colors.emplace_back(std::clamp(c[0], 0.0f, 1.0f), std::clamp(c[1], 0.0f, 1.0f),
+                                 std::clamp(c[2], 0.0f, 1.0f), comps == 4 ? std::clamp(c[3], 0.0f, 1.0f) : 1.0f);
+      }
+    }
     if (const int a = attr("TANGENT"); a >= 0 && !mesh.normals.empty()) {
       const std::vector<float> v = readFloats(a, 4, pointer + "/attributes/TANGENT");
       sameCount(v, 4, "TANGENT");
