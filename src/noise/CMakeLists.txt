@@ -8,6 +8,7 @@ add_library(gt_noise STATIC
   gabor_noise3d.cpp
   impulse_cache.cpp
   kernel_loops.cpp
+  perlin_noise.cpp
 )
 target_include_directories(gt_noise PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(gt_noise PUBLIC cxx_std_17)
