@@ -1,5 +1,5 @@
-// `gabortrace noise`: renders a 2D Gabor noise to EXR/PNG, optionally with its measured
-// and analytic power spectrum. Parameters come from a JSON spec (docs/NOISE_FORMAT.md)
+// `gabortrace noise`: renders a 2D Gabor noise (or the Perlin comparison noise) to
+// EXR/PNG, optionally with its measured and (Gabor) analytic power spectrum. Parameters come from a JSON spec (docs/NOISE_FORMAT.md)
 // overridden by flags; the flags are merged into the spec's JSON so that one parser
 // (gt::config) validates both and reports errors alike.
 #include <CLI/CLI.hpp>
@@ -21,10 +21,12 @@
 #include "app/commands.h"
 #include "app/noise_image.h"
 #include "config/noise_json.h"
+#include "config/perlin_json.h"
 #include "imageio/atomic_file.h"
 #include "imageio/image.h"
 #include "imageio/periodogram.h"
 #include "noise/gabor_noise2d.h"
+#include "noise/perlin_noise.h"
 #include "noise/spectrum.h"
 
 namespace gt::app {
@@ -52,7 +54,10 @@ const std::map<std::string, std::string>& flagOfKey() {
       {"mode", "--mode"},     {"seed", "--seed"},     {"period", "--period"}, {"tile_size", "--tile-size"},
       {"cutoff", "--cutoff"}, {"type", "--type"},     {"weight", "--weight"}, {"K", "--K"},
       {"a", "--a"},           {"impulses", "--impulses"}, {"F0", "--F0"},     {"F0_max", "--F0-max"},
-      {"omega0", "--omega0"}, {"omega0_max", "--omega0-max"}};
+      {"omega0", "--omega0"}, {"omega0_max", "--omega0-max"},
+      // Perlin specs (top-level keys).
+      {"frequency", "--frequency"}, {"octaves", "--octaves"}, {"lacunarity", "--lacunarity"}, {"gain", "--gain"},
+      {"fractal", "--fractal"}};
   return m;
 }
 const char* const kLayerFlagKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "F0_max", "omega0", "omega0_max"};
@@ -131,6 +136,9 @@ json mergeFlags(const NoiseOptions& o, json spec) {
   if (given("cutoff")) spec["cutoff"] = numberJson(flag("cutoff"), value("cutoff"));
   if (o.window) spec["window"] = o.window > 0;
   if (o.stratified) spec["stratified"] = o.stratified > 0;
+  for (const char* k : {"frequency", "octaves", "lacunarity", "gain"})
+    if (given(k)) spec[k] = numberJson(flag(k), value(k));
+  if (given("fractal")) spec["fractal"] = value("fractal");
 
   std::string firstLayerFlag;
   for (const char* k : kLayerFlagKeys)
@@ -214,7 +222,14 @@ std::string flagForPointer(const NoiseOptions& o, const std::string& pointer, bo
   return flags;
 }
 
-gabor::NoiseParams effectiveParams(const NoiseOptions& o) {
+// The spec after flags: a Gabor noise, or a Perlin one ("type": "perlin").
+struct EffectiveSpec {
+  bool perlin = false;
+  gabor::NoiseParams gabor;
+  gabor::PerlinParams perlinParams;
+};
+
+EffectiveSpec effectiveParams(const NoiseOptions& o) {
   json spec = json::object();
   if (!o.spec.empty()) {
     try {
@@ -234,7 +249,11 @@ gabor::NoiseParams effectiveParams(const NoiseOptions& o) {
       spec.contains("layers") && spec["layers"].is_array() && spec["layers"].size() == 1;
   const json merged = mergeFlags(o, spec);
   try {
-    return config::parseNoiseSpec(merged);
+    EffectiveSpec e;
+    e.perlin = config::isPerlinSpec(merged);
+    if (e.perlin) e.perlinParams = config::parsePerlinSpec(merged);
+    else e.gabor = config::parseNoiseSpec(merged);
+    return e;
   } catch (const config::ConfigError& e) {
     const std::string flag = flagForPointer(o, e.pointer(), singleLayerInArray);
     std::string what = e.what();
@@ -287,9 +306,10 @@ void runNoise(const NoiseOptions& o) {
          fmt(kMaxCoordinate) + " (float precision)");
   if (o.threads < 0 || o.threads > 1024) fail("--threads: must lie in [1, 1024], got " + std::to_string(o.threads));
 
-  const gabor::NoiseParams params = effectiveParams(o);
+  const EffectiveSpec spec = effectiveParams(o);
+  const gabor::NoiseParams& params = spec.gabor;
   if (o.printSpec) {
-    std::printf("%s\n", config::toJson(params).dump(2).c_str());
+    std::printf("%s\n", (spec.perlin ? config::toJson(spec.perlinParams) : config::toJson(params)).dump(2).c_str());
     return;
   }
 
@@ -304,7 +324,13 @@ void runNoise(const NoiseOptions& o) {
     fail(e.what());
   }
 
-  const gabor::GaborNoise2D noise(params);
+  // Perlin: the 2D fractal, all octaves (the noise command does not filter either noise).
+  std::unique_ptr<gabor::GaborNoise2D> gaborNoise;
+  std::unique_ptr<gabor::PerlinNoise> perlin;
+  if (spec.perlin) perlin = std::make_unique<gabor::PerlinNoise>(spec.perlinParams);
+  else gaborNoise = std::make_unique<gabor::GaborNoise2D>(params);
+  const double sigma = perlin ? perlin->sigma() : gaborNoise->sigma();
+  const double expectedVariance = perlin ? perlin->variance() : gaborNoise->variance();
   io::Image image(W, H, {"Y"});
   const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
   const auto start = std::chrono::steady_clock::now();
@@ -312,7 +338,10 @@ void runNoise(const NoiseOptions& o) {
   // exactly (oversubscription is the user's choice).
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   tbb::task_arena arena(threads);
-  arena.execute([&] { sampleNoiseImage(noise, W, H, o.scale, ox, oy, image.pixels.data()); });
+  arena.execute([&] {
+    if (perlin) sampleNoiseImage(*perlin, W, H, o.scale, ox, oy, image.pixels.data());
+    else sampleNoiseImage(*gaborNoise, W, H, o.scale, ox, oy, image.pixels.data());
+  });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const SampleMoments moments = sampleMoments(image.pixels.data(), image.pixels.size());
@@ -324,18 +353,23 @@ void runNoise(const NoiseOptions& o) {
       io::writeImage(exrPath, image);
       written.push_back(exrPath);
     }
-    io::writeImage(pngPath, displayImage(image, noise.sigma()));
+    io::writeImage(pngPath, displayImage(image, sigma));
     written.push_back(pngPath);
     if (o.spectrum) {
       const io::Image psd = io::periodogram(image, o.scale);
       io::writeImage(stem + "_spectrum.exr", psd);
       io::writeImage(stem + "_spectrum.png", spectrumDisplay(psd));
-      const gabor::AnalyticSpectrum analytic(params, /*exact=*/true);
+      // Perlin noise has no closed-form spectrum here: its analytic column stays empty.
+      std::unique_ptr<gabor::AnalyticSpectrum> analytic;
+      if (!perlin) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
       std::ostringstream csv;
       csv.precision(9);
       csv << "frequency,measured,analytic,samples\n";
-      for (const io::RadialBin& b : io::radialAverage(psd, o.scale, std::max(1, std::min(W, H) / 2)))
-        csv << b.frequency << ',' << b.meanPsd << ',' << analytic.radial(b.frequency) << ',' << b.samples << '\n';
+      for (const io::RadialBin& b : io::radialAverage(psd, o.scale, std::max(1, std::min(W, H) / 2))) {
+        csv << b.frequency << ',' << b.meanPsd << ',';
+        if (analytic) csv << analytic->radial(b.frequency);
+        csv << ',' << b.samples << '\n';
+      }
       io::writeTextFile(stem + "_spectrum.csv", csv.str());
       for (const char* s : {"_spectrum.exr", "_spectrum.png", "_spectrum.csv"}) written.push_back(stem + s);
     }
@@ -346,8 +380,9 @@ void runNoise(const NoiseOptions& o) {
   if (!o.quiet) {
     std::string files;
     for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
-    std::printf("noise %dx%d in %.3f s (%d threads): mean %.6g, variance %.6g, analytic variance %.6g -> %s\n", W, H,
-                seconds, threads, mean, variance, noise.variance(), files.c_str());
+    // Perlin's is the variance its normalisation gives (docs/NOISE.md), not a closed form.
+    std::printf("noise %dx%d in %.3f s (%d threads): mean %.6g, variance %.6g, %s variance %.6g -> %s\n", W, H,
+                seconds, threads, mean, variance, perlin ? "expected" : "analytic", expectedVariance, files.c_str());
   }
 }
 
@@ -357,7 +392,7 @@ void addNoiseCommand(CLI::App& app) {
   auto o = std::make_shared<NoiseOptions>();
   CLI::App* cmd = app.add_subcommand(
       "noise",
-      "Render a 2D Gabor noise image. Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
+      "Render a 2D Gabor noise image (or, with --type perlin or a Perlin spec, the Perlin comparison noise). Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
       "y = origin.y + (j + 0.5) scale; row j = 0 is the top of the image, so y grows downwards.");
   cmd->add_option("--spec", o->spec, "JSON noise spec (docs/NOISE_FORMAT.md); flags override it");
   auto value = [&](const char* flag, const char* key, const char* help) {
@@ -372,7 +407,7 @@ void addNoiseCommand(CLI::App& app) {
                          "fast mode: C1 window on the kernel envelope");
   cmd->add_flag_function("--stratified,!--no-stratified", [o](std::int64_t n) { o->stratified = n > 0 ? 1 : -1; },
                          "fast mode: stratified impulse positions");
-  value("--type", "type", "anisotropic | isotropic | sector (single-layer specs)");
+  value("--type", "type", "anisotropic | isotropic | sector (single-layer specs) | perlin (a Perlin spec)");
   value("--weight", "weight", "layer weight");
   value("--K", "K", "kernel magnitude");
   value("--a", "a", "kernel bandwidth (1/units)");
@@ -381,6 +416,11 @@ void addNoiseCommand(CLI::App& app) {
   value("--omega0", "omega0", "orientation (radians); the minimum for a sector");
   value("--omega0-max", "omega0_max", "sector: maximum orientation");
   value("--impulses", "impulses", "expected impulses per kernel area");
+  value("--frequency", "frequency", "Perlin: lattice cells per unit of the first octave");
+  value("--octaves", "octaves", "Perlin: octaves of the fractal sum, 1..32");
+  value("--lacunarity", "lacunarity", "Perlin: frequency ratio of successive octaves, (1, 16]");
+  value("--gain", "gain", "Perlin: amplitude ratio of successive octaves, (0, 1)");
+  value("--fractal", "fractal", "Perlin: fbm | turbulence");
   cmd->add_option("--size", o->size, "N or WxH pixels")->capture_default_str();
   cmd->add_option("--scale", o->scale, "units per pixel")->capture_default_str();
   cmd->add_option("--origin", o->origin, "x,y of the image's top-left corner (units)")->capture_default_str();

@@ -1,5 +1,6 @@
 #include "app/noise_image.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
@@ -66,6 +67,15 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
         for (int j = j0; j < j1; ++j)
           for (int i = i0; i < i1; ++i, ++k) out[std::size_t(j) * W + i] = vs[k];
       }
+  });
+}
+
+void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const tbb::blocked_range<int>& rows) {
+    for (int j = rows.begin(); j != rows.end(); ++j) {
+      const float y = float(oy + (j + 0.5) * scale);
+      for (int i = 0; i < W; ++i) out[std::size_t(j) * W + i] = noise.evaluate(float(ox + (i + 0.5) * scale), y);
+    }
   });
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "noise/gabor_noise2d.h"
+#include "noise/perlin_noise.h"
 
 namespace gt::app {
 
@@ -13,6 +14,9 @@ namespace gt::app {
 // arena, so the result does not depend on the thread count.
 void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                       float* out);
+
+// The same sampling of a Perlin noise's 2D fractal (all octaves), rows in parallel.
+void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out);
 
 // The same image by GaborNoise2D::rasterize (splatting separable kernels): equal up to
 // float rounding, several times faster; what the design page shows while dragging.

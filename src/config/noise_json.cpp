@@ -114,6 +114,11 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
     if (s == "anisotropic") type = gabor::BandType::Anisotropic;
     else if (s == "isotropic") type = gabor::BandType::Isotropic;
     else if (s == "sector") type = gabor::BandType::Sector;
+    else if (s == "perlin")
+      fail(key("type"), "\"perlin\" is a whole noise spec, not a layer of a Gabor noise: write {\"type\": \"perlin\", "
+                        "...} as the spec itself");
+    else if (topLevel)
+      fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\", got " + got(t));
     else fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\", got " + got(t));
   }
   if (j.contains("weight")) layer.weight = finite(j["weight"], key("weight"));
@@ -204,6 +209,11 @@ std::string pointerToken(const std::string& key) {
 
 gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix, gabor::EvalMode defaultMode) {
   if (!j.is_object()) fail(prefix, "a noise spec must be a JSON object, got " + got(j));
+  // Perlin specs (config/perlin_json.h) are whole noises, which callers taking any noise
+  // dispatch before they call this.
+  if (j.contains("type") && j["type"] == "perlin")
+    fail(prefix + "/type", "\"perlin\" is not a Gabor noise, and only a Gabor spec is accepted here (texture slots "
+                           "and gabortrace noise take Perlin specs)");
   const bool hasLayers = j.contains("layers");
   for (const auto& item : j.items()) {
     const std::string& k = item.key();

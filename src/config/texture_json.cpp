@@ -1,5 +1,7 @@
 #include "config/texture_json.h"
 
+#include "config/perlin_json.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -56,8 +58,13 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
                                                           "prefilter, bump, comment)");
   }
   ProceduralTextureDesc d;
-  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec (docs/NOISE_FORMAT.md)");
-  d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise", kSceneDefaultMode);
+  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec, Gabor or Perlin (docs/NOISE_FORMAT.md)");
+  if (isPerlinSpec(j["noise"])) {
+    d.noise.kind = NoiseKind::Perlin;
+    d.noise.perlin = parsePerlinSpec(j["noise"], at + "/noise");
+  } else {
+    d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise", kSceneDefaultMode);
+  }
   if (j.contains("domain")) {
     const json& v = j["domain"];
     if (v == "surface") d.noise.domain = NoiseDomain::Surface;

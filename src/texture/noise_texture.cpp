@@ -31,6 +31,11 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
   if (!gabor::isFinite(desc_.direction) || gabor::length(desc_.direction) == 0.0f)
     throw gabor::ParamError("/direction", "must be a non-zero finite vector");
   desc_.direction = gabor::normalize(desc_.direction);
+  if (desc_.kind == NoiseKind::Perlin) {
+    perlin_ = std::make_unique<gabor::PerlinNoise>(desc_.perlin);  // solid in either domain
+    referenceVariance_ = perlin_->variance();
+    return;
+  }
   switch (desc_.domain) {
     case NoiseDomain::Surface:
       surface_ = std::make_unique<gabor::SurfaceGaborNoise>(desc_.noise);
@@ -46,7 +51,9 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
   }
 }
 
-double NoiseTexture::variance() const { return surface_ ? surface_->variance() : solid_->variance(); }
+double NoiseTexture::variance() const {
+  return perlin_ ? perlin_->variance() : surface_ ? surface_->variance() : solid_->variance();
+}
 
 double NoiseTexture::sigma() const { return std::sqrt(variance()); }
 
@@ -62,7 +69,15 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
   const float sigma = desc_.filter ? desc_.filterWidth : 0.0f;
 
   const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
-  if (surface_) {
+  if (perlin_) {
+    // pbrt-v4's clamping: fewer octaves for larger footprints; no footprint, all of them.
+    const double octaves = perlin_->octaveCount(fp, sigma);
+    Vec3 g;
+    out.value = perlin_->fractal3(p, octaves, wantGradient ? &g : nullptr);
+    if (wantGradient) out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
+    if (wantRemoved && sigma > 0.0f)
+      out.removedVariance = float(std::max(0.0, referenceVariance_ - perlin_->clampedVariance(octaves)));
+  } else if (surface_) {
     if (wantGradient) {
       // One pass: the value and the gradient of the same (filtered) kernels.
       const gabor::SurfaceValueGrad vg = surface_->evaluateGrad(q, sigma > 0.0f ? &fp : nullptr, sigma);

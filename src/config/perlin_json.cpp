@@ -1,0 +1,112 @@
+#include "config/perlin_json.h"
+
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace gt::config {
+namespace {
+
+using nlohmann::json;
+
+const char* const kPerlinKeys[] = {"type", "seed", "frequency", "octaves", "lacunarity", "gain", "fractal", "comment"};
+
+std::string keyList() {
+  std::string s;
+  for (const char* k : kPerlinKeys) s += (s.empty() ? "" : ", ") + std::string(k);
+  return s;
+}
+
+[[noreturn]] void fail(const std::string& pointer, const std::string& what) {
+  throw ConfigError(pointer, (pointer.empty() ? std::string("(root)") : pointer) + ": " + what);
+}
+
+std::string got(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+// A finite number that fits a 32-bit float (range checks are gabor::validate's).
+float number(const json& v, const std::string& at) {
+  if (!v.is_number() || !std::isfinite(v.get<double>())) fail(at, "must be a finite number, got " + got(v));
+  const double d = v.get<double>();
+  if (std::fabs(d) > double(FLT_MAX)) fail(at, "out of range for a 32-bit float, got " + got(v));
+  if (d != 0.0 && float(d) == 0.0f) fail(at, "too small for a 32-bit float, got " + got(v));
+  return float(d);
+}
+
+std::string shortestDecimal(float f) {
+  char buf[40];
+  for (int precision = 6; precision <= 9; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, double(f));
+    if (std::strtof(buf, nullptr) == f) break;
+  }
+  return buf;
+}
+double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullptr); }
+
+}  // namespace
+
+bool isPerlinSpec(const json& spec) {
+  return spec.is_object() && spec.contains("type") && spec["type"].is_string() && spec["type"] == "perlin";
+}
+
+gabor::PerlinParams parsePerlinSpec(const json& j, const std::string& prefix) {
+  if (!isPerlinSpec(j)) fail(prefix + "/type", "a Perlin spec needs \"type\": \"perlin\"");
+  for (const auto& item : j.items()) {
+    bool known = false;
+    for (const char* k : kPerlinKeys) known = known || item.key() == k;
+    if (!known)
+      fail(prefix + "/" + pointerToken(item.key()), "unknown key (a perlin spec has: " + keyList() + ")");
+  }
+  if (j.contains("comment") && !j["comment"].is_string())
+    fail(prefix + "/comment", "must be a string, got " + got(j["comment"]));
+
+  gabor::PerlinParams p;
+  if (j.contains("seed")) {
+    const json& v = j["seed"];
+    const bool integer = v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+    if (!integer || v.get<uint64_t>() > 0xFFFFFFFFull)
+      fail(prefix + "/seed", "must be an integer in [0, 4294967295], got " + got(v));
+    p.seed = uint32_t(v.get<uint64_t>());
+  }
+  if (j.contains("octaves")) {
+    const json& v = j["octaves"];
+    const std::string range = "[1, " + std::to_string(gabor::kMaxPerlinOctaves) + "]";
+    if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > gabor::kMaxPerlinOctaves ||
+        (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(gabor::kMaxPerlinOctaves)))
+      fail(prefix + "/octaves", "must be an integer in " + range + ", got " + got(v));
+    p.octaves = int(v.get<int64_t>());
+  }
+  if (j.contains("frequency")) p.frequency = number(j["frequency"], prefix + "/frequency");
+  if (j.contains("lacunarity")) p.lacunarity = number(j["lacunarity"], prefix + "/lacunarity");
+  if (j.contains("gain")) p.gain = number(j["gain"], prefix + "/gain");
+  if (j.contains("fractal")) {
+    const json& v = j["fractal"];
+    if (v == "fbm") p.fractal = gabor::PerlinFractal::Fbm;
+    else if (v == "turbulence") p.fractal = gabor::PerlinFractal::Turbulence;
+    else fail(prefix + "/fractal", "must be \"fbm\" or \"turbulence\", got " + got(v));
+  }
+  try {
+    gabor::validate(p);
+  } catch (const gabor::ParamError& e) {
+    fail(prefix + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  }
+  return p;
+}
+
+json toJson(const gabor::PerlinParams& p) {
+  json j;
+  j["type"] = "perlin";
+  j["seed"] = p.seed;
+  j["frequency"] = asDouble(p.frequency);
+  j["octaves"] = p.octaves;
+  j["lacunarity"] = asDouble(p.lacunarity);
+  j["gain"] = asDouble(p.gain);
+  j["fractal"] = gabor::toString(p.fractal);
+  return j;
+}
+
+}  // namespace gt::config

@@ -1,0 +1,24 @@
+// Perlin noise specs ({"type": "perlin", ...}, docs/NOISE_FORMAT.md) as strict JSON <->
+// gabor::PerlinParams. Same rules and messages as the Gabor specs of noise_json.h:
+// unknown keys, wrong types and impossible values are ConfigErrors naming the JSON
+// pointer ("<pointer>: <what is wrong>") under the caller's prefix.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "config/noise_json.h"
+#include "noise/perlin_noise.h"
+
+namespace gt::config {
+
+// True for an object whose "type" is "perlin": the spec is a Perlin noise, not a Gabor one.
+bool isPerlinSpec(const nlohmann::json& spec);
+
+// Parses and validates (gabor::validate) a Perlin spec.
+gabor::PerlinParams parsePerlinSpec(const nlohmann::json& spec, const std::string& pointerPrefix = "");
+
+// Canonical form: every key; parsePerlinSpec(toJson(p)) == p.
+nlohmann::json toJson(const gabor::PerlinParams& params);
+
+}  // namespace gt::config
