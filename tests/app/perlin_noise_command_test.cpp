@@ -1,0 +1,118 @@
+// `gabortrace noise` with a Perlin spec: the binary is run as a user would run it.
+#include <gtest/gtest.h>
+
+#include "test_env.h"
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "../imageio/test_dir.h"
+#include "imageio/image.h"
+#include "noise/perlin_noise.h"
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result gabortrace(const gt::test::ScratchDir& dir, const std::string& args) {
+  const char* bin = testEnv("GABORTRACE_BIN");
+  if (!bin) throw std::runtime_error("GABORTRACE_BIN is not set");
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string("'") + bin + "' noise " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+}  // namespace
+
+TEST(PerlinNoiseCommand, SpecWritesTheDocumentedImage) {
+  gt::test::ScratchDir dir;
+  const std::string spec = dir.file("perlin.json");
+  std::ofstream(spec) << R"({"type": "perlin", "seed": 3, "octaves": 4, "frequency": 0.05, "gain": 0.6})";
+  const Result r = gabortrace(dir, "--spec '" + spec + "' --size 128x96 --scale 1.5 --origin 4,-2 -o '" +
+                                       dir.file("p.exr") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("128x96"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("expected variance 1"), std::string::npos) << r.out;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"p.exr", "p.png", "perlin.json"}));
+  const gt::io::Image img = gt::io::readImage(dir.file("p.exr"));
+  ASSERT_EQ(img.width, 128);
+  ASSERT_EQ(img.height, 96);
+  gabor::PerlinParams p;
+  p.seed = 3, p.octaves = 4, p.frequency = 0.05f, p.gain = 0.6f;
+  const gabor::PerlinNoise noise(p);
+  // Pixel centres as for Gabor: x = origin.x + (i + 0.5) scale, row 0 on top.
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 128; ++x)
+      ASSERT_EQ(img.at(x, y, 0), noise.evaluate(float(4 + (x + 0.5) * 1.5), float(-2 + (y + 0.5) * 1.5))) << x << "," << y;
+  EXPECT_EQ(gt::io::readImage(dir.file("p.png")).width, 128);
+}
+
+TEST(PerlinNoiseCommand, FlagsSetThePerlinParametersAndSpectrumHasNoAnalyticColumn) {
+  gt::test::ScratchDir dir;
+  const Result printed =
+      gabortrace(dir, "--type perlin --octaves 3 --lacunarity 2.5 --gain 0.4 --frequency 0.1 --fractal turbulence "
+                      "--seed 9 --print-spec");
+  ASSERT_EQ(printed.code, 0) << printed.err;
+  for (const char* s : {"\"octaves\": 3", "\"lacunarity\": 2.5", "\"gain\": 0.4", "\"frequency\": 0.1",
+                        "\"fractal\": \"turbulence\"", "\"seed\": 9", "\"type\": \"perlin\""})
+    EXPECT_NE(printed.out.find(s), std::string::npos) << s << " in " << printed.out;
+  EXPECT_TRUE(dir.entries().empty());
+
+  const Result r = gabortrace(dir, "--type perlin --size 64 --spectrum --quiet -o '" + dir.file("s.png") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"s.png", "s_spectrum.csv", "s_spectrum.exr", "s_spectrum.png"}));
+  const std::string csv = slurp(dir.file("s_spectrum.csv"));
+  EXPECT_EQ(csv.rfind("frequency,measured,analytic,samples\n", 0), 0u);
+  const std::string firstRow = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  EXPECT_NE(firstRow.find(",,"), std::string::npos) << firstRow;  // no closed-form spectrum for Perlin
+}
+
+TEST(PerlinNoiseCommand, ImpossibleParametersFailNamingFlagOrPointerAndWriteNothing) {
+  gt::test::ScratchDir dir;
+  const std::string spec = dir.file("bad.json");
+  std::ofstream(spec) << "{\n  \"type\": \"perlin\",\n  \"octaves\": -1\n}\n";
+  const Result file = gabortrace(dir, "--spec '" + spec + "' -o '" + dir.file("o.exr") + "'");
+  EXPECT_NE(file.code, 0);
+  EXPECT_NE(file.err.find(spec + ": /octaves: must be an integer in [1, 32]"), std::string::npos) << file.err;
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"bad.json"});
+
+  const std::string out = " -o '" + dir.file("o.exr") + "'";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--type perlin --octaves 0", "--octaves: must be an integer"},
+      {"--type perlin --octaves 2.5", "--octaves: must be an integer"},
+      {"--type perlin --lacunarity 1", "--lacunarity: must be a number in (1, 16]"},
+      {"--type perlin --gain 1.5", "--gain: must be a number strictly between 0 and 1"},
+      {"--type perlin --frequency nan", "--frequency: must be a finite number"},
+      {"--type perlin --frequency -2", "--frequency: must be a positive finite number"},
+      {"--type perlin --fractal ridged", "--fractal: must be \"fbm\" or \"turbulence\""},
+      {"--type perlin --mode fast", "--mode: unknown key (a perlin spec has"},
+      {"--type perlin --K 2", "--K: unknown key"},
+      {"--type voronoi", "--type: must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\""},
+      {"--octaves 3", "--octaves: unknown key (a noise spec has"},  // a Gabor spec has no octaves
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = gabortrace(dir, args + out);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"bad.json"});
+}
