@@ -36,9 +36,10 @@ inline void cell(float x, int& i, float& f) {
   const double fl = std::floor(double(x));
   f = float(double(x) - fl);
   if (f >= 1.0f) f = 0.99999994f;  // x - floor(x) rounded up to 1 for tiny negative x
-  double m = std::fmod(fl, 256.0);
-  if (m < 0.0) m += 256.0;
-  i = int(m) & 255;
+  // fmod is slow: only coordinates beyond int64 need it (two's complement & 255 is the
+  // positive remainder for negative cells too).
+  const int64_t k = std::fabs(fl) < 9e18 ? int64_t(fl) : int64_t(std::fmod(fl, 256.0));
+  i = int(k & 255);
 }
 
 // Value and gradient of one lerp stage: lerp(t, a, b) = a + t (b - a) keeps a exactly at
@@ -48,11 +49,14 @@ struct VG {
   float v;
   float g[3];
 };
+template <bool kGrad>
 inline VG lerp(float t, float dt, int axis, const VG& a, const VG& b) {
   VG r;
   r.v = a.v + t * (b.v - a.v);
-  for (int k = 0; k < 3; ++k) r.g[k] = a.g[k] + t * (b.g[k] - a.g[k]);
-  r.g[axis] += dt * (b.v - a.v);
+  if (kGrad) {
+    for (int k = 0; k < 3; ++k) r.g[k] = a.g[k] + t * (b.g[k] - a.g[k]);
+    r.g[axis] += dt * (b.v - a.v);
+  }
   return r;
 }
 
@@ -95,7 +99,8 @@ PerlinLattice::PerlinLattice(uint32_t seed) {
   for (int i = 0; i < 256; ++i) perm_[std::size_t(256 + i)] = perm_[std::size_t(i)];
 }
 
-float PerlinLattice::noise3(Vec3 p, Vec3* gradient) const {
+template <bool kGrad>
+float PerlinLattice::noise3Impl(Vec3 p, Vec3* gradient) const {
   if (!isFinite(p)) {
     if (gradient) *gradient = {};
     return 0.0f;
@@ -115,17 +120,22 @@ float PerlinLattice::noise3(Vec3 p, Vec3* gradient) const {
   };
   const float u = fade(fx), v = fade(fy), w = fade(fz);
   const float du = fadeDerivative(fx), dv = fadeDerivative(fy), dw = fadeDerivative(fz);
-  const VG x00 = lerp(u, du, 0, corner(0, 0, 0), corner(1, 0, 0));
-  const VG x10 = lerp(u, du, 0, corner(0, 1, 0), corner(1, 1, 0));
-  const VG x01 = lerp(u, du, 0, corner(0, 0, 1), corner(1, 0, 1));
-  const VG x11 = lerp(u, du, 0, corner(0, 1, 1), corner(1, 1, 1));
-  const VG y0 = lerp(v, dv, 1, x00, x10), y1 = lerp(v, dv, 1, x01, x11);
-  const VG r = lerp(w, dw, 2, y0, y1);
+  const VG x00 = lerp<kGrad>(u, du, 0, corner(0, 0, 0), corner(1, 0, 0));
+  const VG x10 = lerp<kGrad>(u, du, 0, corner(0, 1, 0), corner(1, 1, 0));
+  const VG x01 = lerp<kGrad>(u, du, 0, corner(0, 0, 1), corner(1, 0, 1));
+  const VG x11 = lerp<kGrad>(u, du, 0, corner(0, 1, 1), corner(1, 1, 1));
+  const VG y0 = lerp<kGrad>(v, dv, 1, x00, x10), y1 = lerp<kGrad>(v, dv, 1, x01, x11);
+  const VG r = lerp<kGrad>(w, dw, 2, y0, y1);
   if (gradient) *gradient = {r.g[0], r.g[1], r.g[2]};
   return r.v;
 }
 
-float PerlinLattice::noise2(float x, float y, float* gx, float* gy) const {
+float PerlinLattice::noise3(Vec3 p, Vec3* gradient) const {
+  return gradient ? noise3Impl<true>(p, gradient) : noise3Impl<false>(p, nullptr);
+}
+
+template <bool kGrad>
+float PerlinLattice::noise2Impl(float x, float y, float* gx, float* gy) const {
   if (!std::isfinite(x) || !std::isfinite(y)) {
     if (gx) *gx = 0.0f;
     if (gy) *gy = 0.0f;
@@ -145,12 +155,16 @@ float PerlinLattice::noise2(float x, float y, float* gx, float* gy) const {
   };
   const float u = fade(fx), v = fade(fy);
   const float du = fadeDerivative(fx), dv = fadeDerivative(fy);
-  const VG x0 = lerp(u, du, 0, corner(0, 0), corner(1, 0));
-  const VG x1 = lerp(u, du, 0, corner(0, 1), corner(1, 1));
-  const VG r = lerp(v, dv, 1, x0, x1);
+  const VG x0 = lerp<kGrad>(u, du, 0, corner(0, 0), corner(1, 0));
+  const VG x1 = lerp<kGrad>(u, du, 0, corner(0, 1), corner(1, 1));
+  const VG r = lerp<kGrad>(v, dv, 1, x0, x1);
   if (gx) *gx = r.g[0];
   if (gy) *gy = r.g[1];
   return r.v;
+}
+
+float PerlinLattice::noise2(float x, float y, float* gx, float* gy) const {
+  return gx || gy ? noise2Impl<true>(x, y, gx, gy) : noise2Impl<false>(x, y, nullptr, nullptr);
 }
 
 PerlinNoise::PerlinNoise(const PerlinParams& params) : params_(params) {

@@ -62,6 +62,10 @@ class PerlinLattice {
   float noise2(float x, float y, float* gx = nullptr, float* gy = nullptr) const;
 
  private:
+  template <bool kGrad>
+  float noise3Impl(Vec3 p, Vec3* gradient) const;
+  template <bool kGrad>
+  float noise2Impl(float x, float y, float* gx, float* gy) const;
   std::array<uint8_t, 512> perm_{};  // the permutation, doubled so P[i + j] needs no wrap
 };
 
