@@ -1,5 +1,5 @@
-// `gabortrace noise`: renders a 2D Gabor noise (or the Perlin comparison noise) to
-// EXR/PNG, optionally with its measured and (Gabor) analytic power spectrum. Parameters come from a JSON spec (docs/NOISE_FORMAT.md)
+// `gabortrace noise`: renders a 2D Gabor noise (or a comparison noise: Perlin, sparse
+// convolution) to EXR/PNG, optionally with its measured and analytic power spectrum. Parameters come from a JSON spec (docs/NOISE_FORMAT.md)
 // overridden by flags; the flags are merged into the spec's JSON so that one parser
 // (gt::config) validates both and reports errors alike.
 #include <CLI/CLI.hpp>
@@ -21,12 +21,13 @@
 #include "app/commands.h"
 #include "app/noise_image.h"
 #include "config/noise_json.h"
-#include "config/perlin_json.h"
+#include "config/comparison_noise_json.h"
 #include "imageio/atomic_file.h"
 #include "imageio/image.h"
 #include "imageio/periodogram.h"
 #include "noise/gabor_noise2d.h"
 #include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 #include "noise/spectrum.h"
 
 namespace gt::app {
@@ -57,7 +58,9 @@ const std::map<std::string, std::string>& flagOfKey() {
       {"omega0", "--omega0"}, {"omega0_max", "--omega0-max"},
       // Perlin specs (top-level keys).
       {"frequency", "--frequency"}, {"octaves", "--octaves"}, {"lacunarity", "--lacunarity"}, {"gain", "--gain"},
-      {"fractal", "--fractal"}};
+      {"fractal", "--fractal"},
+      // Sparse convolution specs (--impulses is shared with Gabor layers).
+      {"radius", "--radius"}};
   return m;
 }
 const char* const kLayerFlagKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "F0_max", "omega0", "omega0_max"};
@@ -136,7 +139,7 @@ json mergeFlags(const NoiseOptions& o, json spec) {
   if (given("cutoff")) spec["cutoff"] = numberJson(flag("cutoff"), value("cutoff"));
   if (o.window) spec["window"] = o.window > 0;
   if (o.stratified) spec["stratified"] = o.stratified > 0;
-  for (const char* k : {"frequency", "octaves", "lacunarity", "gain"})
+  for (const char* k : {"frequency", "octaves", "lacunarity", "gain", "radius"})
     if (given(k)) spec[k] = numberJson(flag(k), value(k));
   if (given("fractal")) spec["fractal"] = value("fractal");
 
@@ -222,11 +225,13 @@ std::string flagForPointer(const NoiseOptions& o, const std::string& pointer, bo
   return flags;
 }
 
-// The spec after flags: a Gabor noise, or a Perlin one ("type": "perlin").
+// The spec after flags: a Gabor noise, a Perlin one ("type": "perlin") or a sparse
+// convolution one ("type": "sparse_convolution").
 struct EffectiveSpec {
-  bool perlin = false;
+  bool perlin = false, sparse = false;
   gabor::NoiseParams gabor;
   gabor::PerlinParams perlinParams;
+  gabor::SparseConvolutionParams sparseParams;
 };
 
 EffectiveSpec effectiveParams(const NoiseOptions& o) {
@@ -251,7 +256,9 @@ EffectiveSpec effectiveParams(const NoiseOptions& o) {
   try {
     EffectiveSpec e;
     e.perlin = config::isPerlinSpec(merged);
+    e.sparse = config::isSparseConvolutionSpec(merged);
     if (e.perlin) e.perlinParams = config::parsePerlinSpec(merged);
+    else if (e.sparse) e.sparseParams = config::parseSparseConvolutionSpec(merged);
     else e.gabor = config::parseNoiseSpec(merged);
     return e;
   } catch (const config::ConfigError& e) {
@@ -309,7 +316,10 @@ void runNoise(const NoiseOptions& o) {
   const EffectiveSpec spec = effectiveParams(o);
   const gabor::NoiseParams& params = spec.gabor;
   if (o.printSpec) {
-    std::printf("%s\n", (spec.perlin ? config::toJson(spec.perlinParams) : config::toJson(params)).dump(2).c_str());
+    const json printed = spec.perlin   ? config::toJson(spec.perlinParams)
+                         : spec.sparse ? config::toJson(spec.sparseParams)
+                                       : config::toJson(params);
+    std::printf("%s\n", printed.dump(2).c_str());
     return;
   }
 
@@ -327,10 +337,12 @@ void runNoise(const NoiseOptions& o) {
   // Perlin: the 2D fractal, all octaves (the noise command does not filter either noise).
   std::unique_ptr<gabor::GaborNoise2D> gaborNoise;
   std::unique_ptr<gabor::PerlinNoise> perlin;
+  std::unique_ptr<gabor::SparseConvolutionNoise> sparse;
   if (spec.perlin) perlin = std::make_unique<gabor::PerlinNoise>(spec.perlinParams);
+  else if (spec.sparse) sparse = std::make_unique<gabor::SparseConvolutionNoise>(spec.sparseParams);
   else gaborNoise = std::make_unique<gabor::GaborNoise2D>(params);
-  const double sigma = perlin ? perlin->sigma() : gaborNoise->sigma();
-  const double expectedVariance = perlin ? perlin->variance() : gaborNoise->variance();
+  const double sigma = perlin ? perlin->sigma() : sparse ? sparse->sigma() : gaborNoise->sigma();
+  const double expectedVariance = perlin ? perlin->variance() : sparse ? sparse->variance() : gaborNoise->variance();
   io::Image image(W, H, {"Y"});
   const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
   const auto start = std::chrono::steady_clock::now();
@@ -340,6 +352,7 @@ void runNoise(const NoiseOptions& o) {
   tbb::task_arena arena(threads);
   arena.execute([&] {
     if (perlin) sampleNoiseImage(*perlin, W, H, o.scale, ox, oy, image.pixels.data());
+    else if (sparse) sampleNoiseImage(*sparse, W, H, o.scale, ox, oy, image.pixels.data());
     else sampleNoiseImage(*gaborNoise, W, H, o.scale, ox, oy, image.pixels.data());
   });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -361,13 +374,14 @@ void runNoise(const NoiseOptions& o) {
       io::writeImage(stem + "_spectrum.png", spectrumDisplay(psd));
       // Perlin noise has no closed-form spectrum here: its analytic column stays empty.
       std::unique_ptr<gabor::AnalyticSpectrum> analytic;
-      if (!perlin) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
+      if (!perlin && !sparse) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
       std::ostringstream csv;
       csv.precision(9);
       csv << "frequency,measured,analytic,samples\n";
       for (const io::RadialBin& b : io::radialAverage(psd, o.scale, std::max(1, std::min(W, H) / 2))) {
         csv << b.frequency << ',' << b.meanPsd << ',';
         if (analytic) csv << analytic->radial(b.frequency);
+        if (sparse) csv << sparse->spectrum2D(b.frequency);  // radially symmetric: S(f) itself
         csv << ',' << b.samples << '\n';
       }
       io::writeTextFile(stem + "_spectrum.csv", csv.str());
@@ -392,7 +406,7 @@ void addNoiseCommand(CLI::App& app) {
   auto o = std::make_shared<NoiseOptions>();
   CLI::App* cmd = app.add_subcommand(
       "noise",
-      "Render a 2D Gabor noise image (or, with --type perlin or a Perlin spec, the Perlin comparison noise). Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
+      "Render a 2D Gabor noise image (or, with --type perlin / sparse_convolution or such a spec, a comparison noise). Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
       "y = origin.y + (j + 0.5) scale; row j = 0 is the top of the image, so y grows downwards.");
   cmd->add_option("--spec", o->spec, "JSON noise spec (docs/NOISE_FORMAT.md); flags override it");
   auto value = [&](const char* flag, const char* key, const char* help) {
@@ -407,7 +421,8 @@ void addNoiseCommand(CLI::App& app) {
                          "fast mode: C1 window on the kernel envelope");
   cmd->add_flag_function("--stratified,!--no-stratified", [o](std::int64_t n) { o->stratified = n > 0 ? 1 : -1; },
                          "fast mode: stratified impulse positions");
-  value("--type", "type", "anisotropic | isotropic | sector (single-layer specs) | perlin (a Perlin spec)");
+  value("--type", "type",
+        "anisotropic | isotropic | sector (single-layer specs) | perlin | sparse_convolution (comparison noises)");
   value("--weight", "weight", "layer weight");
   value("--K", "K", "kernel magnitude");
   value("--a", "a", "kernel bandwidth (1/units)");
@@ -415,7 +430,8 @@ void addNoiseCommand(CLI::App& app) {
   value("--F0-max", "F0_max", "sector: maximum frequency");
   value("--omega0", "omega0", "orientation (radians); the minimum for a sector");
   value("--omega0-max", "omega0_max", "sector: maximum orientation");
-  value("--impulses", "impulses", "expected impulses per kernel area");
+  value("--impulses", "impulses", "expected impulses per kernel area (Gabor layers, sparse convolution)");
+  value("--radius", "radius", "sparse convolution: kernel radius (units)");
   value("--frequency", "frequency", "Perlin: lattice cells per unit of the first octave");
   value("--octaves", "octaves", "Perlin: octaves of the fractal sum, 1..32");
   value("--lacunarity", "lacunarity", "Perlin: frequency ratio of successive octaves, (1, 16]");

@@ -70,13 +70,27 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
   });
 }
 
-void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out) {
+namespace {
+// Rows in parallel; every pixel is a single-point evaluation, so the image does not
+// depend on the thread count.
+template <typename Noise>
+void sampleRows(const Noise& noise, int W, int H, double scale, double ox, double oy, float* out) {
   tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j) {
       const float y = float(oy + (j + 0.5) * scale);
       for (int i = 0; i < W; ++i) out[std::size_t(j) * W + i] = noise.evaluate(float(ox + (i + 0.5) * scale), y);
     }
   });
+}
+}  // namespace
+
+void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out) {
+  sampleRows(noise, W, H, scale, ox, oy, out);
+}
+
+void sampleNoiseImage(const gabor::SparseConvolutionNoise& noise, int W, int H, double scale, double ox, double oy,
+                      float* out) {
+  sampleRows(noise, W, H, scale, ox, oy, out);
 }
 
 void rasterizeNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,

@@ -5,6 +5,7 @@
 
 #include "noise/gabor_noise2d.h"
 #include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 
 namespace gt::app {
 
@@ -17,6 +18,9 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
 
 // The same sampling of a Perlin noise's 2D fractal (all octaves), rows in parallel.
 void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out);
+// And of a sparse convolution noise's 2D noise.
+void sampleNoiseImage(const gabor::SparseConvolutionNoise& noise, int W, int H, double scale, double ox, double oy,
+                      float* out);
 
 // The same image by GaborNoise2D::rasterize (splatting separable kernels): equal up to
 // float rounding, several times faster; what the design page shows while dragging.

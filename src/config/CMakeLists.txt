@@ -1,7 +1,7 @@
 # JSON descriptions (nlohmann-json): noise specs and procedural texture slots.
 add_library(gt_config STATIC
   noise_json.cpp
-  perlin_json.cpp
+  comparison_noise_json.cpp
   texture_json.cpp
 )
 target_include_directories(gt_config PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -114,11 +114,12 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
     if (s == "anisotropic") type = gabor::BandType::Anisotropic;
     else if (s == "isotropic") type = gabor::BandType::Isotropic;
     else if (s == "sector") type = gabor::BandType::Sector;
-    else if (s == "perlin")
-      fail(key("type"), "\"perlin\" is a whole noise spec, not a layer of a Gabor noise: write {\"type\": \"perlin\", "
-                        "...} as the spec itself");
+    else if (s == "perlin" || s == "sparse_convolution")
+      fail(key("type"), got(t) + " is a whole noise spec, not a layer of a Gabor noise: write {\"type\": " + got(t) +
+                            ", ...} as the spec itself");
     else if (topLevel)
-      fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\", got " + got(t));
+      fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\" or "
+                        "\"sparse_convolution\", got " + got(t));
     else fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\", got " + got(t));
   }
   if (j.contains("weight")) layer.weight = finite(j["weight"], key("weight"));
@@ -209,11 +210,11 @@ std::string pointerToken(const std::string& key) {
 
 gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix, gabor::EvalMode defaultMode) {
   if (!j.is_object()) fail(prefix, "a noise spec must be a JSON object, got " + got(j));
-  // Perlin specs (config/perlin_json.h) are whole noises, which callers taking any noise
+  // Perlin specs (config/comparison_noise_json.h) are whole noises, which callers taking any noise
   // dispatch before they call this.
-  if (j.contains("type") && j["type"] == "perlin")
-    fail(prefix + "/type", "\"perlin\" is not a Gabor noise, and only a Gabor spec is accepted here (texture slots "
-                           "and gabortrace noise take Perlin specs)");
+  if (j.contains("type") && (j["type"] == "perlin" || j["type"] == "sparse_convolution"))
+    fail(prefix + "/type", got(j["type"]) + " is not a Gabor noise, and only a Gabor spec is accepted here (texture "
+                           "slots and gabortrace noise take the comparison noises)");
   const bool hasLayers = j.contains("layers");
   for (const auto& item : j.items()) {
     const std::string& k = item.key();

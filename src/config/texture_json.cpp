@@ -1,6 +1,6 @@
 #include "config/texture_json.h"
 
-#include "config/perlin_json.h"
+#include "config/comparison_noise_json.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -58,10 +58,13 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
                                                           "prefilter, bump, comment)");
   }
   ProceduralTextureDesc d;
-  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec, Gabor or Perlin (docs/NOISE_FORMAT.md)");
+  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec: Gabor, Perlin or sparse convolution (docs/NOISE_FORMAT.md)");
   if (isPerlinSpec(j["noise"])) {
     d.noise.kind = NoiseKind::Perlin;
     d.noise.perlin = parsePerlinSpec(j["noise"], at + "/noise");
+  } else if (isSparseConvolutionSpec(j["noise"])) {
+    d.noise.kind = NoiseKind::SparseConvolution;
+    d.noise.sparse = parseSparseConvolutionSpec(j["noise"], at + "/noise");
   } else {
     d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise", kSceneDefaultMode);
   }

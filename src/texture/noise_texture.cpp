@@ -36,6 +36,11 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
     referenceVariance_ = perlin_->variance();
     return;
   }
+  if (desc_.kind == NoiseKind::SparseConvolution) {
+    sparse_ = std::make_unique<gabor::SparseConvolutionNoise>(desc_.sparse);  // solid in either domain
+    referenceVariance_ = sparse_->variance();
+    return;
+  }
   switch (desc_.domain) {
     case NoiseDomain::Surface:
       surface_ = std::make_unique<gabor::SurfaceGaborNoise>(desc_.noise);
@@ -52,7 +57,9 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
 }
 
 double NoiseTexture::variance() const {
-  return perlin_ ? perlin_->variance() : surface_ ? surface_->variance() : solid_->variance();
+  if (perlin_) return perlin_->variance();
+  if (sparse_) return sparse_->variance();
+  return surface_ ? surface_->variance() : solid_->variance();
 }
 
 double NoiseTexture::sigma() const { return std::sqrt(variance()); }
@@ -77,6 +84,12 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
     if (wantGradient) out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
     if (wantRemoved && sigma > 0.0f)
       out.removedVariance = float(std::max(0.0, referenceVariance_ - perlin_->clampedVariance(octaves)));
+  } else if (sparse_) {
+    const float w = sparse_->fadeWeight(fp, sigma);
+    Vec3 g;
+    out.value = sparse_->evaluateFiltered(p, fp, sigma, wantGradient ? &g : nullptr);
+    if (wantGradient) out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
+    if (wantRemoved && sigma > 0.0f) out.removedVariance = float(referenceVariance_ * (1.0 - double(w) * w));
   } else if (surface_) {
     if (wantGradient) {
       // One pass: the value and the gradient of the same (filtered) kernels.

@@ -1,5 +1,5 @@
-// A noise placed on surfaces: which noise (Gabor: setup-free surface or solid; or the
-// Perlin comparison noise, always solid), in
+// A noise placed on surfaces: which noise (Gabor: setup-free surface or solid; or a
+// comparison noise, Perlin or sparse convolution, always solid), in
 // which space (world, or object so it moves with the object), at what scale, oriented by
 // which direction field, filtered or not (Sec. 5.2). Renderers hand it a ShadingPoint
 // and get the noise value, the variance the filter removed (for colour-map
@@ -10,6 +10,7 @@
 #include "noise/gabor_noise3d.h"
 #include "noise/params.h"
 #include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 #include "noise/surface_noise.h"
 #include "noise/vec3.h"
 
@@ -55,15 +56,17 @@ enum class DirectionField : uint8_t {
 // Nyquist kept; docs/FILTERING.md measures the choice against other widths.
 constexpr float kDefaultFilterWidth = 0.5f;
 
-// Which noise a texture evaluates. Perlin is the comparison noise of docs/NOISE.md: the
-// 3D fractal at the hit position for either domain, "filtered" by pbrt-v4's octave
-// clamping from the footprint instead of Eq. 20-23.
-enum class NoiseKind : uint8_t { Gabor, Perlin };
+// Which noise a texture evaluates. Perlin and sparse convolution are the comparison
+// noises of docs/NOISE.md, both the 3D noise at the hit position for either domain:
+// Perlin "filtered" by pbrt-v4's octave clamping from the footprint instead of Eq. 20-23,
+// sparse convolution faded to its mean as the footprint outgrows its kernel.
+enum class NoiseKind : uint8_t { Gabor, Perlin, SparseConvolution };
 
 struct NoiseTextureDesc {
   NoiseKind kind = NoiseKind::Gabor;
   gabor::NoiseParams noise;     // kind Gabor
   gabor::PerlinParams perlin;   // kind Perlin
+  gabor::SparseConvolutionParams sparse;  // kind SparseConvolution
   NoiseDomain domain = NoiseDomain::Surface;
   NoiseSpace space = NoiseSpace::World;
   float scale = 1.0f;           // noise coordinates = position * scale
@@ -90,7 +93,8 @@ class NoiseTexture {
   // bump fades out with the noise; solid noise's gradient is the unfiltered 3D one.
   // Perlin: the value, gradient and removed variance of the octave-clamped sum
   // (PerlinNoise::octaveCount of the footprint; filter_width sigma scales it, 0.5 being
-  // pbrt-v4's rule), so its bump fades out with its octaves too.
+  // pbrt-v4's rule), so its bump fades out with its octaves too. Sparse convolution:
+  // value and gradient times the footprint fade, removed variance 1 - fade^2.
   NoiseSample sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const;
 
   double variance() const;  // unfiltered, analytic
@@ -102,6 +106,7 @@ class NoiseTexture {
   std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
   std::unique_ptr<gabor::GaborNoise3D> solid_;
   std::unique_ptr<gabor::PerlinNoise> perlin_;
+  std::unique_ptr<gabor::SparseConvolutionNoise> sparse_;
   double referenceVariance_ = 0.0;  // untruncated: what filtered variances are compared to
   bool solidIsotropic_ = false;     // every solid layer isotropic: the unfiltered slice variance is constant
 };

@@ -1,7 +1,7 @@
 # Runs the gabortrace binary ($GABORTRACE_BIN).
 gt_add_test_suite(gt_app_tests NEEDS_APP
   noise_command_test.cpp
-  perlin_noise_command_test.cpp
+  comparison_noise_command_test.cpp
   study_command_test.cpp
   farm_command_test.cpp
   interrupt_test.cpp

@@ -8,6 +8,7 @@ gt_add_test_suite(gt_noise_tests
   solid_noise_test.cpp
   cached_evaluator_test.cpp
   perlin_noise_test.cpp
+  sparse_convolution_noise_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 

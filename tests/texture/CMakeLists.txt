@@ -1,2 +1,2 @@
-gt_add_test_suite(gt_texture_tests colormap_test.cpp procedural_texture_test.cpp perlin_texture_test.cpp)
+gt_add_test_suite(gt_texture_tests colormap_test.cpp procedural_texture_test.cpp comparison_noise_texture_test.cpp)
 target_link_libraries(gt_texture_tests PRIVATE gt_texture gt_config)

@@ -1,6 +1,7 @@
-// The Perlin comparison noise in texture slots: the 3D fractal at the hit position,
+// The comparison noises in texture slots. Perlin: the 3D fractal at the hit position,
 // octave-clamped by the footprint (pbrt-v4), with the removed variance handed to the
-// colour-map prefiltering and the clamped gradient to bumps.
+// colour-map prefiltering and the clamped gradient to bumps. Sparse convolution: the 3D
+// noise faded by the footprint.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -87,4 +88,27 @@ TEST(PerlinTexture, ColourPrefiltersAndBumpsFadeWithTheOctaves) {
   const Vec3 sharp = tex.bumpedNormal(point(p, 0.0f)), gone = tex.bumpedNormal(point(p, 10.0f));
   EXPECT_LT(sharp.z, 0.99999f);
   EXPECT_EQ(gone.z, 1.0f);
+}
+
+TEST(SparseConvolutionTexture, EvaluatesTheSolidNoiseFadedByTheFootprint) {
+  NoiseTextureDesc d;
+  d.kind = NoiseKind::SparseConvolution;
+  d.sparse.radius = 0.5f;
+  d.scale = 2.0f;
+  const NoiseTexture tex(d);
+  const gabor::SparseConvolutionNoise ref(d.sparse);
+  EXPECT_EQ(tex.variance(), 1.0);
+  const Vec3 p{0.3f, -0.8f, 0.3f};
+  const NoiseSample sharp = tex.sample(point(p, 0.0f), true, true);
+  EXPECT_EQ(sharp.value, ref.evaluate(2.0f * p));
+  EXPECT_EQ(sharp.removedVariance, 0.0f);
+  EXPECT_EQ(sharp.gradient.z, 0.0f);
+  // len = 2 * 0.5 * (0.2 * 2) = 0.4 in noise units, 0.8 r: partly faded.
+  const float w = ref.fadeWeight({{0.4f, 0, 0}, {0, 0.4f, 0}}, kDefaultFilterWidth);
+  ASSERT_GT(w, 0.0f);
+  ASSERT_LT(w, 1.0f);
+  const NoiseSample faded = tex.sample(point(p, 0.2f), true, false);
+  EXPECT_FLOAT_EQ(faded.value, w * ref.evaluate(2.0f * p));
+  EXPECT_NEAR(faded.removedVariance, 1.0 - double(w) * w, 1e-6);
+  EXPECT_EQ(tex.sample(point(p, 5.0f), true, false).removedVariance, 1.0f);
 }

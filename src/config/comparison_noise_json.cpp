@@ -1,4 +1,4 @@
-#include "config/perlin_json.h"
+#include "config/comparison_noise_json.h"
 
 #include <cfloat>
 #include <cmath>
@@ -11,11 +11,17 @@ namespace {
 using nlohmann::json;
 
 const char* const kPerlinKeys[] = {"type", "seed", "frequency", "octaves", "lacunarity", "gain", "fractal", "comment"};
+const char* const kSparseKeys[] = {"type", "seed", "radius", "impulses", "comment"};
 
-std::string keyList() {
+template <std::size_t N>
+std::string keyList(const char* const (&keys)[N]) {
   std::string s;
-  for (const char* k : kPerlinKeys) s += (s.empty() ? "" : ", ") + std::string(k);
+  for (const char* k : keys) s += (s.empty() ? "" : ", ") + std::string(k);
   return s;
+}
+
+bool hasType(const json& spec, const char* type) {
+  return spec.is_object() && spec.contains("type") && spec["type"].is_string() && spec["type"] == type;
 }
 
 [[noreturn]] void fail(const std::string& pointer, const std::string& what) {
@@ -37,6 +43,26 @@ float number(const json& v, const std::string& at) {
   return float(d);
 }
 
+// Unknown keys and a non-string comment.
+template <std::size_t N>
+void checkKeys(const json& j, const std::string& prefix, const char* const (&keys)[N], const char* what) {
+  for (const auto& item : j.items()) {
+    bool known = false;
+    for (const char* k : keys) known = known || item.key() == k;
+    if (!known)
+      fail(prefix + "/" + pointerToken(item.key()),
+           std::string("unknown key (a ") + what + " spec has: " + keyList(keys) + ")");
+  }
+  if (j.contains("comment") && !j["comment"].is_string())
+    fail(prefix + "/comment", "must be a string, got " + got(j["comment"]));
+}
+
+uint32_t seed(const json& v, const std::string& at) {
+  const bool integer = v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+  if (!integer || v.get<uint64_t>() > 0xFFFFFFFFull) fail(at, "must be an integer in [0, 4294967295], got " + got(v));
+  return uint32_t(v.get<uint64_t>());
+}
+
 std::string shortestDecimal(float f) {
   char buf[40];
   for (int precision = 6; precision <= 9; ++precision) {
@@ -49,29 +75,14 @@ double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullpt
 
 }  // namespace
 
-bool isPerlinSpec(const json& spec) {
-  return spec.is_object() && spec.contains("type") && spec["type"].is_string() && spec["type"] == "perlin";
-}
+bool isPerlinSpec(const json& spec) { return hasType(spec, "perlin"); }
+bool isSparseConvolutionSpec(const json& spec) { return hasType(spec, "sparse_convolution"); }
 
 gabor::PerlinParams parsePerlinSpec(const json& j, const std::string& prefix) {
   if (!isPerlinSpec(j)) fail(prefix + "/type", "a Perlin spec needs \"type\": \"perlin\"");
-  for (const auto& item : j.items()) {
-    bool known = false;
-    for (const char* k : kPerlinKeys) known = known || item.key() == k;
-    if (!known)
-      fail(prefix + "/" + pointerToken(item.key()), "unknown key (a perlin spec has: " + keyList() + ")");
-  }
-  if (j.contains("comment") && !j["comment"].is_string())
-    fail(prefix + "/comment", "must be a string, got " + got(j["comment"]));
-
+  checkKeys(j, prefix, kPerlinKeys, "perlin");
   gabor::PerlinParams p;
-  if (j.contains("seed")) {
-    const json& v = j["seed"];
-    const bool integer = v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
-    if (!integer || v.get<uint64_t>() > 0xFFFFFFFFull)
-      fail(prefix + "/seed", "must be an integer in [0, 4294967295], got " + got(v));
-    p.seed = uint32_t(v.get<uint64_t>());
-  }
+  if (j.contains("seed")) p.seed = seed(j["seed"], prefix + "/seed");
   if (j.contains("octaves")) {
     const json& v = j["octaves"];
     const std::string range = "[1, " + std::to_string(gabor::kMaxPerlinOctaves) + "]";
@@ -106,6 +117,31 @@ json toJson(const gabor::PerlinParams& p) {
   j["lacunarity"] = asDouble(p.lacunarity);
   j["gain"] = asDouble(p.gain);
   j["fractal"] = gabor::toString(p.fractal);
+  return j;
+}
+
+gabor::SparseConvolutionParams parseSparseConvolutionSpec(const json& j, const std::string& prefix) {
+  if (!isSparseConvolutionSpec(j))
+    fail(prefix + "/type", "a sparse convolution spec needs \"type\": \"sparse_convolution\"");
+  checkKeys(j, prefix, kSparseKeys, "sparse_convolution");
+  gabor::SparseConvolutionParams p;
+  if (j.contains("seed")) p.seed = seed(j["seed"], prefix + "/seed");
+  if (j.contains("radius")) p.radius = number(j["radius"], prefix + "/radius");
+  if (j.contains("impulses")) p.impulses = number(j["impulses"], prefix + "/impulses");
+  try {
+    gabor::validate(p);
+  } catch (const gabor::ParamError& e) {
+    fail(prefix + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  }
+  return p;
+}
+
+json toJson(const gabor::SparseConvolutionParams& p) {
+  json j;
+  j["type"] = "sparse_convolution";
+  j["seed"] = p.seed;
+  j["radius"] = asDouble(p.radius);
+  j["impulses"] = asDouble(p.impulses);
   return j;
 }
 

@@ -1,5 +1,6 @@
-// Perlin noise specs ({"type": "perlin", ...}, docs/NOISE_FORMAT.md) as strict JSON <->
-// gabor::PerlinParams. Same rules and messages as the Gabor specs of noise_json.h:
+// Specs of the comparison noises (docs/NOISE_FORMAT.md) as strict JSON: Perlin
+// ({"type": "perlin", ...} <-> gabor::PerlinParams) and sparse convolution
+// ({"type": "sparse_convolution", ...} <-> gabor::SparseConvolutionParams). Same rules and messages as the Gabor specs of noise_json.h:
 // unknown keys, wrong types and impossible values are ConfigErrors naming the JSON
 // pointer ("<pointer>: <what is wrong>") under the caller's prefix.
 #pragma once
@@ -9,6 +10,7 @@
 
 #include "config/noise_json.h"
 #include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 
 namespace gt::config {
 
@@ -20,5 +22,11 @@ gabor::PerlinParams parsePerlinSpec(const nlohmann::json& spec, const std::strin
 
 // Canonical form: every key; parsePerlinSpec(toJson(p)) == p.
 nlohmann::json toJson(const gabor::PerlinParams& params);
+
+// The same for sparse convolution noise ("type": "sparse_convolution").
+bool isSparseConvolutionSpec(const nlohmann::json& spec);
+gabor::SparseConvolutionParams parseSparseConvolutionSpec(const nlohmann::json& spec,
+                                                          const std::string& pointerPrefix = "");
+nlohmann::json toJson(const gabor::SparseConvolutionParams& params);
 
 }  // namespace gt::config

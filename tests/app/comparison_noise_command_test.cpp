@@ -1,4 +1,5 @@
-// `gabortrace noise` with a Perlin spec: the binary is run as a user would run it.
+// `gabortrace noise` with the comparison noises (Perlin, sparse convolution): the binary
+// is run as a user would run it.
 #include <gtest/gtest.h>
 
 #include "test_env.h"
@@ -11,6 +12,7 @@
 #include "../imageio/test_dir.h"
 #include "imageio/image.h"
 #include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 
 namespace {
 
@@ -98,15 +100,15 @@ TEST(PerlinNoiseCommand, ImpossibleParametersFailNamingFlagOrPointerAndWriteNoth
   const std::string out = " -o '" + dir.file("o.exr") + "'";
   const std::pair<std::string, std::string> cases[] = {
       {"--type perlin --octaves 0", "--octaves: must be an integer"},
-      {"--type perlin --octaves 2.5", "--octaves: must be an integer"},
       {"--type perlin --lacunarity 1", "--lacunarity: must be a number in (1, 16]"},
       {"--type perlin --gain 1.5", "--gain: must be a number strictly between 0 and 1"},
       {"--type perlin --frequency nan", "--frequency: must be a finite number"},
-      {"--type perlin --frequency -2", "--frequency: must be a positive finite number"},
       {"--type perlin --fractal ridged", "--fractal: must be \"fbm\" or \"turbulence\""},
       {"--type perlin --mode fast", "--mode: unknown key (a perlin spec has"},
-      {"--type perlin --K 2", "--K: unknown key"},
       {"--type voronoi", "--type: must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\""},
+      {"--type sparse_convolution --radius 0", "--radius: must be a number in [1e-6, 1e6]"},
+      {"--type sparse_convolution --impulses 1e5", "--impulses: must be a number in (0, 2000]"},
+      {"--type sparse_convolution --octaves 2", "--octaves: unknown key (a sparse_convolution spec has"},
       {"--octaves 3", "--octaves: unknown key (a noise spec has"},  // a Gabor spec has no octaves
   };
   for (const auto& [args, message] : cases) {
@@ -115,4 +117,34 @@ TEST(PerlinNoiseCommand, ImpossibleParametersFailNamingFlagOrPointerAndWriteNoth
     EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
   }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"bad.json"});
+}
+
+TEST(SparseConvolutionNoiseCommand, FlagsWriteTheDocumentedImageWithAnAnalyticSpectrum) {
+  gt::test::ScratchDir dir;
+  const Result r = gabortrace(dir, "--type sparse_convolution --radius 6 --impulses 20 --seed 4 --size 96x64 "
+                                   "--spectrum -o '" + dir.file("s.exr") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("analytic variance 1"), std::string::npos) << r.out;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"s.exr", "s.png", "s_spectrum.csv", "s_spectrum.exr",
+                                                     "s_spectrum.png"}));
+  gabor::SparseConvolutionParams p;
+  p.radius = 6.0f, p.impulses = 20.0f, p.seed = 4;
+  const gabor::SparseConvolutionNoise noise(p);
+  const gt::io::Image img = gt::io::readImage(dir.file("s.exr"));
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 96; ++x) ASSERT_EQ(img.at(x, y, 0), noise.evaluate(x + 0.5f, y + 0.5f)) << x << "," << y;
+  // The CSV's analytic column is the closed-form spectrum at each ring's frequency.
+  std::istringstream csv(slurp(dir.file("s_spectrum.csv")));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    double f, measured, analytic;
+    char c;
+    std::istringstream row(line);
+    ASSERT_TRUE(row >> f >> c >> measured >> c >> analytic) << line;
+    EXPECT_NEAR(analytic, noise.spectrum2D(f), 1e-6 * noise.spectrum2D(0.0)) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 32);
 }

@@ -1,6 +1,7 @@
-// Perlin noise specs ({"type": "perlin"}): parsing, canonical form, and errors that name
-// the JSON pointer, alone and inside texture slots; Gabor-only callers refuse them.
-#include "config/perlin_json.h"
+// Comparison-noise specs ({"type": "perlin"}, {"type": "sparse_convolution"}): parsing,
+// canonical form, and errors that name the JSON pointer, alone and inside texture slots;
+// Gabor-only callers refuse them.
+#include "config/comparison_noise_json.h"
 
 #include <gtest/gtest.h>
 
@@ -96,7 +97,9 @@ TEST(PerlinJson, GaborOnlyCallersAndLayersRefusePerlin) {
   auto gabor = [](const json& j) { gt::config::parseNoiseSpec(j); };
   expectError(gabor, json::parse(R"({"type": "perlin", "octaves": 3})"), "/type", "only a Gabor spec");
   expectError(gabor, json::parse(R"({"layers": [{"type": "perlin"}]})"), "/layers/0/type", "not a layer");
-  expectError(gabor, json::parse(R"({"type": "simplex"})"), "/type", R"(or "perlin", got "simplex")");
+  expectError(gabor, json::parse(R"({"type": "sparse_convolution"})"), "/type", "only a Gabor spec");
+  expectError(gabor, json::parse(R"({"layers": [{"type": "sparse_convolution"}]})"), "/layers/0/type", "not a layer");
+  expectError(gabor, json::parse(R"({"type": "simplex"})"), "/type", R"(or "perlin" or "sparse_convolution", got "simplex")");
 }
 
 TEST(PerlinJson, TextureSlotsTakePerlinSpecs) {
@@ -118,5 +121,37 @@ TEST(PerlinJson, TextureSlotsTakePerlinSpecs) {
   expectError(parseSlot, json::parse(R"({"noise": {"type": "perlin", "a": 0.1}})"), "/textures/rock/noise/a",
               "unknown key");
   expectError(parseSlot, json::parse(R"({"noise": {"type": "worley"}})"), "/textures/rock/noise/type",
-              R"(or "perlin", got "worley")");
+              R"("sparse_convolution", got "worley")");
+}
+
+TEST(SparseConvolutionJson, ParsesRoundTripsAndNamesBadValues) {
+  const json j = json::parse(R"({"type": "sparse_convolution", "seed": 5, "radius": 2.5, "impulses": 12})");
+  EXPECT_TRUE(gt::config::isSparseConvolutionSpec(j));
+  EXPECT_FALSE(gt::config::isPerlinSpec(j));
+  const gabor::SparseConvolutionParams p = gt::config::parseSparseConvolutionSpec(j);
+  EXPECT_EQ(p.seed, 5u);
+  EXPECT_EQ(p.radius, 2.5f);
+  EXPECT_EQ(p.impulses, 12.0f);
+  const gabor::SparseConvolutionParams q = gt::config::parseSparseConvolutionSpec(gt::config::toJson(p));
+  EXPECT_EQ(q.seed, p.seed);
+  EXPECT_EQ(q.radius, p.radius);
+  EXPECT_EQ(q.impulses, p.impulses);
+  const gabor::SparseConvolutionParams d =
+      gt::config::parseSparseConvolutionSpec(json::parse(R"({"type": "sparse_convolution"})"));
+  EXPECT_EQ(d.radius, gabor::SparseConvolutionParams{}.radius);
+
+  auto parse = [](const json& spec) { gt::config::parseSparseConvolutionSpec(spec); };
+  expectError(parse, json::parse(R"({"type": "sparse_convolution", "radius": 0})"), "/radius", "[1e-6, 1e6]");
+  expectError(parse, json::parse(R"({"type": "sparse_convolution", "radius": -3})"), "/radius", "[1e-6, 1e6]");
+  expectError(parse, json::parse(R"({"type": "sparse_convolution", "impulses": 5000})"), "/impulses", "(0, 2000]");
+  expectError(parse, json::parse(R"({"type": "sparse_convolution", "impulses": "many"})"), "/impulses", "finite");
+  expectError(parse, json::parse(R"({"type": "sparse_convolution", "octaves": 2})"), "/octaves",
+              "unknown key (a sparse_convolution spec has: type, seed, radius, impulses, comment)");
+  auto parseSlot = [](const json& slot) { gt::config::parseTextureSlot(slot, "/noises/grain"); };
+  expectError(parseSlot, json::parse(R"({"noise": {"type": "sparse_convolution", "radius": 0}})"),
+              "/noises/grain/noise/radius", "[1e-6, 1e6]");
+  const gt::tex::ProceduralTextureDesc slot = gt::config::parseTextureSlot(
+      json::parse(R"({"noise": {"type": "sparse_convolution", "radius": 0.2}, "values": [0.2, 0.6]})"), "/n");
+  EXPECT_EQ(slot.noise.kind, gt::tex::NoiseKind::SparseConvolution);
+  EXPECT_EQ(slot.noise.sparse.radius, 0.2f);
 }
