@@ -1,6 +1,6 @@
 // `gabortrace noise`: renders a 2D Gabor noise (or a comparison noise: Perlin, sparse
-// convolution) to EXR/PNG, optionally with its measured and analytic power spectrum. Parameters come from a JSON spec (docs/NOISE_FORMAT.md)
-// overridden by flags; the flags are merged into the spec's JSON so that one parser
+// convolution) to EXR/PNG, optionally with its measured and analytic power spectrum.
+// Parameters come from a JSON spec (docs/NOISE_FORMAT.md) overridden by flags; the flags are merged into the spec's JSON so that one parser
 // (gt::config) validates both and reports errors alike.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -20,8 +20,8 @@
 
 #include "app/commands.h"
 #include "app/noise_image.h"
-#include "config/noise_json.h"
 #include "config/comparison_noise_json.h"
+#include "config/noise_json.h"
 #include "imageio/atomic_file.h"
 #include "imageio/image.h"
 #include "imageio/periodogram.h"
@@ -334,7 +334,7 @@ void runNoise(const NoiseOptions& o) {
     fail(e.what());
   }
 
-  // Perlin: the 2D fractal, all octaves (the noise command does not filter either noise).
+  // Comparison noises: their 2D noise unfiltered (Perlin: every octave), as for Gabor.
   std::unique_ptr<gabor::GaborNoise2D> gaborNoise;
   std::unique_ptr<gabor::PerlinNoise> perlin;
   std::unique_ptr<gabor::SparseConvolutionNoise> sparse;
@@ -372,7 +372,8 @@ void runNoise(const NoiseOptions& o) {
       const io::Image psd = io::periodogram(image, o.scale);
       io::writeImage(stem + "_spectrum.exr", psd);
       io::writeImage(stem + "_spectrum.png", spectrumDisplay(psd));
-      // Perlin noise has no closed-form spectrum here: its analytic column stays empty.
+      // Perlin noise has no closed-form spectrum here: its analytic column stays empty;
+      // sparse convolution noise's is lambda E[w^2] |H(f)|^2 in closed form.
       std::unique_ptr<gabor::AnalyticSpectrum> analytic;
       if (!perlin && !sparse) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
       std::ostringstream csv;
