@@ -1,7 +1,8 @@
 // `gabortrace noise`: renders a 2D Gabor noise (or a comparison noise: Perlin, sparse
 // convolution) to EXR/PNG, optionally with its measured and analytic power spectrum.
-// Parameters come from a JSON spec (docs/NOISE_FORMAT.md) overridden by flags; the flags are merged into the spec's JSON so that one parser
-// (gt::config) validates both and reports errors alike.
+// Parameters come from a JSON spec (docs/NOISE_FORMAT.md) overridden by flags; the flags
+// are merged into the spec's JSON so that one parser (gt::config) validates both and
+// reports errors alike.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
