@@ -84,9 +84,9 @@ constexpr double kPerlinVariance2D = 96835.0 / 1513512.0;       // 0.0639803 (sd
 // realisation. Over 128 seeds x 2^20 points the measured means are 0.072914 and 0.064010.
 // E|N| / sd(N): the mean absolute value of one normalised octave, measured the same way
 // (128 seeds x 2^20 points: 3D 0.81539, 2D 0.80932, standard errors 0.0008 and 0.0011;
-// a Gaussian would give 0.798). Turbulence subtracts it, where pbrt-v4 adds 0.2 (its
-// raw E|N|) for each clamped octave; the test MeanAbsoluteValueMatchesTheConstant
-// re-measures it.
+// a Gaussian would give 0.798). Turbulence subtracts it, where pbrt-v4 adds 0.2 for
+// each clamped octave (close to the raw E|N| = 0.8154 * 0.2700 = 0.220). The test
+// PerlinLattice.VarianceAndMeanAbsoluteValueMatchTheConstants re-measures it.
 constexpr double kPerlinMeanAbs3D = 0.8154;
 constexpr double kPerlinMeanAbs2D = 0.8093;
 
