@@ -4,6 +4,8 @@
 #include <vector>
 
 #include "noise/gabor_noise2d.h"
+#include "noise/perlin_noise.h"
+#include "noise/sparse_convolution_noise.h"
 
 namespace gt::app {
 
@@ -12,6 +14,12 @@ namespace gt::app {
 // (gabor_noise2d.cpp's coherent fast path) spread over TBB's threads in the current
 // arena, so the result does not depend on the thread count.
 void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
+                      float* out);
+
+// The same sampling of a Perlin noise's 2D fractal (all octaves), rows in parallel.
+void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scale, double ox, double oy, float* out);
+// And of a sparse convolution noise's 2D noise.
+void sampleNoiseImage(const gabor::SparseConvolutionNoise& noise, int W, int H, double scale, double ox, double oy,
                       float* out);
 
 // The same image by GaborNoise2D::rasterize (splatting separable kernels): equal up to
