@@ -707,7 +707,8 @@ class GltfReader {
         if (!std::isfinite(v)) fail(from + "/extensions/KHR_texture_transform", "values must be finite");
     }
     if (texCoord != 0)
-      warn(from + ": uses TEXCOORD_" + std::to_string(texCoord) + ", only TEXCOORD_0 is supported; using TEXCOORD_0");
+      warnOnce("texCoord", from + ": uses TEXCOORD_" + std::to_string(texCoord) +
+                               ", only TEXCOORD_0 is supported; using TEXCOORD_0 (and for any other such texture)");
     const int sampler = model_.textures[index].sampler;
     if (sampler >= int(model_.samplers.size()))
       fail("/textures/" + std::to_string(index) + "/sampler", "sampler " + std::to_string(sampler) + " does not exist");

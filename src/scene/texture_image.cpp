@@ -70,6 +70,17 @@ void checkPngChunks(const std::string& name, Read&& read) {
   }
 }
 
+// PNG and glTF alpha is straight (unassociated); OIIO premultiplies colour by it
+// unless asked not to, which would darken every translucent texel's colour.
+const OIIO::ImageSpec& straightAlpha() {
+  static const OIIO::ImageSpec config = [] {
+    OIIO::ImageSpec c;
+    c.attribute("oiio:UnassociatedAlpha", 1);
+    return c;
+  }();
+  return config;
+}
+
 }  // namespace
 
 Texture loadTextureFile(const std::string& path) {
@@ -83,7 +94,7 @@ Texture loadTextureFile(const std::string& path) {
         return bool(file.read(reinterpret_cast<char*>(out), std::streamsize(n)));
       });
   }
-  auto in = OIIO::ImageInput::open(path);
+  auto in = OIIO::ImageInput::open(path, &straightAlpha());
   if (!in) {
     std::string err = OIIO::geterror();
     throw SceneError(path + ": cannot read image" + (err.empty() ? "" : " (" + err + ")"));
@@ -138,7 +149,12 @@ DecodedImage decodeImageBytes(const std::string& name, const unsigned char* byte
     return true;
   });
   OIIO::Filesystem::IOMemReader reader(bytes, size);
-  auto in = OIIO::ImageInput::open(ext, nullptr, &reader);
+  // With a configuration, OIIO takes the proxy from it ("oiio:ioproxy"), not from the
+  // separate argument.
+  OIIO::ImageSpec config = straightAlpha();
+  OIIO::Filesystem::IOProxy* proxy = &reader;
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto in = OIIO::ImageInput::open(ext, &config, &reader);
   if (!in) {
     std::string err = OIIO::geterror();
     throw SceneError(name + ": cannot decode image" + (err.empty() ? "" : " (" + err + ")"));

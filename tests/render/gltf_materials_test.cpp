@@ -9,6 +9,8 @@
 
 #include "render/bsdf.h"
 #include "render/texture.h"
+#include "scene/scene_loader.h"
+#include "test_env.h"
 #include "test_scenes.h"
 
 namespace gt::render {
@@ -231,6 +233,96 @@ TEST(GltfMaterials, EmissiveTextureEmitsOnlyWhereItIsBright) {
   const double ratio = floorHalf / floorFull;
   std::printf("floor under a half-black emitter: %.3f of the fully white one\n", ratio);
   EXPECT_NEAR(ratio, 0.5, 0.05);
+}
+
+}  // namespace gt::render
+
+namespace gt::render {
+
+// scenes/gltf_materials.json renders scenes/meshes/material_tiles.gltf (six tiles, one
+// material feature each; see make_material_tiles.py). Each pixel wholly on a tile is
+// found from the position AOV (z = 0 on the tile plane), and its tile-local (u, v)
+// from x and y; the features are then measured on the EXR's channels.
+TEST(GltfMaterials, MaterialTilesFileShowsEachFeature) {
+  std::vector<std::string> warnings;
+  const scene::Scene s =
+      scene::loadScene(std::string(testEnv("GABORTRACE_SOURCE_DIR")) + "/scenes/gltf_materials.json", &warnings);
+  RenderOptions o = optionsFromScene(s);
+  o.width = 320;
+  o.height = 160;
+  o.spp = 8;
+  o.progress = false;
+  const io::Image img = render(s, o).image;
+  struct Sample {
+    float u, v, lum, albedoR, albedoG, albedoB;
+  };
+  // Every sample hit the plane z = 0 (a miss leaves position 0 and depth 0).
+  auto onTilePlane = [&](int x, int y) { return std::abs(img.at(x, y, 12)) < 1e-4f && img.at(x, y, 9) > 0.0f; };
+  std::vector<Sample> tile[6];
+  int minX[6], maxX[6], minY[6], maxY[6];
+  for (int i = 0; i < 6; ++i) minX[i] = minY[i] = 1 << 20, maxX[i] = maxY[i] = -1;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const float px = img.at(x, y, 10), py = img.at(x, y, 11);
+      if (!onTilePlane(x, y)) continue;
+      const int i = int(std::lround((px + 3.75f) / 1.5f));
+      if (i < 0 || i > 5) continue;
+      const float u = px - (-3.75f + 1.5f * i) + 0.5f, v = 1.1f - py;
+      if (u < 0.0f || u > 1.0f || v < 0.0f || v > 1.0f) continue;
+      minX[i] = std::min(minX[i], x), maxX[i] = std::max(maxX[i], x);
+      minY[i] = std::min(minY[i], y), maxY[i] = std::max(maxY[i], y);
+      const float lum = (img.at(x, y, 0) + img.at(x, y, 1) + img.at(x, y, 2)) / 3.0f;
+      tile[i].push_back({u, v, lum, img.at(x, y, 3), img.at(x, y, 4), img.at(x, y, 5)});
+    }
+  // (The blended tile, 5, is never wholly hit: 60 % of its samples pass through.)
+  for (int i = 0; i < 5; ++i) ASSERT_GT(tile[i].size(), 200u) << "tile " << i;
+
+  // Emissive: radiance 3 (strength 3 x white texel) on the right half, none on the
+  // left, whose dark base (0.05) reflects little: before, the factor lit all of it.
+  double dark = 0, bright = 0;
+  int nd = 0, nb = 0;
+  for (const Sample& p : tile[0]) {
+    if (p.u < 0.4f) dark += p.lum, ++nd;
+    if (p.u > 0.6f) bright += p.lum, ++nb;
+  }
+  EXPECT_LT(dark / nd, 0.3);
+  EXPECT_GT(bright / nb, 2.9);
+
+  // Normal map: four ridges across u light and shade the flat tile. The tangent-space
+  // normal's x is -0.8 cos(2 pi 4 u) (normalised) and the sun shines from -x, so the
+  // luminance follows +cos(2 pi 4 u) (a correlation of 1 would be perfect; Monte Carlo
+  // noise and the constant sky light lower it).
+  double sxy = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+  for (const Sample& p : tile[1]) {
+    const double a = std::cos(2 * M_PI * 4 * p.u), b = p.lum;
+    sx += a, sy += b, sxx += a * a, syy += b * b, sxy += a * b;
+  }
+  const double n1 = double(tile[1].size());
+  const double corr = (sxy - sx * sy / n1) / std::sqrt((sxx - sx * sx / n1) * (syy - sy * sy / n1));
+  std::printf("normal-mapped tile: correlation of luminance with the ridges' slope %.3f\n", corr);
+  EXPECT_GT(corr, 0.4);  // measured 0.56 at 8 spp; a flipped tangent frame gives -0.56, no map ~0
+
+  // Alpha mask: 4 x 4 round holes of radius 0.075 (texture transform scale 2 on a
+  // 2 x 2 pattern), 28.3 % of the tile. Pixels of the tile's screen rectangle (2 pixels
+  // inside its edges) that do not hit it are the holes; partly covered pixels at the
+  // holes' rims count as holes, hence the one-sided allowance.
+  int inside = 0, holes = 0;
+  for (int y = minY[2] + 2; y <= maxY[2] - 2; ++y)
+    for (int x = minX[2] + 2; x <= maxX[2] - 2; ++x) {
+      ++inside;
+      holes += !onTilePlane(x, y);
+    }
+  const double holeFraction = double(holes) / inside;
+  std::printf("alpha-masked tile: %.3f of its pixels see through (holes cover 0.283)\n", holeFraction);
+  EXPECT_GT(holeFraction, 0.22);
+  EXPECT_LT(holeFraction, 0.40);
+
+  // COLOR_0: the albedo AOV near the bottom-left corner (red) is red, near the
+  // bottom-right (green) green.
+  for (const Sample& p : tile[4]) {
+    if (p.u < 0.12f && p.v > 0.88f) EXPECT_GT(p.albedoR, 3.0f * p.albedoG) << p.u << "," << p.v;
+    if (p.u > 0.88f && p.v > 0.88f) EXPECT_GT(p.albedoG, 3.0f * p.albedoR) << p.u << "," << p.v;
+  }
 }
 
 }  // namespace gt::render

@@ -547,3 +547,123 @@ TEST(TextureImage, DecodeRefusesWhatIsLeftOfTheBudget) {
         << e.what();
   }
 }
+
+// Every material feature of glTF 2.0 that gabortrace reads, on makeModel's quad:
+// textures with their samplers and KHR_texture_transform, alpha mode and sidedness,
+// COLOR_0, and tangents generated for a normal map when the file has none.
+TEST_F(Gltf, MaterialTexturesSamplersAndAlphaAreRead) {
+  tinygltf::Model m = makeModel();
+  // An RGBA image (alpha kept), a sampler, and textures using them.
+  tinygltf::Image rgba;
+  rgba.name = "rgba";
+  rgba.width = 1;
+  rgba.height = 1;
+  rgba.component = 4;
+  rgba.bits = 8;
+  rgba.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  rgba.image = {255, 128, 0, 64};
+  rgba.mimeType = "image/png";
+  m.images.push_back(rgba);
+  tinygltf::Sampler smp;
+  smp.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  smp.wrapT = TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+  smp.magFilter = TINYGLTF_TEXTURE_FILTER_NEAREST;
+  m.samplers.push_back(smp);
+  tinygltf::Texture t1;
+  t1.source = 1;
+  t1.sampler = 0;
+  m.textures.push_back(t1);  // texture 1
+  tinygltf::Material& mat = m.materials[0];
+  mat.pbrMetallicRoughness.baseColorFactor = {0.5, 0.25, 1.0, 0.8};
+  mat.pbrMetallicRoughness.baseColorTexture.index = 1;
+  mat.pbrMetallicRoughness.metallicRoughnessTexture.index = 0;
+  mat.emissiveTexture.index = 0;
+  tinygltf::Value::Object xf;
+  xf["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(0.25), tinygltf::Value(0.5)});
+  xf["rotation"] = tinygltf::Value(0.5);
+  xf["scale"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(2.0), tinygltf::Value(3.0)});
+  mat.emissiveTexture.extensions["KHR_texture_transform"] = tinygltf::Value(xf);
+  m.extensionsUsed.push_back("KHR_texture_transform");
+  mat.normalTexture.index = 0;
+  mat.normalTexture.scale = 0.7;
+  mat.occlusionTexture.index = 0;
+  mat.alphaMode = "MASK";
+  mat.alphaCutoff = 0.3;
+  mat.doubleSided = true;
+  // COLOR_0 as normalized unsigned bytes (VEC4), and no TANGENT: generated for the map.
+  tinygltf::Primitive& p0 = m.meshes[0].primitives[0];
+  p0.attributes.erase("TANGENT");
+  std::vector<unsigned char>& buf = m.buffers[0].data;
+  const size_t at = buf.size();
+  append(buf, std::vector<uint8_t>{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 0});
+  p0.attributes["COLOR_0"] = addAccessor(m, addView(m, at, 16), 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                         TINYGLTF_TYPE_VEC4, 4);
+  m.accessors.back().normalized = true;
+
+  Scene s;
+  std::vector<std::string> warnings;
+  appendGltf(s, save(m, "materials.glb", true), M44f(), true, &warnings);
+  const Material& got = s.materials.at(s.shapes[0].material);
+  EXPECT_FLOAT_EQ(got.alpha, 0.8f);
+  EXPECT_EQ(got.alphaMode, AlphaMode::Mask);
+  EXPECT_FLOAT_EQ(got.alphaCutoff, 0.3f);
+  EXPECT_TRUE(got.doubleSided);
+  EXPECT_FALSE(s.materials.at(s.shapes[1].material).doubleSided);  // the default material
+  // Base colour: texture 1 with the sampler, 4 channels, sRGB colour and linear alpha.
+  ASSERT_TRUE(got.baseColorMap.present());
+  EXPECT_EQ(got.baseColorMap.wrapS, TextureWrap::ClampToEdge);
+  EXPECT_EQ(got.baseColorMap.wrapT, TextureWrap::MirroredRepeat);
+  EXPECT_TRUE(got.baseColorMap.nearest);
+  const Texture& bc = s.textures.at(got.baseColorMap.texture);
+  ASSERT_EQ(bc.channels, 4);
+  EXPECT_NEAR(bc.pixels[1], srgbToLinear(128 / 255.0f), 1e-6f);
+  EXPECT_NEAR(bc.pixels[3], 64 / 255.0f, 1e-6f);
+  // Image 0 serves as colour (emissive: sRGB) and as data (linear): two textures.
+  ASSERT_TRUE(got.metallicRoughnessMap.present() && got.emissiveMap.present() && got.normalMap.present());
+  EXPECT_NE(got.metallicRoughnessMap.texture, got.emissiveMap.texture);
+  EXPECT_EQ(got.metallicRoughnessMap.texture, got.normalMap.texture);
+  EXPECT_NEAR(s.textures.at(got.metallicRoughnessMap.texture).pixels[0], 188 / 255.0f, 1e-6f);
+  EXPECT_NEAR(s.textures.at(got.emissiveMap.texture).pixels[0], srgbToLinear(188 / 255.0f), 1e-6f);
+  EXPECT_EQ(got.emissiveMap.offset, V2f(0.25f, 0.5f));
+  EXPECT_EQ(got.emissiveMap.scale, V2f(2.0f, 3.0f));
+  EXPECT_FLOAT_EQ(got.emissiveMap.rotation, 0.5f);
+  EXPECT_FALSE(got.emissiveMap.nearest);  // texture 0 has no sampler: repeat, linear
+  EXPECT_FLOAT_EQ(got.normalScale, 0.7f);
+  // occlusionTexture is ignored, with one warning naming it; no warning for the
+  // transform extension, which is read.
+  int occlusion = 0;
+  for (const auto& w : warnings) {
+    occlusion += w.find("occlusionTexture") != std::string::npos;
+    EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
+  }
+  EXPECT_EQ(occlusion, 1);
+  // COLOR_0 (normalized bytes) and the generated tangents: unit, orthogonal to the
+  // normal, along +u (the quad's uvs run with +x), handedness +1.
+  const gt::geom::TriangleMesh& quad = s.meshes.at(s.shapes[0].mesh);
+  ASSERT_EQ(quad.colors.size(), quad.positions.size());
+  EXPECT_EQ(quad.colors[0], Imath::V4f(1, 0, 0, 1));
+  EXPECT_EQ(quad.colors[3], Imath::V4f(1, 1, 1, 0));
+  ASSERT_EQ(quad.tangents.size(), quad.positions.size());
+  for (size_t i = 0; i < quad.tangents.size(); ++i) {
+    const V3f t(quad.tangents[i].x, quad.tangents[i].y, quad.tangents[i].z);
+    EXPECT_NEAR((t - V3f(1, 0, 0)).length(), 0.0f, 1e-5f) << i;
+    EXPECT_EQ(quad.tangents[i].w, 1.0f);
+  }
+
+  // Refused with the JSON pointer: an unknown alpha mode, an alpha outside [0, 1].
+  auto expectError = [&](tinygltf::Model bad, const std::string& part) {
+    try {
+      Scene x;
+      appendGltf(x, save(bad, "bad.glb", true));
+      ADD_FAILURE() << "no error for " << part;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  tinygltf::Model bad = m;
+  bad.materials[0].alphaMode = "CUTOUT";
+  expectError(bad, "/materials/0/alphaMode: unknown alphaMode 'CUTOUT'");
+  bad = m;
+  bad.materials[0].pbrMetallicRoughness.baseColorFactor[3] = 1.5;
+  expectError(bad, "/materials/0/pbrMetallicRoughness/baseColorFactor: alpha must be in [0, 1]");
+}
