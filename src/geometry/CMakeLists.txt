@@ -3,6 +3,7 @@ add_library(gt_geometry STATIC
   shapes.cpp
   mesh_validate.cpp
   mesh_prescan.cpp
+  mesh_normalise.cpp
   mesh_loader.cpp
   implicit_surface.cpp
   implicit_tessellate.cpp

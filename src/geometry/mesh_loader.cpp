@@ -8,15 +8,19 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <mutex>
 #include <new>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
+#include "geometry/mesh_normalise.h"
 #include "geometry/mesh_prescan.h"
 #include "geometry/mesh_validate.h"
 
@@ -83,6 +87,35 @@ class OpenMeshLogCapture {
 [[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& log) {
   throw MeshError(path + ": " + what + (log.empty() ? "" : " (OpenMesh: " + log + ")"));
 }
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::in | std::ios::binary);
+  if (!in) throw MeshError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw MeshError(path + ": read error");
+  return bytes;
+}
+
+// An input stream over a string in memory without copying it (istringstream would), with
+// the seeking OpenMesh's readers use (the OBJ reader reads twice, the PLY reader seeks to
+// the binary body).
+class MemoryStreamBuf : public std::streambuf {
+ public:
+  explicit MemoryStreamBuf(std::string& s) { setg(s.data(), s.data(), s.data() + s.size()); }
+
+ protected:
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+    if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    const off_type target = base + off;
+    if (target < 0 || target > egptr() - eback()) return pos_type(off_type(-1));
+    setg(eback(), eback() + target, egptr());
+    return pos_type(target);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+    return seekoff(off_type(pos), std::ios_base::beg, which);
+  }
+};
 
 // Per-corner uvs of each polygon, recorded before triangulation: OpenMesh's
 // triangulate() copies face properties to the new triangles but fills the new
@@ -158,12 +191,37 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
     throw MeshError(path + ": unknown mesh file extension '" + ext + "' (expected .obj, .ply, .off or .stl)");
   if (const std::string why = notARegularFile(path); !why.empty()) throw MeshError(path + ": " + why);
 
+  // Text formats are normalised in memory (mesh_normalise.h, and the PLY scan's canonical
+  // file) and OpenMesh reads that; STL and binary OFF are read from the file (OpenMesh
+  // detects binary OFF only when it opens the file itself).
+  bool fromFile = ext == ".stl";
+  const bool stl = fromFile;
+  std::string content;
   detail::FileCounts declared;
-  if (ext == ".obj") declared = detail::prescanObj(path);
-  else if (ext == ".off") declared = detail::prescanOff(path);
-  else if (ext == ".ply") declared = detail::prescanPly(path);
-  else declared = detail::prescanStl(path);
-  const bool stl = ext == ".stl";
+  if (stl) {
+    declared = detail::prescanStl(path);
+  } else {
+    std::string bytes = readFile(path);
+    if (ext == ".obj") {
+      const std::string text = detail::joinObjContinuations(detail::decodeText(path, bytes));
+      bytes = std::string();
+      declared = detail::prescanObj(path, text);
+      content = detail::fixObjTexcoords(path, text, declared.texcoords, declared.facesWithUv,
+                                        declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);
+    } else if (ext == ".off") {
+      if (detail::isBinaryOff(bytes)) {
+        declared = detail::prescanOff(path, bytes);  // the keyword line only
+        fromFile = true;
+      } else {
+        content = detail::normaliseOff(detail::decodeText(path, bytes));
+        bytes = std::string();
+        declared = detail::prescanOff(path, content);
+        detail::dropBlankLines(content);
+      }
+    } else {
+      declared = detail::prescanPlyMesh(path, bytes, content, warnings);
+    }
+  }
 
   OmMesh om;
   om.request_vertex_normals();
@@ -176,7 +234,13 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
     OpenMeshLogCapture capture;
     bool ok = false;
     try {
-      ok = OpenMesh::IO::read_mesh(om, path, opt);
+      if (fromFile) {
+        ok = OpenMesh::IO::read_mesh(om, path, opt);
+      } else {
+        MemoryStreamBuf buf(content);
+        std::istream in(&buf);
+        ok = OpenMesh::IO::read_mesh(om, in, ext.substr(1), opt);
+      }
     } catch (const std::bad_alloc&) {  // a count the prescan did not catch, taken at face value
       fail(path, "cannot read mesh: it claims more elements than fit in memory (corrupt counts?)", capture.text());
     } catch (const std::length_error&) {
@@ -185,6 +249,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
     log = capture.text();
     if (!ok) fail(path, "cannot read mesh (malformed or truncated file)", log);
   }
+  content = std::string();
   // OpenMesh duplicates vertices to add non-manifold faces, so it may hold more
   // vertices than the file; fewer means it stopped early.
   const bool countsKnown = declared.vertices > 0 || declared.faces > 0;
@@ -210,7 +275,8 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
                         " vertices duplicated to add non-manifold faces");
 
   // STL stores only facet normals, and OpenMesh's STL reader reports options it did
-  // not read; trust only what the other formats say they found.
+  // not read; trust only what the other formats say they found (for OBJ, uvs were made
+  // all-or-none by fixObjTexcoords).
   const bool fileNormals = !stl && opt.vertex_has_normal();
   const bool cornerUvs = !stl && opt.face_has_texcoord();
   const bool vertexUvs = !stl && !cornerUvs && opt.vertex_has_texcoord();

@@ -58,7 +58,7 @@ bool parseNumber(const std::string& tok, double& value) {
   const char* begin = tok.c_str();
   char* end = nullptr;
   value = std::strtod(begin, &end);
-  return end != begin && *end == '\0';
+  return end != begin && end == begin + tok.size();  // also refuses a NUL inside the token
 }
 
 bool parseInt(const std::string& tok, long& value) {
@@ -66,7 +66,7 @@ bool parseInt(const std::string& tok, long& value) {
   char* end = nullptr;
   errno = 0;
   value = std::strtol(begin, &end, 10);
-  return end != begin && *end == '\0' && errno == 0;
+  return end != begin && end == begin + tok.size() && errno == 0;
 }
 
 // Reads `count` numbers from toks[first...] for element `what()` (e.g. "vertex 3");
@@ -88,6 +88,24 @@ void checkCoordinates(const std::string& path, size_t line, const std::vector<st
   }
 }
 
+// getline over a string (the text already in memory) instead of a file.
+class TextLines {
+ public:
+  explicit TextLines(const std::string& text) : text_(text) {}
+  bool next(std::string& line) {
+    if (pos_ >= text_.size()) return false;
+    size_t end = text_.find('\n', pos_);
+    if (end == std::string::npos) end = text_.size();
+    line.assign(text_, pos_, end - pos_);
+    pos_ = end + 1;
+    return true;
+  }
+
+ private:
+  const std::string& text_;
+  size_t pos_ = 0;
+};
+
 std::string stripComment(std::string line) {
   const size_t hash = line.find('#');
   if (hash != std::string::npos) line.erase(hash);
@@ -101,11 +119,20 @@ std::string stripComment(std::string line) {
 // while these scans would not, so the two would count different vertices (found by
 // fuzzing: an OBJ whose 'v' lines held NULs overflowed OpenMesh's texcoord array).
 static void requireText(const std::string& path, size_t lineNo, const std::string& line) {
-  if (line.find('\0') != std::string::npos) failAt(path, lineNo, "a NUL byte in a text file (binary data?)");
+  const size_t nul = line.find('\0');
+  if (nul == std::string::npos) return;
+  // ASCII text as UTF-16 has a NUL beside every character; with a byte-order mark the
+  // loader decodes it, without one it cannot know.
+  size_t nuls = 0;
+  for (char c : line) nuls += c == '\0';
+  const bool utf16 = line.size() >= 4 && nuls * 2 + 2 >= line.size();
+  failAt(path, lineNo, utf16 ? "NUL bytes between the characters: UTF-16 text without a byte-order mark? (save as "
+                               "UTF-8, or as UTF-16 with a BOM)"
+                             : "a NUL byte in a text file (binary data?)");
 }
 
-FileCounts prescanObj(const std::string& path) {
-  std::ifstream in = openOrThrow(path);
+FileCounts prescanObj(const std::string& path, const std::string& text) {
+  TextLines in(text);
   FileCounts counts;
   size_t texcoords = 0, normals = 0, lineNo = 0;
   // Resolves an OBJ index (1-based, negative = relative to the end so far) or fails.
@@ -120,7 +147,7 @@ FileCounts prescanObj(const std::string& path) {
   };
   std::vector<std::string> toks;
   std::vector<long> seen;
-  for (std::string raw; std::getline(in, raw);) {
+  for (std::string raw; in.next(raw);) {
     ++lineNo;
     requireText(path, lineNo, raw);
     tokens(stripComment(raw), toks);
@@ -139,6 +166,7 @@ FileCounts prescanObj(const std::string& path) {
       if (toks.size() < 4)
         failAt(path, lineNo, "face " + std::to_string(counts.faces + 1) + " has fewer than 3 vertices");
       seen.clear();
+      size_t withUv = 0;
       for (size_t k = 1; k < toks.size(); ++k) {
         // v, v/vt, v//vn or v/vt/vn
         const std::string& ref = toks[k];
@@ -150,33 +178,44 @@ FileCounts prescanObj(const std::string& path) {
         if (std::find(seen.begin(), seen.end(), v) == seen.end()) seen.push_back(v);
         if (s1 != std::string::npos) {
           const std::string vt = ref.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
-          if (!vt.empty()) resolve(vt, texcoords, "texture coordinate");
+          if (!vt.empty()) {
+            resolve(vt, texcoords, "texture coordinate");
+            ++withUv;
+          }
           if (s2 != std::string::npos) {
             const std::string vn = ref.substr(s2 + 1);
             if (!vn.empty()) resolve(vn, normals, "normal");
           }
         }
       }
+      // OpenMesh would leave the corners without one uninitialised.
+      if (withUv != 0 && withUv != toks.size() - 1)
+        failAt(path, lineNo, "face " + std::to_string(counts.faces + 1) + " gives texture coordinates for " +
+                                 std::to_string(withUv) + " of its " + std::to_string(toks.size() - 1) +
+                                 " corners (all or none)");
+      if (withUv) {
+        ++counts.facesWithUv;
+      } else {
+        if (!counts.facesWithoutUv) counts.firstFaceWithoutUvLine = lineNo;
+        ++counts.facesWithoutUv;
+      }
       ++counts.faces;
       if (seen.size() < toks.size() - 1) ++counts.degenerateFaces;
     }
     // Other statements (o, g, s, usemtl, mtllib, l, p, ...) carry no geometry we use.
   }
-  if (in.bad()) fail(path, "read error");
+  counts.texcoords = texcoords;
   return counts;
 }
 
-FileCounts prescanOff(const std::string& path) {
-  std::ifstream in = openOrThrow(path);
+FileCounts prescanOff(const std::string& path, const std::string& text) {
+  TextLines in(text);
   FileCounts counts;
   size_t lineNo = 0;
   auto nextTokens = [&](std::vector<std::string>& toks) {
-    for (std::string raw; std::getline(in, raw);) {
+    for (std::string raw; in.next(raw);) {
       ++lineNo;
       requireText(path, lineNo, raw);
-      // OpenMesh's OFF reader does not skip comments and would read nothing.
-      if (raw.find('#') != std::string::npos)
-        failAt(path, lineNo, "comments ('#') are not supported in OFF files");
       toks = tokens(stripComment(raw));
       if (!toks.empty()) return true;
     }
@@ -243,6 +282,7 @@ namespace {
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::Invalid, countType = PlyType::Invalid;  // countType valid for lists
+  size_t headerLine = 0;
   bool list() const { return countType != PlyType::Invalid; }
 };
 struct PlyElement {
@@ -282,20 +322,40 @@ void checkPlyElementSizes(const std::string& path, const std::vector<PlyElement>
 
 }  // namespace
 
+namespace {
+
+// The canonical type names, which OpenMesh's reader knows.
+const char* plyTypeName(PlyType t) {
+  switch (t) {
+    case PlyType::I8: return "char";
+    case PlyType::U8: return "uchar";
+    case PlyType::I16: return "short";
+    case PlyType::U16: return "ushort";
+    case PlyType::I32: return "int";
+    case PlyType::U32: return "uint";
+    case PlyType::F32: return "float";
+    case PlyType::F64: return "double";
+    default: return "?";
+  }
+}
+
+}  // namespace
+
 // OpenMesh's PLY reader trusts the header and the data and can crash on malformed
 // files, so the whole file is checked here: header grammar, then every element,
 // property and list against the file size (binary) or the token stream (ASCII),
-// vertex coordinates finite, face indices in range.
-FileCounts prescanPly(const std::string& path) {
-  std::ifstream in = openOrThrow(path, std::ios::in | std::ios::binary);
-  std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// vertex coordinates finite, face indices in range. For meshes (`canonical` given) the
+// walk also writes the canonical file described at prescanPlyMesh in mesh_prescan.h.
+static FileCounts scanPly(const std::string& path, const std::string& data, std::string* canonical,
+                          std::vector<std::string>* warnings) {
+  const bool mesh = canonical != nullptr;
   FileCounts counts;
   size_t pos = 0, lineNo = 0;
   auto nextLine = [&](std::string& line) {
     if (pos >= data.size()) return false;
-    size_t end = pos;
-    while (end < data.size() && data[end] != '\n') ++end;
-    line.assign(reinterpret_cast<const char*>(data.data()) + pos, end - pos);
+    size_t end = data.find('\n', pos);
+    if (end == std::string::npos) end = data.size();
+    line.assign(data, pos, end - pos);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = std::min(end + 1, data.size());
     ++lineNo;
@@ -326,9 +386,9 @@ FileCounts prescanPly(const std::string& path) {
       if (elements.empty()) failAt(path, lineNo, "property before any element");
       PlyProperty prop;
       if (toks.size() == 5 && toks[1] == "list" && plyTypeSize(plyType(toks[2])) && plyTypeSize(plyType(toks[3]))) {
-        prop = {toks[4], plyType(toks[3]), plyType(toks[2])};
+        prop = {toks[4], plyType(toks[3]), plyType(toks[2]), lineNo};
       } else if (toks.size() == 3 && plyTypeSize(plyType(toks[1]))) {
-        prop = {toks[2], plyType(toks[1]), PlyType::Invalid};
+        prop = {toks[2], plyType(toks[1]), PlyType::Invalid, lineNo};
       } else {
         failAt(path, lineNo, "malformed property line '" + line + "'");
       }
@@ -344,9 +404,11 @@ FileCounts prescanPly(const std::string& path) {
 
   const PlyElement* vertex = nullptr;
   const PlyElement* face = nullptr;
+  const PlyElement* strips = nullptr;  // tristrips: only meshes read them
   for (const auto& e : elements) {
     if (e.name == "vertex") vertex = &e;
     if (e.name == "face") face = &e;
+    if (e.name == "tristrips" && mesh) strips = &e;
   }
   if (!vertex) fail(path, "no vertex element");
   int coordIndex[3] = {-1, -1, -1};
@@ -354,78 +416,252 @@ FileCounts prescanPly(const std::string& path) {
     for (int c = 0; c < 3; ++c)
       if (vertex->properties[i].name == std::string(1, char('x' + c)) && !vertex->properties[i].list()) coordIndex[c] = int(i);
   if (coordIndex[0] < 0 || coordIndex[1] < 0 || coordIndex[2] < 0) fail(path, "vertex element lacks x, y, z properties");
-  int indexProp = -1;
-  if (face)
-    for (size_t i = 0; i < face->properties.size(); ++i)
-      if ((face->properties[i].name == "vertex_indices" || face->properties[i].name == "vertex_index") &&
-          face->properties[i].list())
-        indexProp = int(i);
+  auto indexList = [](const PlyElement& e) {
+    for (size_t i = 0; i < e.properties.size(); ++i)
+      if ((e.properties[i].name == "vertex_indices" || e.properties[i].name == "vertex_index") && e.properties[i].list())
+        return int(i);
+    return -1;
+  };
+  const int indexProp = face ? indexList(*face) : -1;
   if (face && indexProp < 0) fail(path, "face element lacks a vertex_indices list");
+  const int stripProp = strips ? indexList(*strips) : -1;
+  if (strips && stripProp < 0) failAt(path, strips->headerLine, "tristrips element lacks a vertex_indices list");
+  if (strips && strips->count > 0 && face && face->count > 0)
+    failAt(path, strips->headerLine, "both 'face' and 'tristrips' elements have items (one or the other)");
+  if (strips && strips->count == 0) strips = nullptr;
+  if (strips) face = nullptr;  // an empty face element beside the strips: dropped
   counts.vertices = vertex->count;
   counts.faces = face ? face->count : 0;
 
   const bool bigEndian = format == "binary_big_endian";
-  // ASCII: the body as a token stream (elements need not be one per line).
-  std::istringstream body(ascii ? std::string(data.begin() + pos, data.end()) : std::string());
+  // ASCII: a token cursor over the body (items may run over lines; for meshes, values
+  // left on an item's last line are extra values, ignored with a warning).
+  size_t bodyLine = lineNo + 1, tokenLine = bodyLine;
+  std::string tok;
+  auto nextToken = [&]() -> bool {
+    while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) bodyLine += data[pos++] == '\n';
+    if (pos >= data.size()) return false;
+    const size_t start = pos;
+    while (pos < data.size() && !std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+    tok.assign(data, start, pos - start);
+    tokenLine = bodyLine;
+    return true;
+  };
   // Every call consumes a token or the scalar's bytes, or fails at the end of the data,
   // so the loops below cannot spin. The item's name is built only for a message.
   const PlyElement* current = nullptr;
   size_t item = 0;
   auto what = [&] { return current->name + " " + std::to_string(item); };
+  auto failHere = [&](const std::string& msg) {
+    if (ascii) failAt(path, tokenLine, msg);
+    fail(path, msg);
+  };
+  size_t valueStart = 0;  // binary: where the last value's bytes begin
+  // Extra values on an item's line, per element: count and first line.
+  struct Extra { size_t items = 0, line = 0; };
+  std::vector<Extra> extras(elements.size());
   auto value = [&](PlyType type) -> double {
     if (ascii) {
-      std::string tok;
-      if (!(body >> tok)) fail(path, "truncated: file ends in " + what());
+      if (!nextToken()) {
+        size_t skipped = 0;
+        for (const Extra& x : extras) skipped += x.items;
+        fail(path, "truncated: file ends in " + what() +
+                       (skipped ? " (" + std::to_string(skipped) + " item(s) had more values on their line than "
+                                  "declared, which were skipped: PLY wants one item per line)"
+                                : ""));
+      }
       double v;
-      if (!parseNumber(tok, v)) fail(path, what() + ": cannot parse '" + tok + "' as a number");
+      if (!parseNumber(tok, v)) failAt(path, tokenLine, what() + ": cannot parse '" + tok + "' as a number");
       return v;
     }
     const size_t n = plyTypeSize(type);
     if (n > data.size() - pos) fail(path, "truncated: file ends in " + what());
-    const double v = readPlyScalar(&data[pos], type, bigEndian);
+    const double v = readPlyScalar(reinterpret_cast<const unsigned char*>(&data[pos]), type, bigEndian);
+    valueStart = pos;
     pos += n;
     return v;
   };
-  for (const auto& e : elements) {
-    const bool isVertex = &e == vertex, isFace = &e == face;
+
+  // The canonical body, written while walking (meshes only).
+  std::string body;
+  bool firstInItem = true;
+  auto copyValue = [&](PlyType type) {  // the value just read, as it is in the file
+    if (ascii) {
+      if (!firstInItem) body += ' ';
+      body += tok;
+    } else {
+      body.append(data, valueStart, plyTypeSize(type));
+    }
+    firstInItem = false;
+  };
+  auto writeInt = [&](long v) {
+    if (ascii) {
+      if (!firstInItem) body += ' ';
+      body += std::to_string(v);
+    } else {
+      const int32_t i = int32_t(v);
+      unsigned char b[4];
+      std::memcpy(b, &i, 4);  // little-endian host, as everywhere we build
+      if (bigEndian) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+      body.append(reinterpret_cast<const char*>(b), 4);
+    }
+    firstInItem = false;
+  };
+  auto endItem = [&] {
+    if (ascii) body += '\n';
+    firstInItem = true;
+  };
+  auto skipExtras = [&](size_t element) {
+    size_t p = pos;
+    while (p < data.size() && data[p] != '\n' && std::isspace(static_cast<unsigned char>(data[p]))) ++p;
+    if (p >= data.size() || data[p] == '\n') return;
+    Extra& x = extras[element];
+    if (!x.items++) x.line = tokenLine;
+    while (pos < data.size() && data[pos] != '\n') ++pos;
+  };
+
+  std::vector<char> keep;  // per property of the current element: copied to the canonical file
+  size_t triangles = 0;
+  std::string vertexBody, faceBody;  // OpenMesh wants the vertices first: kept apart
+  for (size_t ei = 0; ei < elements.size(); ++ei) {
+    const PlyElement& e = elements[ei];
+    const bool isVertex = &e == vertex, isFace = &e == face, isStrips = &e == strips;
+    const bool out = mesh && (isVertex || isFace || isStrips);
+    keep.assign(e.properties.size(), 0);
+    body.clear();
+    for (size_t pi = 0; pi < e.properties.size(); ++pi) keep[pi] = out && !e.properties[pi].list();
     current = &e;
     for (item = 0; item < e.count; ++item) {
+      // Faces: the index list goes first in the canonical file, so the scalars wait.
+      std::string faceScalars;
+      long strip[2] = {-1, -1};
+      size_t stripLength = 0;
       for (size_t pi = 0; pi < e.properties.size(); ++pi) {
         const PlyProperty& prop = e.properties[pi];
         if (!prop.list()) {
           const double v = value(prop.type);
           if (isVertex && (int(pi) == coordIndex[0] || int(pi) == coordIndex[1] || int(pi) == coordIndex[2]) &&
               !std::isfinite(v))
-            fail(path, "vertex " + std::to_string(item) + " has a non-finite coordinate");
+            failHere("vertex " + std::to_string(item) + " has a non-finite coordinate");
+          if (keep[pi]) {
+            if (isFace) {
+              std::swap(body, faceScalars);
+              copyValue(prop.type);
+              std::swap(body, faceScalars);
+            } else {
+              copyValue(prop.type);
+            }
+          }
           continue;
         }
+        const bool indices = (isFace && int(pi) == indexProp) || (isStrips && int(pi) == stripProp);
         const double n = value(prop.countType);
-        if (!(n >= 0) || n != std::floor(n) || n > 1e6) fail(path, what() + ": invalid list length");
+        // A strip may hold a whole scan; the file size bounds it (OpenMesh never sees it).
+        if (!(n >= 0) || n != std::floor(n) || n > (isStrips ? 4e9 : 1e6)) failHere(what() + ": invalid list length");
         // Binary: a list longer than the rest of the file fails now, not after reading it.
         if (!ascii && n * double(plyTypeSize(prop.type)) > double(data.size() - pos))
           fail(path, "truncated: " + what() + " lists " + std::to_string(size_t(n)) +
                          " values but the file ends first");
-        if (isFace && int(pi) == indexProp && n < 3)
-          fail(path, "face " + std::to_string(item) + " has fewer than 3 vertices");
+        if (isFace && indices && n < 3) failHere("face " + std::to_string(item) + " has fewer than 3 vertices");
+        if (isFace && indices && mesh) writeInt(long(n));
         std::set<double> seen;
         for (size_t k = 0; k < size_t(n); ++k) {
           const double v = value(prop.type);
-          if (isFace && int(pi) == indexProp) {
-            if (!(v >= 0 && v < double(vertex->count) && v == std::floor(v)))
-            {
-              std::ostringstream os;
-              os << "face " << item << " references vertex " << v << " but only " << vertex->count
-                 << " vertices are defined";
-              fail(path, os.str());
-            }
-            seen.insert(v);
+          if (!indices) continue;
+          if (isStrips && v == -1) {  // restart: a new strip begins
+            stripLength = 0;
+            continue;
           }
+          if (!(v >= 0 && v < double(vertex->count) && v == std::floor(v))) {
+            std::ostringstream os;
+            os << what() << " references vertex " << v << " but only " << vertex->count << " vertices are defined";
+            failHere(os.str());
+          }
+          if (isFace) {
+            seen.insert(v);
+            if (mesh) writeInt(long(v));
+            continue;
+          }
+          // Strip (s0 s1 s2 s3 ...) -> triangles (s0 s1 s2), (s2 s1 s3), ...: every second
+          // one reversed so all keep the strip's winding. Repeated indices (degenerate
+          // triangles that stitch strips together) make no triangle.
+          const long c = long(v);
+          if (stripLength >= 2) {
+            long a = strip[0], b = strip[1];
+            if (stripLength % 2) std::swap(a, b);
+            if (a != b && b != c && a != c) {
+              writeInt(3);
+              writeInt(a);
+              writeInt(b);
+              writeInt(c);
+              endItem();
+              ++triangles;
+            }
+          }
+          strip[0] = strip[1];
+          strip[1] = c;
+          ++stripLength;
         }
-        if (isFace && int(pi) == indexProp && seen.size() < size_t(n)) ++counts.degenerateFaces;
+        if (isFace && indices && seen.size() < size_t(n)) ++counts.degenerateFaces;
       }
+      if (mesh && ascii) skipExtras(ei);
+      if (isFace && mesh) {
+        if (ascii && !faceScalars.empty()) body += ' ';
+        body += faceScalars;
+      }
+      if (out && !isStrips) endItem();
     }
+    if (isVertex) vertexBody = std::move(body);
+    if (isFace || isStrips) faceBody = std::move(body);
   }
+  if (!mesh) return counts;
+
+  // Warnings, each once with the first line concerned.
+  if (warnings) {
+    for (const PlyElement* e : {vertex, face, strips}) {
+      if (!e) continue;
+      for (const PlyProperty& p : e->properties)
+        if (p.list() && !(e != vertex && (&p - e->properties.data()) == (e == face ? indexProp : stripProp)))
+          warnings->push_back(path + ":" + std::to_string(p.headerLine) + ": ignored list property '" + p.name +
+                              "' of element '" + e->name + "' (a mesh reads only scalars besides the face indices)");
+    }
+    for (size_t ei = 0; ei < elements.size(); ++ei)
+      if (extras[ei].items)
+        warnings->push_back(path + ":" + std::to_string(extras[ei].line) + ": " + std::to_string(extras[ei].items) +
+                            " '" + elements[ei].name + "' item(s) have more values on their line than the header "
+                            "declares; the extra values are ignored");
+  }
+  if (strips) counts.faces = triangles;
+  // The canonical header: vertex and face elements only, in this order, LF line ends,
+  // the index list first.
+  std::string& c = *canonical;
+  c = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(vertex->count) + "\n";
+  for (const PlyProperty& p : vertex->properties)
+    if (!p.list()) c += std::string("property ") + plyTypeName(p.type) + " " + p.name + "\n";
+  if (face || strips) {
+    c += "element face " + std::to_string(face ? face->count : triangles) + "\n";
+    c += "property list int int vertex_indices\n";
+    if (face)
+      for (const PlyProperty& p : face->properties)
+        if (!p.list()) c += std::string("property ") + plyTypeName(p.type) + " " + p.name + "\n";
+  }
+  c += "end_header\n";
+  c.reserve(c.size() + vertexBody.size() + faceBody.size());
+  c += vertexBody;
+  vertexBody = std::string();
+  c += faceBody;
   return counts;
+}
+
+FileCounts prescanPly(const std::string& path) {
+  std::ifstream in = openOrThrow(path, std::ios::in | std::ios::binary);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return scanPly(path, data, nullptr, nullptr);
+}
+
+FileCounts prescanPlyMesh(const std::string& path, const std::string& data, std::string& canonical,
+                          std::vector<std::string>* warnings) {
+  return scanPly(path, data, &canonical, warnings);
 }
 
 FileCounts prescanStl(const std::string& path) {

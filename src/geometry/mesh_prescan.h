@@ -6,6 +6,7 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace gt::geom::detail {
 
@@ -13,14 +14,35 @@ struct FileCounts {
   std::size_t vertices = 0;
   std::size_t faces = 0;            // polygons as written in the file
   std::size_t degenerateFaces = 0;  // faces repeating a vertex: OpenMesh drops them
+  // OBJ: `vt` lines, faces with and without uvs (see fixObjTexcoords in mesh_normalise.h).
+  std::size_t texcoords = 0, facesWithUv = 0, facesWithoutUv = 0, firstFaceWithoutUvLine = 0;
 };
 
-// Each throws MeshError ("<path>:<line>: ..." or "<path>: ...") on malformed input.
-FileCounts prescanObj(const std::string& path);
-FileCounts prescanOff(const std::string& path);  // ASCII OFF; binary OFF: header counts only
+// Each throws MeshError ("<path>:<line>: ..." or "<path>: ...") on malformed input. The
+// text scans read the file's text as normalised by mesh_normalise.h (same line numbers).
+FileCounts prescanObj(const std::string& path, const std::string& text);
+// ASCII OFF; binary OFF: nothing (OpenMesh reads it, the loader checks what it read).
+FileCounts prescanOff(const std::string& path, const std::string& text);
 // PLY (ASCII and binary): also refuses, before reading the body, elements with items but
-// no properties and counts the file is too small to hold (shared by the point-cloud reader).
+// no properties and counts the file is too small to hold. This strict form, for the
+// point-cloud reader, reads an ASCII body as one token stream.
 FileCounts prescanPly(const std::string& path);
+// PLY for meshes: the same checks on the file's bytes `data`, and `canonical` receives
+// the file OpenMesh reads in its place:
+//  - header: only the vertex element and the face element, vertices first, LF line ends
+//    (OpenMesh finds a binary body by counting bytes after "end_header"), comments and
+//    obj_info dropped;
+//  - vertex: its scalar properties; list properties dropped with a warning (OpenMesh
+//    reads one value of them and loses its place);
+//  - face: `vertex_indices` (or `vertex_index`) first as `list int int`, then the scalar
+//    properties; other lists dropped with a warning;
+//  - `tristrips` (vertex_indices with -1 restarting a strip), when there is no face
+//    element with items: converted to triangles, every second one reversed to keep the
+//    winding, repeated-index triangles skipped;
+//  - ASCII: one item per line. Values left on an item's line after all its declared
+//    properties are extra values: ignored, with a warning naming the first such line.
+FileCounts prescanPlyMesh(const std::string& path, const std::string& data, std::string& canonical,
+                          std::vector<std::string>* warnings);
 FileCounts prescanStl(const std::string& path);  // ASCII or binary (size-checked)
 
 }  // namespace gt::geom::detail

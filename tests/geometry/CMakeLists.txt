@@ -3,6 +3,7 @@ gt_add_test_suite(gt_geometry_tests
   implicit_surface_test.cpp
   mesh_loader_test.cpp
   mesh_robustness_test.cpp
+  mesh_variants_test.cpp
   point_cloud_test.cpp
 )
 target_link_libraries(gt_geometry_tests PRIVATE gt_geometry nanoflann::nanoflann)

@@ -241,7 +241,6 @@ TEST_F(MeshLoader, MalformedInputsNameFileAndElement) {
   expectError(write("badidx.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n"), "face 0 references vertex 9");
   expectError(write("nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), "vertex 1 has a non-finite");
   expectError(write("notoff.off", "hello\n"), "not an OFF file");
-  expectError(write("comment.off", "OFF\n# c\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "comment.off:2: comments");
   // Counts on the keyword line: OpenMesh reads them from the next line and left its
   // counters uninitialised (std::bad_alloc in Release, a hang under ASan). The second
   // input is the fuzzer's (build-fuzz/findings/mesh/timeout-faf5c095..., format byte
