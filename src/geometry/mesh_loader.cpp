@@ -192,9 +192,10 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   if (const std::string why = notARegularFile(path); !why.empty()) throw MeshError(path + ": " + why);
 
   // Text formats are normalised in memory (mesh_normalise.h, and the PLY scan's canonical
-  // file) and OpenMesh reads that; STL and binary OFF are read from the file (OpenMesh
-  // detects binary OFF only when it opens the file itself).
+  // file) and OpenMesh reads that (ASCII OFF as PLY, see offToPly); STL and binary OFF
+  // are read from the file (OpenMesh detects binary OFF only when it opens the file).
   bool fromFile = ext == ".stl";
+  std::string readAs = ext.substr(1);  // the format OpenMesh reads from memory
   const bool stl = fromFile;
   std::string content;
   detail::FileCounts declared;
@@ -203,20 +204,19 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   } else {
     std::string bytes = readFile(path);
     if (ext == ".obj") {
-      const std::string text = detail::joinObjContinuations(detail::decodeText(path, bytes));
-      bytes = std::string();
+      std::string text = detail::joinObjContinuations(detail::decodeText(path, std::move(bytes)));
       declared = detail::prescanObj(path, text);
-      content = detail::fixObjTexcoords(path, text, declared.texcoords, declared.facesWithUv,
+      content = detail::fixObjTexcoords(path, std::move(text), declared.texcoords, declared.facesWithUv,
                                         declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);
     } else if (ext == ".off") {
       if (detail::isBinaryOff(bytes)) {
         declared = detail::prescanOff(path, bytes);  // the keyword line only
         fromFile = true;
       } else {
-        content = detail::normaliseOff(detail::decodeText(path, bytes));
-        bytes = std::string();
+        content = detail::normaliseOff(detail::decodeText(path, std::move(bytes)));
         declared = detail::prescanOff(path, content);
-        detail::dropBlankLines(content);
+        content = detail::offToPly(path, content);
+        readAs = "ply";
       }
     } else {
       declared = detail::prescanPlyMesh(path, bytes, content, warnings);
@@ -239,7 +239,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
       } else {
         MemoryStreamBuf buf(content);
         std::istream in(&buf);
-        ok = OpenMesh::IO::read_mesh(om, in, ext.substr(1), opt);
+        ok = OpenMesh::IO::read_mesh(om, in, readAs, opt);
       }
     } catch (const std::bad_alloc&) {  // a count the prescan did not catch, taken at face value
       fail(path, "cannot read mesh: it claims more elements than fit in memory (corrupt counts?)", capture.text());

@@ -1,6 +1,8 @@
 #include "geometry/mesh_normalise.h"
 
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <algorithm>
 #include <cstdlib>
@@ -52,9 +54,12 @@ void appendUtf8(std::string& out, uint32_t cp) {
 
 }  // namespace
 
-std::string decodeText(const std::string& path, const std::string& bytes) {
+std::string decodeText(const std::string& path, std::string bytes) {
   auto at = [&](size_t i) { return static_cast<unsigned char>(bytes[i]); };
-  if (bytes.size() >= 3 && at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) return bytes.substr(3);
+  if (bytes.size() >= 3 && at(0) == 0xEF && at(1) == 0xBB && at(2) == 0xBF) {
+    bytes.erase(0, 3);
+    return bytes;
+  }
   const bool le = bytes.size() >= 2 && at(0) == 0xFF && at(1) == 0xFE;
   const bool be = bytes.size() >= 2 && at(0) == 0xFE && at(1) == 0xFF;
   if (!le && !be) return bytes;
@@ -88,7 +93,7 @@ std::string decodeText(const std::string& path, const std::string& bytes) {
   return out;
 }
 
-std::string joinObjContinuations(const std::string& text) {
+std::string joinObjContinuations(std::string text) {
   if (text.find('\\') == std::string::npos) return text;
   const std::vector<std::string_view> lines = splitLines(text);
   std::string out;
@@ -119,7 +124,7 @@ std::string joinObjContinuations(const std::string& text) {
   return out;
 }
 
-std::string fixObjTexcoords(const std::string& path, const std::string& text, size_t texcoords,
+std::string fixObjTexcoords(const std::string& path, std::string text, size_t texcoords,
                             size_t facesWithUv, size_t facesWithoutUv, size_t firstFaceWithoutUvLine,
                             std::vector<std::string>* warnings) {
   if (texcoords == 0 || facesWithoutUv == 0) return text;
@@ -300,23 +305,91 @@ std::string normaliseOff(const std::string& text) {
   return out;
 }
 
-void dropBlankLines(std::string& text) {
-  size_t out = 0;
-  for (size_t start = 0; start < text.size();) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    bool blank = true;
-    for (size_t i = start; i < end && blank; ++i) blank = isSpace(text[i]);
-    if (!blank) {
-      std::memmove(&text[out], &text[start], end - start);  // moves left: out <= start
-      out += end - start;
-      if (out < text.size()) text[out] = '\n';
-      else text.push_back('\n');
-      ++out;
+std::string offToPly(const std::string& path, const std::string& text) {
+  std::string_view rest(text);
+  size_t lineNo = 0;
+  std::vector<std::string_view> toks;
+  auto next = [&]() {  // the tokens of the next non-blank line
+    while (!rest.empty()) {
+      const size_t end = std::min(rest.find('\n'), rest.size());
+      std::string_view l = rest.substr(0, end);
+      rest.remove_prefix(std::min(end + 1, rest.size()));
+      ++lineNo;
+      toks.clear();
+      for (size_t i = 0; i < l.size();) {
+        while (i < l.size() && isSpace(l[i])) ++i;
+        const size_t s = i;
+        while (i < l.size() && !isSpace(l[i])) ++i;
+        if (i > s) toks.push_back(l.substr(s, i - s));
+      }
+      if (!toks.empty()) return true;
     }
-    start = end + 1;
+    return false;
+  };
+  auto failAt = [&](const std::string& what) {
+    throw MeshError(path + ":" + std::to_string(lineNo) + ": " + what);
+  };
+  // The pre-scan checked the keyword, counts, coordinates and face indices.
+  if (!next()) failAt("empty file");
+  const std::string keyword(toks[0]);
+  std::string flags = keyword.substr(0, keyword.size() - 3);  // [ST][C][N][4][n]
+  const bool st = flags.compare(0, 2, "ST") == 0;
+  if (st) flags.erase(0, 2);
+  const bool colours = !flags.empty() && flags[0] == 'C';
+  if (colours) flags.erase(0, 1);
+  const bool normals = !flags.empty() && flags[0] == 'N';
+  if (normals) flags.erase(0, 1);
+  if (!flags.empty())
+    failAt("'" + keyword + "': " +
+           (flags[0] == '4' || flags[0] == 'n' ? "homogeneous (4) or n-dimensional (n) vertices are not supported"
+                                               : "unknown OFF keyword"));
+  next();
+  const long nv = std::strtol(std::string(toks[0]).c_str(), nullptr, 10);
+  const long nf = std::strtol(std::string(toks[1]).c_str(), nullptr, 10);
+  std::string out = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(nv) +
+                    "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
+  if (st) out += "property float u\nproperty float v\n";
+  out += "element face " + std::to_string(nf) + "\nproperty list int int vertex_indices\nend_header\n";
+  out.reserve(text.size() + out.size());
+  auto put = [&](std::string_view t, char after) {
+    out.append(t.data(), t.size());
+    out += after;
+  };
+  auto checkValue = [&](std::string_view t, long v, const char* what) {
+    const std::string s(t);
+    char* end = nullptr;
+    const double x = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end || !std::isfinite(x) || std::abs(x) > double(std::numeric_limits<float>::max()))
+      failAt("vertex " + std::to_string(v) + " has an invalid " + what + " '" + s.substr(0, 40) + "'");
+  };
+  for (long v = 0; v < nv; ++v) {
+    next();
+    // x y z [nx ny nz] [colour: 1, 3 or 4 values] [u v]
+    const size_t need = 3 + (normals ? 3 : 0) + (st ? 2 : 0);
+    if (toks.size() < need)
+      failAt("vertex " + std::to_string(v) + " has " + std::to_string(toks.size()) + " values, '" + keyword +
+             "' needs " + std::to_string(need) + (normals ? " (x y z nx ny nz" : " (x y z") + (st ? " ... u v)" : ")"));
+    for (size_t k = 0; k < 3; ++k) put(toks[k], ' ');
+    for (size_t k = 3; normals && k < 6; ++k) {
+      checkValue(toks[k], v, "normal");
+      put(toks[k], ' ');
+    }
+    if (st) {  // after the colour, if any: the last two values
+      const size_t u = colours ? toks.size() - 2 : (normals ? 6 : 3);
+      checkValue(toks[u], v, "texture coordinate");
+      checkValue(toks[u + 1], v, "texture coordinate");
+      put(toks[u], ' ');
+      put(toks[u + 1], ' ');
+    }
+    out.back() = '\n';
   }
-  text.resize(out);
+  for (long f = 0; f < nf; ++f) {
+    next();  // one record per line after normaliseOff; colour values after the indices dropped
+    const long k = std::strtol(std::string(toks[0]).c_str(), nullptr, 10);
+    for (long j = 0; j <= k; ++j) put(toks[size_t(j)], j == k ? '\n' : ' ');
+  }
+  return out;
 }
 
 }  // namespace gt::geom::detail

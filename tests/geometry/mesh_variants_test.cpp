@@ -178,6 +178,35 @@ TEST_F(MeshVariants, OffFaceRecordsWrappedOverLines) {
   EXPECT_TRUE(contains(msg, "wrapped_bad.off:6: face 0 references vertex 9")) << msg;
 }
 
+// OpenMesh's OFF reader read a face colour after a plain OFF's face as the next face's
+// vertex count ("-11" read unsigned: billions of push_backs, out of memory under ASan;
+// found by mutating the wrapped-face fixture). OFF now reaches OpenMesh as PLY.
+TEST_F(MeshVariants, OffFaceColoursWithAndWithoutCInTheKeyword) {
+  const std::string body = "4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 -11 2\n3 0 2 3 255 0 0\n";
+  EXPECT_EQ(load("colour.off", "OFF\n" + body).triangleCount(), 2u);
+  const std::string coloured = "4 2 0\n0 0 0 1 1 1\n1 0 0 1 1 1\n1 1 0 1 1 1\n0 1 0 1 1 1\n3 0 1 2 255 0 0\n3 0 2\n3 0 255 0\n";
+  EXPECT_EQ(load("colour_c.off", "COFF\n" + coloured).triangleCount(), 2u);
+}
+
+// OpenMesh's OFF reader keeps the keyword's flags from the last file it opened: reading
+// text from memory after a NOFF file read a plain OFF as NOFF (std::bad_alloc). Normals
+// and uvs of NOFF / STOFF are kept; 4OFF is refused by name.
+TEST_F(MeshVariants, OffKeywordFlagsAreReadPerFile) {
+  const std::string verts = "0 0 0 0 0.6 0.8\n1 0 0 0 0.6 0.8\n0 1 0 0 0.6 0.8\n";
+  const TriangleMesh n = load("n.off", "NOFF\n3 1 0\n" + verts + "3 0 1 2\n");
+  ASSERT_EQ(n.normals.size(), 3u);
+  EXPECT_NEAR((n.normals[0] - V3f(0, 0.6f, 0.8f)).length(), 0.0f, 1e-6f);
+  const TriangleMesh plain = load("plain.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(plain.triangleCount(), 1u);
+  const TriangleMesh st = load("st.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n");
+  ASSERT_EQ(st.uvs.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(st.uvs[i], Imath::V2f(st.positions[i].x, 1.0f - st.positions[i].y));
+  std::string msg = error("short.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0\n0 1 0 0 0 1\n3 0 1 2\n");
+  EXPECT_TRUE(contains(msg, "short.off:4: vertex 1 has 3 values, 'NOFF' needs 6")) << msg;
+  msg = error("four.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
+  EXPECT_TRUE(contains(msg, "four.off:1: '4OFF': homogeneous")) << msg;
+}
+
 // Binary OFF bypasses the text normalisation: OpenMesh reads it from the file.
 TEST_F(MeshVariants, OffBinaryIsStillRead) {
   std::string off = "OFF BINARY\n";
