@@ -275,8 +275,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
                         " vertices duplicated to add non-manifold faces");
 
   // STL stores only facet normals, and OpenMesh's STL reader reports options it did
-  // not read; trust only what the other formats say they found (for OBJ, uvs were made
-  // all-or-none by fixObjTexcoords).
+  // not read; trust only what the other formats say they found.
   const bool fileNormals = !stl && opt.vertex_has_normal();
   const bool cornerUvs = !stl && opt.face_has_texcoord();
   const bool vertexUvs = !stl && !cornerUvs && opt.vertex_has_texcoord();

@@ -540,9 +540,12 @@ static FileCounts scanPly(const std::string& path, const std::string& data, std:
         const PlyProperty& prop = e.properties[pi];
         if (!prop.list()) {
           const double v = value(prop.type);
-          if (isVertex && (int(pi) == coordIndex[0] || int(pi) == coordIndex[1] || int(pi) == coordIndex[2]) &&
-              !std::isfinite(v))
-            failHere("vertex " + std::to_string(item) + " has a non-finite coordinate");
+          if (isVertex && (int(pi) == coordIndex[0] || int(pi) == coordIndex[1] || int(pi) == coordIndex[2])) {
+            if (!std::isfinite(v)) failHere("vertex " + std::to_string(item) + " has a non-finite coordinate");
+            // OpenMesh reads floats; an ASCII value beyond their range fails its stream.
+            if (std::abs(v) > double(std::numeric_limits<float>::max()))
+              failHere("vertex " + std::to_string(item) + " has a coordinate beyond float range");
+          }
           if (keep[pi]) {
             if (isFace) {
               std::swap(body, faceScalars);

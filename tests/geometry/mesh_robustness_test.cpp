@@ -82,6 +82,21 @@ TEST(MeshRobustness, TruncatedAndCorruptPly) {
                         "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
 }
 
+// The exporter variants the normalisation rewrites (mesh_normalise.h, the PLY canonical
+// copy): their prefixes and corruptions must load or fail cleanly too.
+TEST(MeshRobustness, TruncatedAndCorruptVariants) {
+  std::string utf16 = "\xFF\xFE";
+  for (char c : std::string("# x\nv 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 \\\n 3\n"))
+    utf16 += std::string(1, c) + '\0';
+  checkPrefixesAndFlips("u.obj", utf16);
+  checkPrefixesAndFlips("w.off", "# c\nNOFF\n4 2 0\n0 0 0 0 0 1\n1 0 0 0 0 1 # x\n1 1 0 0 0 1\n0 1 0 0 0 1\n3 0 1\n2 9 9 9\n3 0 2 3\n");
+  checkPrefixesAndFlips("s.ply",
+                        "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\nproperty float y\r\n"
+                        "property float z\r\nproperty list uchar float w\r\nelement tristrips 1\r\n"
+                        "property list int int vertex_indices\r\nend_header\r\n"
+                        "0 0 0 0\r\n1 0 0 1 5\r\n0 1 0 0\r\n1 1 0 0 7\r\n6 0 1 2 3 -1 2\r\n");
+}
+
 TEST(MeshRobustness, TruncatedAndCorruptStl) {
   std::string bin(80, ' ');
   const uint32_t n = 2;

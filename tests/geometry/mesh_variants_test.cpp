@@ -247,7 +247,7 @@ TEST_F(MeshVariants, PlyTristripsBecomeTriangles) {
       "element tristrips 1\nproperty list int int vertex_indices\nend_header\n";
   std::string ascii = std::string("ply\nformat ascii 1.0\n") + head;
   for (size_t i = 0; i < 6; ++i)
-    ascii += std::to_string(kGrid[3 * i]) + " " + std::to_string(kGrid[3 * i + 1]) + " 0\n";
+    ascii += std::to_string(int(kGrid[3 * i])) + " " + std::to_string(int(kGrid[3 * i + 1])) + " 0\n";
   ascii += "10 " + std::string(kStripIndices) + "\n";
   const TriangleMesh a = load("strips.ply", ascii);
   EXPECT_EQ(a.positions.size(), 6u);
@@ -266,9 +266,13 @@ TEST_F(MeshVariants, PlyTristripsBecomeTriangles) {
     expectAllFacingUp(b);
   }
 
+  std::string big = ascii;
+  big.replace(big.find("\n1 0 0\n"), 7, "\n1e39 0 0\n");  // vertex 1, line 11
+  std::string msg = error("strips_big.ply", big);
+  EXPECT_TRUE(contains(msg, "strips_big.ply:11: vertex 1 has a coordinate beyond float range")) << msg;
   std::string bad = ascii;
   bad.replace(bad.rfind("5 2 2"), 1, "9");
-  std::string msg = error("strips_bad.ply", bad);
+  msg = error("strips_bad.ply", bad);
   EXPECT_TRUE(contains(msg, "strips_bad.ply:16: tristrips 0 references vertex 9 but only 6")) << msg;
   // Faces and strips together: refused, naming the strips' element line.
   std::string both = ascii;
