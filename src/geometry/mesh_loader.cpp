@@ -210,7 +210,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
                                         declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);
     } else if (ext == ".off") {
       if (detail::isBinaryOff(bytes)) {
-        declared = detail::prescanOff(path, bytes);  // the keyword line only
+        declared = detail::prescanOffBinary(path, bytes);
         fromFile = true;
       } else {
         content = detail::normaliseOff(detail::decodeText(path, std::move(bytes)));

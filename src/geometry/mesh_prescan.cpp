@@ -228,11 +228,8 @@ FileCounts prescanOff(const std::string& path, const std::string& text) {
   if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0)
     failAt(path, lineNo, "not an OFF file (first keyword '" + keyword + "')");
   size_t next = 1;
-  if (toks.size() > 1 && toks[1] == "BINARY") {
-    // Binary OFF: the counts are binary too; OpenMesh reads it and the loader checks
-    // what it read. Nothing more to scan as text.
-    return counts;
-  }
+  if (toks.size() > 1 && toks[1] == "BINARY")
+    fail(path, "binary OFF: the keyword line must be the file's first line, '[ST][N]OFF BINARY'");
   // OpenMesh reads the counts from the line after the keyword: counts on the keyword
   // line leave its counters uninitialised (found by fuzzing: "OFF 0 0 0" asked for
   // std::bad_alloc, and hung under the sanitizers).
@@ -274,6 +271,71 @@ FileCounts prescanOff(const std::string& path, const std::string& text) {
     }
     if (seen.size() < size_t(k)) ++counts.degenerateFaces;
   }
+  return counts;
+}
+
+// OpenMesh reads binary OFF (little endian, like its writer) trusting the counts: a face
+// count of 10^9 in a short file looped that often past the end (found by mutating the
+// variant fixtures). Everything is checked against the file size first.
+FileCounts prescanOffBinary(const std::string& path, const std::string& data) {
+  const size_t eol = data.find('\n');
+  std::string first = data.substr(0, eol);
+  if (!first.empty() && first.back() == '\r') first.pop_back();
+  const std::vector<std::string> head = tokens(first);
+  if (head.size() < 2 || head[1] != "BINARY" || head[0].size() < 3 ||
+      head[0].compare(head[0].size() - 3, 3, "OFF") != 0)
+    failAt(path, 1, "binary OFF: the first line must be '[ST][N]OFF BINARY'");
+  std::string flags = head[0].substr(0, head[0].size() - 3);
+  const bool st = flags.compare(0, 2, "ST") == 0;
+  if (st) flags.erase(0, 2);
+  const bool normals = flags == "N";
+  if (!flags.empty() && !normals)
+    failAt(path, 1, "binary OFF: '" + head[0] + "' is not supported (colours, 4 or n dimensions; only [ST][N]OFF)");
+  if (eol == std::string::npos) fail(path, "binary OFF: truncated after the keyword line");
+  size_t pos = eol + 1;
+  auto left = [&] { return data.size() - pos; };
+  auto u32 = [&](const std::string& where) {
+    if (left() < 4) fail(path, "binary OFF: truncated: file ends in " + where);
+    uint32_t v;
+    std::memcpy(&v, &data[pos], 4);  // little-endian, as on every platform we build on
+    pos += 4;
+    return v;
+  };
+  FileCounts counts;
+  const uint32_t nv = u32("the counts"), nf = u32("the counts");
+  u32("the counts");  // edges, unused
+  const size_t vertexBytes = 4 * (3 + (normals ? 3 : 0) + (st ? 2 : 0));
+  if (nv > left() / vertexBytes)
+    fail(path, "binary OFF: header declares " + std::to_string(nv) + " vertices of " + std::to_string(vertexBytes) +
+                   " bytes, but only " + std::to_string(left()) + " bytes follow (truncated or corrupt counts)");
+  for (uint32_t v = 0; v < nv; ++v, pos += vertexBytes) {
+    float p[3];
+    std::memcpy(p, &data[pos], sizeof p);
+    for (float c : p)
+      if (!std::isfinite(c)) fail(path, "binary OFF: vertex " + std::to_string(v) + " has a non-finite coordinate");
+  }
+  if (nf > left() / 16)  // a count and at least 3 indices
+    fail(path, "binary OFF: header declares " + std::to_string(nf) + " faces of at least 16 bytes, but only " +
+                   std::to_string(left()) + " bytes follow (truncated or corrupt counts)");
+  std::vector<uint32_t> face;
+  for (uint32_t f = 0; f < nf; ++f) {
+    const std::string where = "face " + std::to_string(f);
+    const uint32_t k = u32(where);
+    if (k < 3) fail(path, "binary OFF: " + where + " has " + std::to_string(k) + " vertices (at least 3)");
+    if (k > left() / 4) fail(path, "binary OFF: truncated: " + where + " lists " + std::to_string(k) + " vertices but the file ends first");
+    face.clear();
+    for (uint32_t j = 0; j < k; ++j) {
+      const uint32_t idx = u32(where);
+      if (idx >= nv)
+        fail(path, "binary OFF: " + where + " references vertex " + std::to_string(idx) + " but only " +
+                       std::to_string(nv) + " vertices are defined");
+      face.push_back(idx);
+    }
+    std::sort(face.begin(), face.end());
+    if (std::unique(face.begin(), face.end()) != face.end()) ++counts.degenerateFaces;
+  }
+  counts.vertices = nv;
+  counts.faces = nf;
   return counts;
 }
 

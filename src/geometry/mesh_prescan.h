@@ -21,8 +21,12 @@ struct FileCounts {
 // Each throws MeshError ("<path>:<line>: ..." or "<path>: ...") on malformed input. The
 // text scans read the file's text as normalised by mesh_normalise.h (same line numbers).
 FileCounts prescanObj(const std::string& path, const std::string& text);
-// ASCII OFF; binary OFF: nothing (OpenMesh reads it, the loader checks what it read).
+// ASCII OFF (refuses binary: see prescanOffBinary).
 FileCounts prescanOff(const std::string& path, const std::string& text);
+// Binary OFF as OpenMesh reads it: "[ST][N]OFF BINARY" on the first line, then little-
+// endian uint32 counts, float vertices, uint32 faces; every count checked against the
+// file size before any loop, indices in range. Colour variants are refused.
+FileCounts prescanOffBinary(const std::string& path, const std::string& data);
 // PLY (ASCII and binary): also refuses, before reading the body, elements with items but
 // no properties and counts the file is too small to hold. This strict form, for the
 // point-cloud reader, reads an ASCII body as one token stream.

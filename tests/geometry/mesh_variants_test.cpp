@@ -217,6 +217,18 @@ TEST_F(MeshVariants, OffBinaryIsStillRead) {
   const TriangleMesh m = load("bin.off", off);
   EXPECT_EQ(m.positions.size(), 3u);
   EXPECT_EQ(m.triangleCount(), 1u);
+  // Counts are checked against the file size before OpenMesh loops over them: a face
+  // count of ~10^9 in this short file made it loop that often (found by mutation).
+  std::string huge = off;
+  const uint32_t many = 876000000;
+  std::memcpy(&huge[11 + 4], &many, 4);
+  EXPECT_TRUE(contains(error("huge.off", huge), "huge.off: binary OFF: header declares 876000000 faces"));
+  std::string badIndex = off;
+  const uint32_t nine = 9;
+  std::memcpy(&badIndex[11 + 12 + 36 + 12], &nine, 4);  // the face's last index
+  EXPECT_TRUE(contains(error("badidx.off", badIndex), "face 0 references vertex 9 but only 3"));
+  EXPECT_TRUE(contains(error("cut.off", off.substr(0, off.size() - 6)), "1 faces of at least 16 bytes, but only 14"));
+  EXPECT_TRUE(contains(error("coff.off", "C" + off), "'COFF' is not supported"));
 }
 
 // --- PLY -------------------------------------------------------------------------------
