@@ -348,6 +348,18 @@ TEST_F(MeshVariants, PlyVertexListPropertiesAreDroppedWithAWarning) {
   EXPECT_TRUE(hasPosition(b, V3f(1, 0, 0)) && hasPosition(b, V3f(0, 1, 0)));
 }
 
+// OpenMesh knows only uint8, uint16, uchar and int as list counts; the canonical copy
+// writes `list int int`, so other integer types (here uint32 / ushort) load.
+TEST_F(MeshVariants, PlyIndexListsOfOtherIntegerTypes) {
+  const std::string head = std::string("ply\nformat ascii 1.0\n") + kPlyVertices3 + "element face 1\n";
+  EXPECT_EQ(load("u32.ply", head + "property list uint32 uint32 vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+                .triangleCount(),
+            1u);
+  EXPECT_EQ(load("u16.ply", head + "property list ushort short vertex_index\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+                .triangleCount(),
+            1u);
+}
+
 // ASCII PLY puts one item per line: values on a face's line beyond its declared
 // properties (an undeclared colour, or more indices than the count) are ignored with a
 // warning naming the first such line.
