@@ -134,7 +134,7 @@ TEST_F(MeshVariants, ObjLineContinuations) {
   EXPECT_TRUE(contains(msg, "cont_bad.obj:4: vertex 3 has a non-finite coordinate")) << msg;
 }
 
-TEST_F(MeshVariants, ObjUtf16WithByteOrderMarkAndUtf8Bom) {
+TEST_F(MeshVariants, Utf16WithByteOrderMarkAndUtf8Bom) {
   for (const bool be : {false, true}) {
     const TriangleMesh m = load(be ? "be.obj" : "le.obj", utf16(std::string("# caf\xE9\n") + kTriangleObj, be));
     EXPECT_EQ(m.positions.size(), 3u);
@@ -143,6 +143,7 @@ TEST_F(MeshVariants, ObjUtf16WithByteOrderMarkAndUtf8Bom) {
     EXPECT_TRUE(contains(msg, ":3: vertex 3: cannot parse 'x'")) << msg;
   }
   EXPECT_EQ(load("utf8bom.obj", std::string("\xEF\xBB\xBF") + kTriangleObj).positions.size(), 3u);
+  EXPECT_EQ(load("be.off", utf16("# c\nOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", true)).triangleCount(), 1u);
   // A high surrogate must be followed by a low one; an odd byte count cuts a character.
   std::string bad = utf16("v 0 0 0\n# ", false);
   bad += std::string("\x00\xD8\x41\x00", 4);
