@@ -142,7 +142,8 @@ FileCounts prescanObj(const std::string& path, const std::string& text) {
     const long resolved = idx < 0 ? long(defined) + idx + 1 : idx;
     if (idx == 0 || resolved < 1 || resolved > long(defined))
       failAt(path, lineNo, "face " + std::to_string(counts.faces + 1) + " references " + kind + " " + tok +
-                               " but only " + std::to_string(defined) + " " + kind + "s are defined");
+                               " but only " + std::to_string(defined) + " " +
+                               (std::string(kind) == "vertex" ? "vertices" : std::string(kind) + "s") + " are defined");
     return resolved;
   };
   std::vector<std::string> toks;
