@@ -204,7 +204,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   } else {
     std::string bytes = readFile(path);
     if (ext == ".obj") {
-      std::string text = detail::joinObjContinuations(detail::decodeText(path, std::move(bytes)));
+      std::string text = detail::normaliseObj(detail::decodeText(path, std::move(bytes)));
       declared = detail::prescanObj(path, text);
       content = detail::fixObjTexcoords(path, std::move(text), declared.texcoords, declared.facesWithUv,
                                         declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);

@@ -93,7 +93,9 @@ std::string decodeText(const std::string& path, std::string bytes) {
   return out;
 }
 
-std::string joinObjContinuations(std::string text) {
+std::string normaliseObj(std::string text) {
+  for (char& c : text)
+    if (c == '\v' || c == '\f') c = ' ';
   if (text.find('\\') == std::string::npos) return text;
   const std::vector<std::string_view> lines = splitLines(text);
   std::string out;
@@ -360,7 +362,8 @@ std::string offToPly(const std::string& path, const std::string& text) {
     const std::string s(t);
     char* end = nullptr;
     const double x = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end || !std::isfinite(x) || std::abs(x) > double(std::numeric_limits<float>::max()))
+    if (end == s.c_str() || *end || s.find_first_of("xX") != std::string::npos || !std::isfinite(x) ||
+        std::abs(x) > double(std::numeric_limits<float>::max()))
       failAt("vertex " + std::to_string(v) + " has an invalid " + what + " '" + s.substr(0, 40) + "'");
   };
   for (long v = 0; v < nv; ++v) {

@@ -13,8 +13,11 @@ namespace gt::geom::detail {
 // truncated or invalid UTF-16 sequence. Other bytes pass through unchanged.
 std::string decodeText(const std::string& path, std::string bytes);
 
-// OBJ: a line ending in '\' (outside a comment) continues on the next line.
-std::string joinObjContinuations(std::string text);
+// OBJ: a line ending in '\' (outside a comment) continues on the next line; vertical
+// tabs and form feeds become spaces (OpenMesh skips a line starting with one, the
+// pre-scan did not: the two counted different vertices and OpenMesh wrote uvs past its
+// arrays; found by mutating the variant fixtures).
+std::string normaliseObj(std::string text);
 
 // OBJ after the pre-scan, for OpenMesh: OpenMesh reports texture coordinates whenever the
 // file has `vt` lines and leaves the corners of faces without `vt` indices uninitialised.

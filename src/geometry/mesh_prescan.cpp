@@ -53,8 +53,10 @@ std::vector<std::string> tokens(const std::string& line) {
 }
 
 // Parses a whole token as a double; strtod accepts "nan" and "inf" so they can be
-// reported as non-finite rather than as garbage.
+// reported as non-finite rather than as garbage. Hexadecimal is refused: OpenMesh's
+// stream reads "0x10" as 0 and fails on the rest, so the two would disagree.
 bool parseNumber(const std::string& tok, double& value) {
+  if (tok.find_first_of("xX") != std::string::npos) return false;
   const char* begin = tok.c_str();
   char* end = nullptr;
   value = std::strtod(begin, &end);

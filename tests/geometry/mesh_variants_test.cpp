@@ -117,6 +117,18 @@ TEST_F(MeshVariants, ObjFacesWithoutUvsBesideFacesWithUvsGetUvZero) {
   EXPECT_TRUE(contains(warnings, "mixed_vt.obj:10: 1 face(s) have no texture coordinates")) << warnings;
 }
 
+// Found by mutating the fixture above: a vertical tab before "v" made OpenMesh skip the
+// line while the pre-scan counted it, and uvs were then written past OpenMesh's arrays
+// (an assertion in a build without NDEBUG). Hexadecimal numbers, which OpenMesh's stream
+// reads as 0, are refused.
+TEST_F(MeshVariants, ObjWhitespaceAndNumbersAgreeWithOpenMesh) {
+  const TriangleMesh m = load("vtab.obj", "\vv 0 0 0\nv 1 0 0\fv\n\fv 0 1 0\nv 1 1 0\nvt 0 0\nf 1/1 2/1 3/1\nf 2 4 3\n");
+  EXPECT_EQ(m.positions.size(), 4u);
+  EXPECT_EQ(m.triangleCount(), 2u);
+  const std::string msg = error("hex.obj", "v 0 0 0\nv 0x10 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(contains(msg, "hex.obj:2: vertex 2: cannot parse '0x10'")) << msg;
+}
+
 TEST_F(MeshVariants, ObjFaceWithUvsOnSomeCornersIsRefusedWithItsLine) {
   const std::string msg = error("partial_vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3/1\n");
   EXPECT_TRUE(contains(msg, "partial_vt.obj:5: face 1 gives texture coordinates for 2 of its 3 corners")) << msg;
