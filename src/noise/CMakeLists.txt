@@ -10,6 +10,7 @@ add_library(gt_noise STATIC
   kernel_loops.cpp
   perlin_noise.cpp
   sparse_convolution_noise.cpp
+  wavelet_noise.cpp
 )
 target_include_directories(gt_noise PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(gt_noise PUBLIC cxx_std_17)

@@ -9,6 +9,7 @@ gt_add_test_suite(gt_noise_tests
   cached_evaluator_test.cpp
   perlin_noise_test.cpp
   sparse_convolution_noise_test.cpp
+  wavelet_noise_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 
