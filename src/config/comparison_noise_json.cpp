@@ -12,6 +12,8 @@ using nlohmann::json;
 
 const char* const kPerlinKeys[] = {"type", "seed", "frequency", "octaves", "lacunarity", "gain", "fractal", "comment"};
 const char* const kSparseKeys[] = {"type", "seed", "radius", "impulses", "comment"};
+const char* const kWaveletKeys[] = {"type",      "seed",      "frequency", "bands",  "gain",
+                                    "weights",   "tile_size", "projected", "comment"};
 
 template <std::size_t N>
 std::string keyList(const char* const (&keys)[N]) {
@@ -77,6 +79,10 @@ double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullpt
 
 bool isPerlinSpec(const json& spec) { return hasType(spec, "perlin"); }
 bool isSparseConvolutionSpec(const json& spec) { return hasType(spec, "sparse_convolution"); }
+bool isWaveletSpec(const json& spec) { return hasType(spec, "wavelet"); }
+bool isComparisonNoiseSpec(const json& spec) {
+  return isPerlinSpec(spec) || isSparseConvolutionSpec(spec) || isWaveletSpec(spec);
+}
 
 gabor::PerlinParams parsePerlinSpec(const json& j, const std::string& prefix) {
   if (!isPerlinSpec(j)) fail(prefix + "/type", "a Perlin spec needs \"type\": \"perlin\"");
@@ -142,6 +148,66 @@ json toJson(const gabor::SparseConvolutionParams& p) {
   j["seed"] = p.seed;
   j["radius"] = asDouble(p.radius);
   j["impulses"] = asDouble(p.impulses);
+  return j;
+}
+
+namespace {
+// An integer in [lo, hi] (JSON integers only: 2.5 and "8" are refused).
+int integer(const json& v, const std::string& at, int64_t lo, int64_t hi, const std::string& what) {
+  const bool ok = v.is_number_integer() && !(v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(hi)) &&
+                  v.get<int64_t>() >= lo && v.get<int64_t>() <= hi;
+  if (!ok) fail(at, "must be " + what + ", got " + got(v));
+  return int(v.get<int64_t>());
+}
+}  // namespace
+
+gabor::WaveletParams parseWaveletSpec(const json& j, const std::string& prefix) {
+  if (!isWaveletSpec(j)) fail(prefix + "/type", "a wavelet spec needs \"type\": \"wavelet\"");
+  checkKeys(j, prefix, kWaveletKeys, "wavelet");
+  gabor::WaveletParams p;
+  if (j.contains("seed")) p.seed = seed(j["seed"], prefix + "/seed");
+  if (j.contains("frequency")) p.frequency = number(j["frequency"], prefix + "/frequency");
+  if (j.contains("gain")) p.gain = number(j["gain"], prefix + "/gain");
+  if (j.contains("weights")) {
+    const json& w = j["weights"];
+    if (!w.is_array() || w.empty() || w.size() > std::size_t(gabor::kMaxWaveletBands))
+      fail(prefix + "/weights", "must be an array of 1 to " + std::to_string(gabor::kMaxWaveletBands) +
+                                    " band weights, got " + got(w));
+    for (std::size_t i = 0; i < w.size(); ++i) p.weights.push_back(number(w[i], prefix + "/weights/" + std::to_string(i)));
+    p.bands = int(p.weights.size());
+  }
+  if (j.contains("bands"))
+    p.bands = integer(j["bands"], prefix + "/bands", 1, gabor::kMaxWaveletBands,
+                      "an integer in [1, " + std::to_string(gabor::kMaxWaveletBands) + "]");
+  if (j.contains("tile_size"))
+    p.tileSize = integer(j["tile_size"], prefix + "/tile_size", gabor::kMinWaveletTile, gabor::kMaxWaveletTile,
+                         "an even integer in [" + std::to_string(gabor::kMinWaveletTile) + ", " +
+                             std::to_string(gabor::kMaxWaveletTile) + "]");
+  if (j.contains("projected")) {
+    if (!j["projected"].is_boolean()) fail(prefix + "/projected", "must be true or false, got " + got(j["projected"]));
+    p.projected = j["projected"].get<bool>();
+  }
+  try {
+    gabor::validate(p);
+  } catch (const gabor::ParamError& e) {
+    fail(prefix + e.field(), std::string(e.what()).substr(e.field().size() + 2));
+  }
+  return p;
+}
+
+json toJson(const gabor::WaveletParams& p) {
+  json j;
+  j["type"] = "wavelet";
+  j["seed"] = p.seed;
+  j["frequency"] = asDouble(p.frequency);
+  j["bands"] = p.bands;
+  j["gain"] = asDouble(p.gain);
+  if (!p.weights.empty()) {
+    j["weights"] = json::array();
+    for (float w : p.weights) j["weights"].push_back(asDouble(w));
+  }
+  j["tile_size"] = p.tileSize;
+  j["projected"] = p.projected;
   return j;
 }
 

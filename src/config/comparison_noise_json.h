@@ -1,6 +1,7 @@
 // Specs of the comparison noises (docs/NOISE_FORMAT.md) as strict JSON: Perlin
-// ({"type": "perlin", ...} <-> gabor::PerlinParams) and sparse convolution
-// ({"type": "sparse_convolution", ...} <-> gabor::SparseConvolutionParams). Same rules and messages as the Gabor specs of noise_json.h:
+// ({"type": "perlin", ...} <-> gabor::PerlinParams), sparse convolution
+// ({"type": "sparse_convolution", ...} <-> gabor::SparseConvolutionParams) and wavelet
+// ({"type": "wavelet", ...} <-> gabor::WaveletParams). Same rules and messages as the Gabor specs of noise_json.h:
 // unknown keys, wrong types and impossible values are ConfigErrors naming the JSON
 // pointer ("<pointer>: <what is wrong>") under the caller's prefix.
 #pragma once
@@ -11,6 +12,7 @@
 #include "config/noise_json.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 
 namespace gt::config {
 
@@ -28,5 +30,14 @@ bool isSparseConvolutionSpec(const nlohmann::json& spec);
 gabor::SparseConvolutionParams parseSparseConvolutionSpec(const nlohmann::json& spec,
                                                           const std::string& pointerPrefix = "");
 nlohmann::json toJson(const gabor::SparseConvolutionParams& params);
+
+// And for wavelet noise ("type": "wavelet"); "weights", when given, must have one entry
+// per band ("bands" defaults to its length).
+bool isWaveletSpec(const nlohmann::json& spec);
+gabor::WaveletParams parseWaveletSpec(const nlohmann::json& spec, const std::string& pointerPrefix = "");
+nlohmann::json toJson(const gabor::WaveletParams& params);
+
+// True for any comparison noise spec (Perlin, sparse convolution, wavelet).
+bool isComparisonNoiseSpec(const nlohmann::json& spec);
 
 }  // namespace gt::config

@@ -114,12 +114,12 @@ gabor::LayerParams parseLayer(const json& j, const std::string& at, bool topLeve
     if (s == "anisotropic") type = gabor::BandType::Anisotropic;
     else if (s == "isotropic") type = gabor::BandType::Isotropic;
     else if (s == "sector") type = gabor::BandType::Sector;
-    else if (s == "perlin" || s == "sparse_convolution")
+    else if (s == "perlin" || s == "sparse_convolution" || s == "wavelet")
       fail(key("type"), got(t) + " is a whole noise spec, not a layer of a Gabor noise: write {\"type\": " + got(t) +
                             ", ...} as the spec itself");
     else if (topLevel)
-      fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\" or "
-                        "\"sparse_convolution\", got " + got(t));
+      fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\" (Gabor), or \"perlin\", "
+                        "\"sparse_convolution\" or \"wavelet\", got " + got(t));
     else fail(key("type"), "must be \"anisotropic\", \"isotropic\" or \"sector\", got " + got(t));
   }
   if (j.contains("weight")) layer.weight = finite(j["weight"], key("weight"));
@@ -212,7 +212,7 @@ gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix, gabo
   if (!j.is_object()) fail(prefix, "a noise spec must be a JSON object, got " + got(j));
   // Perlin specs (config/comparison_noise_json.h) are whole noises, which callers taking any noise
   // dispatch before they call this.
-  if (j.contains("type") && (j["type"] == "perlin" || j["type"] == "sparse_convolution"))
+  if (j.contains("type") && (j["type"] == "perlin" || j["type"] == "sparse_convolution" || j["type"] == "wavelet"))
     fail(prefix + "/type", got(j["type"]) + " is not a Gabor noise, and only a Gabor spec is accepted here (texture "
                            "slots and gabortrace noise take the comparison noises)");
   const bool hasLayers = j.contains("layers");

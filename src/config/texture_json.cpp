@@ -58,13 +58,16 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
                                                           "prefilter, bump, comment)");
   }
   ProceduralTextureDesc d;
-  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec: Gabor, Perlin or sparse convolution (docs/NOISE_FORMAT.md)");
+  if (!j.contains("noise")) fail(at + "/noise", "required: a noise spec: Gabor, Perlin, sparse convolution or wavelet (docs/NOISE_FORMAT.md)");
   if (isPerlinSpec(j["noise"])) {
     d.noise.kind = NoiseKind::Perlin;
     d.noise.perlin = parsePerlinSpec(j["noise"], at + "/noise");
   } else if (isSparseConvolutionSpec(j["noise"])) {
     d.noise.kind = NoiseKind::SparseConvolution;
     d.noise.sparse = parseSparseConvolutionSpec(j["noise"], at + "/noise");
+  } else if (isWaveletSpec(j["noise"])) {
+    d.noise.kind = NoiseKind::Wavelet;
+    d.noise.wavelet = parseWaveletSpec(j["noise"], at + "/noise");
   } else {
     d.noise.noise = parseNoiseSpec(j["noise"], at + "/noise", kSceneDefaultMode);
   }

@@ -41,6 +41,11 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
     referenceVariance_ = sparse_->variance();
     return;
   }
+  if (desc_.kind == NoiseKind::Wavelet) {
+    wavelet_ = std::make_unique<gabor::WaveletNoise>(desc_.wavelet);  // 3D in either domain
+    referenceVariance_ = wavelet_->variance();
+    return;
+  }
   switch (desc_.domain) {
     case NoiseDomain::Surface:
       surface_ = std::make_unique<gabor::SurfaceGaborNoise>(desc_.noise);
@@ -59,6 +64,7 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
 double NoiseTexture::variance() const {
   if (perlin_) return perlin_->variance();
   if (sparse_) return sparse_->variance();
+  if (wavelet_) return wavelet_->variance();
   return surface_ ? surface_->variance() : solid_->variance();
 }
 
@@ -90,6 +96,16 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
     out.value = sparse_->evaluateFiltered(p, fp, sigma, wantGradient ? &g : nullptr);
     if (wantGradient) out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
     if (wantRemoved && sigma > 0.0f) out.removedVariance = float(referenceVariance_ * (1.0 - double(w) * w));
+  } else if (wavelet_) {
+    // Bands finer than the footprint dropped; the projection along the shading normal
+    // keeps the surface noise band-limited (a plain slice would not be).
+    const double bands = wavelet_->bandCount(fp, sigma);
+    Vec3 g;
+    out.value = desc_.wavelet.projected ? wavelet_->bandsProjected(p, n, bands, wantGradient ? &g : nullptr)
+                                        : wavelet_->bands3(p, bands, wantGradient ? &g : nullptr);
+    if (wantGradient) out.gradient = s * (g - gabor::dot(g, n) * n);  // along the surface
+    if (wantRemoved && sigma > 0.0f)
+      out.removedVariance = float(std::max(0.0, referenceVariance_ - wavelet_->clampedVariance(bands)));
   } else if (surface_) {
     if (wantGradient) {
       // One pass: the value and the gradient of the same (filtered) kernels.

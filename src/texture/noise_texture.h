@@ -1,5 +1,5 @@
 // A noise placed on surfaces: which noise (Gabor: setup-free surface or solid; or a
-// comparison noise, Perlin or sparse convolution, always solid), in
+// comparison noise, Perlin, sparse convolution or wavelet, always 3D), in
 // which space (world, or object so it moves with the object), at what scale, oriented by
 // which direction field, filtered or not (Sec. 5.2). Renderers hand it a ShadingPoint
 // and get the noise value, the variance the filter removed (for colour-map
@@ -11,6 +11,7 @@
 #include "noise/params.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 #include "noise/surface_noise.h"
 #include "noise/vec3.h"
 
@@ -59,14 +60,18 @@ constexpr float kDefaultFilterWidth = 0.5f;
 // Which noise a texture evaluates. Perlin and sparse convolution are the comparison
 // noises of docs/NOISE.md, both the 3D noise at the hit position for either domain:
 // Perlin "filtered" by pbrt-v4's octave clamping from the footprint instead of Eq. 20-23,
-// sparse convolution faded to its mean as the footprint outgrows its kernel.
-enum class NoiseKind : uint8_t { Gabor, Perlin, SparseConvolution };
+// sparse convolution faded to its mean as the footprint outgrows its kernel. Wavelet
+// noise (Cook & DeRose 2005) is the 3D noise projected onto the surface's tangent plane
+// ("projected": true, the paper's Sec. 3.3) or the plain 3D noise at the hit, filtered by
+// dropping the bands finer than the footprint (band-limited, so a true low-pass).
+enum class NoiseKind : uint8_t { Gabor, Perlin, SparseConvolution, Wavelet };
 
 struct NoiseTextureDesc {
   NoiseKind kind = NoiseKind::Gabor;
   gabor::NoiseParams noise;     // kind Gabor
   gabor::PerlinParams perlin;   // kind Perlin
   gabor::SparseConvolutionParams sparse;  // kind SparseConvolution
+  gabor::WaveletParams wavelet;           // kind Wavelet
   NoiseDomain domain = NoiseDomain::Surface;
   NoiseSpace space = NoiseSpace::World;
   float scale = 1.0f;           // noise coordinates = position * scale
@@ -94,7 +99,9 @@ class NoiseTexture {
   // Perlin: the value, gradient and removed variance of the octave-clamped sum
   // (PerlinNoise::octaveCount of the footprint; filter_width sigma scales it, 0.5 being
   // pbrt-v4's rule), so its bump fades out with its octaves too. Sparse convolution:
-  // value and gradient times the footprint fade, removed variance 1 - fade^2.
+  // value and gradient times the footprint fade, removed variance 1 - fade^2. Wavelet:
+  // the bands kept by WaveletNoise::bandCount of the footprint, projected along the
+  // shading normal when the spec says so; removed variance 1 - the kept bands' share.
   NoiseSample sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const;
 
   double variance() const;  // unfiltered, analytic
@@ -107,6 +114,7 @@ class NoiseTexture {
   std::unique_ptr<gabor::GaborNoise3D> solid_;
   std::unique_ptr<gabor::PerlinNoise> perlin_;
   std::unique_ptr<gabor::SparseConvolutionNoise> sparse_;
+  std::unique_ptr<gabor::WaveletNoise> wavelet_;
   double referenceVariance_ = 0.0;  // untruncated: what filtered variances are compared to
   bool solidIsotropic_ = false;     // every solid layer isotropic: the unfiltered slice variance is constant
 };

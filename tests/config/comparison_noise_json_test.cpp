@@ -1,4 +1,4 @@
-// Comparison-noise specs ({"type": "perlin"}, {"type": "sparse_convolution"}): parsing,
+// Comparison-noise specs ({"type": "perlin"}, "sparse_convolution", "wavelet"): parsing,
 // canonical form, and errors that name the JSON pointer, alone and inside texture slots;
 // Gabor-only callers refuse them.
 #include "config/comparison_noise_json.h"
@@ -99,7 +99,7 @@ TEST(PerlinJson, GaborOnlyCallersAndLayersRefusePerlin) {
   expectError(gabor, json::parse(R"({"layers": [{"type": "perlin"}]})"), "/layers/0/type", "not a layer");
   expectError(gabor, json::parse(R"({"type": "sparse_convolution"})"), "/type", "only a Gabor spec");
   expectError(gabor, json::parse(R"({"layers": [{"type": "sparse_convolution"}]})"), "/layers/0/type", "not a layer");
-  expectError(gabor, json::parse(R"({"type": "simplex"})"), "/type", R"(or "perlin" or "sparse_convolution", got "simplex")");
+  expectError(gabor, json::parse(R"({"type": "simplex"})"), "/type", R"(or "perlin", "sparse_convolution" or "wavelet", got "simplex")");
 }
 
 TEST(PerlinJson, TextureSlotsTakePerlinSpecs) {
@@ -121,7 +121,7 @@ TEST(PerlinJson, TextureSlotsTakePerlinSpecs) {
   expectError(parseSlot, json::parse(R"({"noise": {"type": "perlin", "a": 0.1}})"), "/textures/rock/noise/a",
               "unknown key");
   expectError(parseSlot, json::parse(R"({"noise": {"type": "worley"}})"), "/textures/rock/noise/type",
-              R"("sparse_convolution", got "worley")");
+              R"("wavelet", got "worley")");
 }
 
 TEST(SparseConvolutionJson, ParsesRoundTripsAndNamesBadValues) {
@@ -154,4 +154,60 @@ TEST(SparseConvolutionJson, ParsesRoundTripsAndNamesBadValues) {
       json::parse(R"({"noise": {"type": "sparse_convolution", "radius": 0.2}, "values": [0.2, 0.6]})"), "/n");
   EXPECT_EQ(slot.noise.kind, gt::tex::NoiseKind::SparseConvolution);
   EXPECT_EQ(slot.noise.sparse.radius, 0.2f);
+}
+
+TEST(WaveletJson, ParsesRoundTripsAndNamesBadValues) {
+  const json j = json::parse(R"({"type": "wavelet", "seed": 8, "frequency": 0.5, "bands": 3, "gain": 0.6,
+                                 "tile_size": 64, "projected": false})");
+  EXPECT_TRUE(gt::config::isWaveletSpec(j));
+  EXPECT_TRUE(gt::config::isComparisonNoiseSpec(j));
+  EXPECT_FALSE(gt::config::isPerlinSpec(j));
+  const gabor::WaveletParams p = gt::config::parseWaveletSpec(j);
+  EXPECT_EQ(p.seed, 8u);
+  EXPECT_EQ(p.frequency, 0.5f);
+  EXPECT_EQ(p.bands, 3);
+  EXPECT_EQ(p.gain, 0.6f);
+  EXPECT_EQ(p.tileSize, 64);
+  EXPECT_FALSE(p.projected);
+  const gabor::WaveletParams q = gt::config::parseWaveletSpec(gt::config::toJson(p));
+  EXPECT_EQ(q.seed, p.seed);
+  EXPECT_EQ(q.frequency, p.frequency);
+  EXPECT_EQ(q.bands, p.bands);
+  EXPECT_EQ(q.gain, p.gain);
+  EXPECT_EQ(q.tileSize, p.tileSize);
+  EXPECT_EQ(q.projected, p.projected);
+  // Weights set the band count; they round-trip too.
+  const gabor::WaveletParams w = gt::config::parseWaveletSpec(json::parse(R"({"type": "wavelet", "weights": [1, 0.5, 0.25]})"));
+  EXPECT_EQ(w.bands, 3);
+  EXPECT_EQ(gt::config::parseWaveletSpec(gt::config::toJson(w)).weights, w.weights);
+  const gabor::WaveletParams d = gt::config::parseWaveletSpec(json::parse(R"({"type": "wavelet"})"));
+  EXPECT_EQ(d.tileSize, 128);
+  EXPECT_TRUE(d.projected);
+
+  auto parse = [](const json& spec) { gt::config::parseWaveletSpec(spec); };
+  expectError(parse, json::parse(R"({"type": "wavelet", "bands": 0})"), "/bands", "integer in [1, 24]");
+  expectError(parse, json::parse(R"({"type": "wavelet", "bands": 2.5})"), "/bands", "integer in [1, 24]");
+  expectError(parse, json::parse(R"({"type": "wavelet", "tile_size": 33})"), "/tile_size", "even integer in [8, 256]");
+  expectError(parse, json::parse(R"({"type": "wavelet", "tile_size": 1024})"), "/tile_size", "even integer in [8, 256]");
+  expectError(parse, json::parse(R"({"type": "wavelet", "gain": 0})"), "/gain", "(0, 1]");
+  expectError(parse, json::parse(R"({"type": "wavelet", "frequency": -1})"), "/frequency", "positive");
+  expectError(parse, json::parse(R"({"type": "wavelet", "projected": 1})"), "/projected", "true or false");
+  expectError(parse, json::parse(R"({"type": "wavelet", "weights": []})"), "/weights", "array of 1 to 24");
+  expectError(parse, json::parse(R"({"type": "wavelet", "weights": [1, -1]})"), "/weights/1", ">= 0");
+  expectError(parse, json::parse(R"({"type": "wavelet", "weights": [1, "x"]})"), "/weights/1", "finite number");
+  expectError(parse, json::parse(R"({"type": "wavelet", "weights": [1, 1], "bands": 3})"), "/weights",
+              "needs one per band (3)");
+  expectError(parse, json::parse(R"({"type": "wavelet", "octaves": 2})"), "/octaves",
+              "unknown key (a wavelet spec has: type, seed, frequency, bands, gain, weights, tile_size, projected, comment)");
+  auto gabor = [](const json& spec) { gt::config::parseNoiseSpec(spec); };
+  expectError(gabor, json::parse(R"({"type": "wavelet"})"), "/type", "only a Gabor spec");
+  expectError(gabor, json::parse(R"({"layers": [{"type": "wavelet"}]})"), "/layers/0/type", "not a layer");
+  auto parseSlot = [](const json& slot) { gt::config::parseTextureSlot(slot, "/textures/w"); };
+  expectError(parseSlot, json::parse(R"({"noise": {"type": "wavelet", "bands": 99}})"), "/textures/w/noise/bands",
+              "integer in [1, 24]");
+  const gt::tex::ProceduralTextureDesc slot = gt::config::parseTextureSlot(
+      json::parse(R"({"noise": {"type": "wavelet", "frequency": 4, "bands": 2}, "colormap": "viridis"})"), "/w");
+  EXPECT_EQ(slot.noise.kind, gt::tex::NoiseKind::Wavelet);
+  EXPECT_EQ(slot.noise.wavelet.frequency, 4.0f);
+  EXPECT_EQ(slot.noise.wavelet.bands, 2);
 }

@@ -1,7 +1,8 @@
 // The comparison noises in texture slots. Perlin: the 3D fractal at the hit position,
 // octave-clamped by the footprint (pbrt-v4), with the removed variance handed to the
 // colour-map prefiltering and the clamped gradient to bumps. Sparse convolution: the 3D
-// noise faded by the footprint.
+// noise faded by the footprint. Wavelet: the projected (or plain) 3D noise with the bands
+// finer than the footprint dropped.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,4 +112,35 @@ TEST(SparseConvolutionTexture, EvaluatesTheSolidNoiseFadedByTheFootprint) {
   EXPECT_FLOAT_EQ(faded.value, w * ref.evaluate(2.0f * p));
   EXPECT_NEAR(faded.removedVariance, 1.0 - double(w) * w, 1e-6);
   EXPECT_EQ(tex.sample(point(p, 5.0f), true, false).removedVariance, 1.0f);
+}
+
+TEST(WaveletTexture, ProjectsAlongTheNormalAndDropsBandsByTheFootprint) {
+  NoiseTextureDesc d;
+  d.kind = NoiseKind::Wavelet;
+  d.wavelet.bands = 4;
+  d.wavelet.frequency = 2.0f;
+  d.wavelet.tileSize = 16;
+  d.scale = 2.0f;
+  const NoiseTexture tex(d);
+  const gabor::WaveletNoise ref(d.wavelet);
+  EXPECT_EQ(tex.variance(), 1.0);
+  const Vec3 p{0.3f, -0.8f, 0.3f}, n{0, 0, 1};
+  const NoiseSample sharp = tex.sample(point(p, 0.0f), true, true);
+  EXPECT_EQ(sharp.value, ref.evaluateProjected(2.0f * p, n));
+  EXPECT_EQ(sharp.removedVariance, 0.0f);
+  EXPECT_EQ(sharp.gradient.z, 0.0f);  // along the surface
+  // len = 2 * 0.5 * (0.05 * 2) = 0.1 noise units, f len = 0.2: 1 + log2(5) = 3.32 bands.
+  const gabor::Footprint fp{{0.1f, 0, 0}, {0, 0.1f, 0}};
+  const double bands = ref.bandCount(fp, kDefaultFilterWidth);
+  EXPECT_NEAR(bands, 1.0 + std::log2(5.0), 1e-6);
+  const NoiseSample s = tex.sample(point(p, 0.05f), true, false);
+  EXPECT_EQ(s.value, ref.bandsProjected(2.0f * p, n, bands, nullptr));
+  EXPECT_NEAR(s.removedVariance, 1.0 - ref.clampedVariance(bands), 1e-6);
+  EXPECT_GT(s.removedVariance, 0.0f);
+  EXPECT_EQ(tex.sample(point(p, 5.0f), true, false).removedVariance, 1.0f);  // every band gone
+  // "projected": false evaluates the plain 3D noise at the hit.
+  d.wavelet.projected = false;
+  const NoiseTexture plain(d);
+  EXPECT_EQ(plain.sample(point(p, 0.0f), false, false).value, ref.evaluate(2.0f * p));
+  EXPECT_NE(plain.sample(point(p, 0.0f), false, false).value, sharp.value);
 }
