@@ -1,5 +1,5 @@
 // `gabortrace noise`: renders a 2D Gabor noise (or a comparison noise: Perlin, sparse
-// convolution) to EXR/PNG, optionally with its measured and analytic power spectrum.
+// convolution, wavelet) to EXR/PNG, optionally with its measured and analytic power spectrum.
 // Parameters come from a JSON spec (docs/NOISE_FORMAT.md) overridden by flags; the flags
 // are merged into the spec's JSON so that one parser (gt::config) validates both and
 // reports errors alike.
@@ -29,6 +29,7 @@
 #include "noise/gabor_noise2d.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 #include "noise/spectrum.h"
 
 namespace gt::app {
@@ -61,7 +62,9 @@ const std::map<std::string, std::string>& flagOfKey() {
       {"frequency", "--frequency"}, {"octaves", "--octaves"}, {"lacunarity", "--lacunarity"}, {"gain", "--gain"},
       {"fractal", "--fractal"},
       // Sparse convolution specs (--impulses is shared with Gabor layers).
-      {"radius", "--radius"}};
+      {"radius", "--radius"},
+      // Wavelet specs (--frequency, --gain, --seed and --tile-size are shared).
+      {"bands", "--bands"}};
   return m;
 }
 const char* const kLayerFlagKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "F0_max", "omega0", "omega0_max"};
@@ -140,7 +143,7 @@ json mergeFlags(const NoiseOptions& o, json spec) {
   if (given("cutoff")) spec["cutoff"] = numberJson(flag("cutoff"), value("cutoff"));
   if (o.window) spec["window"] = o.window > 0;
   if (o.stratified) spec["stratified"] = o.stratified > 0;
-  for (const char* k : {"frequency", "octaves", "lacunarity", "gain", "radius"})
+  for (const char* k : {"frequency", "octaves", "lacunarity", "gain", "radius", "bands"})
     if (given(k)) spec[k] = numberJson(flag(k), value(k));
   if (given("fractal")) spec["fractal"] = value("fractal");
 
@@ -226,13 +229,14 @@ std::string flagForPointer(const NoiseOptions& o, const std::string& pointer, bo
   return flags;
 }
 
-// The spec after flags: a Gabor noise, a Perlin one ("type": "perlin") or a sparse
-// convolution one ("type": "sparse_convolution").
+// The spec after flags: a Gabor noise, a Perlin one ("type": "perlin"), a sparse
+// convolution one ("type": "sparse_convolution") or a wavelet one ("type": "wavelet").
 struct EffectiveSpec {
-  bool perlin = false, sparse = false;
+  bool perlin = false, sparse = false, wavelet = false;
   gabor::NoiseParams gabor;
   gabor::PerlinParams perlinParams;
   gabor::SparseConvolutionParams sparseParams;
+  gabor::WaveletParams waveletParams;
 };
 
 EffectiveSpec effectiveParams(const NoiseOptions& o) {
@@ -258,8 +262,10 @@ EffectiveSpec effectiveParams(const NoiseOptions& o) {
     EffectiveSpec e;
     e.perlin = config::isPerlinSpec(merged);
     e.sparse = config::isSparseConvolutionSpec(merged);
+    e.wavelet = config::isWaveletSpec(merged);
     if (e.perlin) e.perlinParams = config::parsePerlinSpec(merged);
     else if (e.sparse) e.sparseParams = config::parseSparseConvolutionSpec(merged);
+    else if (e.wavelet) e.waveletParams = config::parseWaveletSpec(merged);
     else e.gabor = config::parseNoiseSpec(merged);
     return e;
   } catch (const config::ConfigError& e) {
@@ -318,8 +324,9 @@ void runNoise(const NoiseOptions& o) {
   const gabor::NoiseParams& params = spec.gabor;
   if (o.printSpec) {
     const json printed = spec.perlin   ? config::toJson(spec.perlinParams)
-                         : spec.sparse ? config::toJson(spec.sparseParams)
-                                       : config::toJson(params);
+                         : spec.sparse  ? config::toJson(spec.sparseParams)
+                         : spec.wavelet ? config::toJson(spec.waveletParams)
+                                        : config::toJson(params);
     std::printf("%s\n", printed.dump(2).c_str());
     return;
   }
@@ -335,15 +342,21 @@ void runNoise(const NoiseOptions& o) {
     fail(e.what());
   }
 
-  // Comparison noises: their 2D noise unfiltered (Perlin: every octave), as for Gabor.
+  // Comparison noises: their 2D noise unfiltered (Perlin: every octave; wavelet: every
+  // band of its 2D tile, where "projected" has nothing to act on), as for Gabor.
   std::unique_ptr<gabor::GaborNoise2D> gaborNoise;
   std::unique_ptr<gabor::PerlinNoise> perlin;
   std::unique_ptr<gabor::SparseConvolutionNoise> sparse;
+  std::unique_ptr<gabor::WaveletNoise> wavelet;
   if (spec.perlin) perlin = std::make_unique<gabor::PerlinNoise>(spec.perlinParams);
   else if (spec.sparse) sparse = std::make_unique<gabor::SparseConvolutionNoise>(spec.sparseParams);
+  else if (spec.wavelet) wavelet = std::make_unique<gabor::WaveletNoise>(spec.waveletParams);
   else gaborNoise = std::make_unique<gabor::GaborNoise2D>(params);
-  const double sigma = perlin ? perlin->sigma() : sparse ? sparse->sigma() : gaborNoise->sigma();
-  const double expectedVariance = perlin ? perlin->variance() : sparse ? sparse->variance() : gaborNoise->variance();
+  const double sigma = perlin ? perlin->sigma() : sparse ? sparse->sigma() : wavelet ? wavelet->sigma() : gaborNoise->sigma();
+  const double expectedVariance = perlin    ? perlin->variance()
+                                  : sparse  ? sparse->variance()
+                                  : wavelet ? wavelet->variance()
+                                            : gaborNoise->variance();
   io::Image image(W, H, {"Y"});
   const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
   const auto start = std::chrono::steady_clock::now();
@@ -354,6 +367,7 @@ void runNoise(const NoiseOptions& o) {
   arena.execute([&] {
     if (perlin) sampleNoiseImage(*perlin, W, H, o.scale, ox, oy, image.pixels.data());
     else if (sparse) sampleNoiseImage(*sparse, W, H, o.scale, ox, oy, image.pixels.data());
+    else if (wavelet) sampleNoiseImage(*wavelet, W, H, o.scale, ox, oy, image.pixels.data());
     else sampleNoiseImage(*gaborNoise, W, H, o.scale, ox, oy, image.pixels.data());
   });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -373,10 +387,10 @@ void runNoise(const NoiseOptions& o) {
       const io::Image psd = io::periodogram(image, o.scale);
       io::writeImage(stem + "_spectrum.exr", psd);
       io::writeImage(stem + "_spectrum.png", spectrumDisplay(psd));
-      // Perlin noise has no closed-form spectrum here: its analytic column stays empty;
-      // sparse convolution noise's is lambda E[w^2] |H(f)|^2 in closed form.
+      // Perlin and wavelet noise have no closed-form spectrum here: their analytic
+      // column stays empty; sparse convolution noise's is lambda E[w^2] |H(f)|^2.
       std::unique_ptr<gabor::AnalyticSpectrum> analytic;
-      if (!perlin && !sparse) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
+      if (!perlin && !sparse && !wavelet) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
       std::ostringstream csv;
       csv.precision(9);
       csv << "frequency,measured,analytic,samples\n";
@@ -396,9 +410,10 @@ void runNoise(const NoiseOptions& o) {
   if (!o.quiet) {
     std::string files;
     for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
-    // Perlin's is the variance its normalisation gives (docs/NOISE.md), not a closed form.
+    // Perlin's and wavelet's are the variances their normalisations give (docs/NOISE.md),
+    // not closed forms.
     std::printf("noise %dx%d in %.3f s (%d threads): mean %.6g, variance %.6g, %s variance %.6g -> %s\n", W, H,
-                seconds, threads, mean, variance, perlin ? "expected" : "analytic", expectedVariance, files.c_str());
+                seconds, threads, mean, variance, perlin || wavelet ? "expected" : "analytic", expectedVariance, files.c_str());
   }
 }
 
@@ -408,7 +423,7 @@ void addNoiseCommand(CLI::App& app) {
   auto o = std::make_shared<NoiseOptions>();
   CLI::App* cmd = app.add_subcommand(
       "noise",
-      "Render a 2D Gabor noise image (or, with --type perlin / sparse_convolution or such a spec, a comparison noise). Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
+      "Render a 2D Gabor noise image (or, with --type perlin / sparse_convolution / wavelet or such a spec, a comparison noise). Pixel (i, j) samples x = origin.x + (i + 0.5) scale, "
       "y = origin.y + (j + 0.5) scale; row j = 0 is the top of the image, so y grows downwards.");
   cmd->add_option("--spec", o->spec, "JSON noise spec (docs/NOISE_FORMAT.md); flags override it");
   auto value = [&](const char* flag, const char* key, const char* help) {
@@ -417,14 +432,14 @@ void addNoiseCommand(CLI::App& app) {
   value("--mode", "mode", "classic | fast");
   value("--seed", "seed", "global seed offset (uint32)");
   value("--period", "period", "periodic noise with this many cells per tile side; 0 = off");
-  value("--tile-size", "tile_size", "periodic noise with this period in units; 0 = off");
+  value("--tile-size", "tile_size", "periodic noise with this period in units; 0 = off (wavelet: coefficients per tile side, even)");
   value("--cutoff", "cutoff", "envelope value (relative to K) at the truncation radius, in (0, 1)");
   cmd->add_flag_function("--window,!--no-window", [o](std::int64_t n) { o->window = n > 0 ? 1 : -1; },
                          "fast mode: C1 window on the kernel envelope");
   cmd->add_flag_function("--stratified,!--no-stratified", [o](std::int64_t n) { o->stratified = n > 0 ? 1 : -1; },
                          "fast mode: stratified impulse positions");
   value("--type", "type",
-        "anisotropic | isotropic | sector (single-layer specs) | perlin | sparse_convolution (comparison noises)");
+        "anisotropic | isotropic | sector (single-layer specs) | perlin | sparse_convolution | wavelet (comparison noises)");
   value("--weight", "weight", "layer weight");
   value("--K", "K", "kernel magnitude");
   value("--a", "a", "kernel bandwidth (1/units)");
@@ -434,10 +449,11 @@ void addNoiseCommand(CLI::App& app) {
   value("--omega0-max", "omega0_max", "sector: maximum orientation");
   value("--impulses", "impulses", "expected impulses per kernel area (Gabor layers, sparse convolution)");
   value("--radius", "radius", "sparse convolution: kernel radius (units)");
-  value("--frequency", "frequency", "Perlin: lattice cells per unit of the first octave");
+  value("--frequency", "frequency", "Perlin: lattice cells per unit of the first octave; wavelet: coefficients per unit of band 0");
   value("--octaves", "octaves", "Perlin: octaves of the fractal sum, 1..32");
   value("--lacunarity", "lacunarity", "Perlin: frequency ratio of successive octaves, (1, 16]");
-  value("--gain", "gain", "Perlin: amplitude ratio of successive octaves, (0, 1)");
+  value("--gain", "gain", "Perlin: amplitude ratio of successive octaves, (0, 1); wavelet: of successive bands, (0, 1]");
+  value("--bands", "bands", "wavelet: bands of the sum, 1..24 (band b at frequency * 2^b)");
   value("--fractal", "fractal", "Perlin: fbm | turbulence");
   cmd->add_option("--size", o->size, "N or WxH pixels")->capture_default_str();
   cmd->add_option("--scale", o->scale, "units per pixel")->capture_default_str();

@@ -93,6 +93,11 @@ void sampleNoiseImage(const gabor::SparseConvolutionNoise& noise, int W, int H, 
   sampleRows(noise, W, H, scale, ox, oy, out);
 }
 
+void sampleNoiseImage(const gabor::WaveletNoise& noise, int W, int H, double scale, double ox, double oy, float* out) {
+  noise.tile2();  // build the tile once, before the rows run in parallel
+  sampleRows(noise, W, H, scale, ox, oy, out);
+}
+
 void rasterizeNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                          float* out) {
   constexpr int kTile = 256;  // kernels reaching several tiles are drawn by each

@@ -6,6 +6,7 @@
 #include "noise/gabor_noise2d.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 
 namespace gt::app {
 
@@ -21,6 +22,8 @@ void sampleNoiseImage(const gabor::PerlinNoise& noise, int W, int H, double scal
 // And of a sparse convolution noise's 2D noise.
 void sampleNoiseImage(const gabor::SparseConvolutionNoise& noise, int W, int H, double scale, double ox, double oy,
                       float* out);
+// And of a wavelet noise's 2D noise (every band of its 2D tile).
+void sampleNoiseImage(const gabor::WaveletNoise& noise, int W, int H, double scale, double ox, double oy, float* out);
 
 // The same image by GaborNoise2D::rasterize (splatting separable kernels): equal up to
 // float rounding, several times faster; what the design page shows while dragging.

@@ -1,4 +1,4 @@
-// `gabortrace noise` with the comparison noises (Perlin, sparse convolution): the binary
+// `gabortrace noise` with the comparison noises (Perlin, sparse convolution, wavelet): the binary
 // is run as a user would run it.
 #include <gtest/gtest.h>
 
@@ -13,6 +13,7 @@
 #include "imageio/image.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 
 namespace {
 
@@ -147,4 +148,54 @@ TEST(SparseConvolutionNoiseCommand, FlagsWriteTheDocumentedImageWithAnAnalyticSp
     ++rows;
   }
   EXPECT_EQ(rows, 32);
+}
+
+TEST(WaveletNoiseCommand, FlagsWriteTheDocumentedImageAndBadValuesWriteNothing) {
+  gt::test::ScratchDir dir;
+  const Result printed = gabortrace(dir, "--type wavelet --bands 3 --gain 0.6 --frequency 0.25 --tile-size 16 --seed 2 "
+                                         "--print-spec");
+  ASSERT_EQ(printed.code, 0) << printed.err;
+  for (const char* s : {"\"bands\": 3", "\"gain\": 0.6", "\"frequency\": 0.25", "\"tile_size\": 16", "\"seed\": 2",
+                        "\"type\": \"wavelet\"", "\"projected\": true"})
+    EXPECT_NE(printed.out.find(s), std::string::npos) << s << " in " << printed.out;
+
+  const Result r = gabortrace(dir, "--type wavelet --bands 3 --gain 0.6 --frequency 0.25 --tile-size 16 --seed 2 "
+                                   "--size 80x48 --scale 0.5 --origin -3,5 --spectrum -o '" + dir.file("w.exr") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("expected variance 1"), std::string::npos) << r.out;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"w.exr", "w.png", "w_spectrum.csv", "w_spectrum.exr",
+                                                     "w_spectrum.png"}));
+  gabor::WaveletParams p;
+  p.bands = 3, p.gain = 0.6f, p.frequency = 0.25f, p.tileSize = 16, p.seed = 2;
+  const gabor::WaveletNoise noise(p);
+  const gt::io::Image img = gt::io::readImage(dir.file("w.exr"));
+  ASSERT_EQ(img.width, 80);
+  ASSERT_EQ(img.height, 48);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 80; ++x)
+      ASSERT_EQ(img.at(x, y, 0), noise.evaluate(float(-3 + (x + 0.5) * 0.5), float(5 + (y + 0.5) * 0.5))) << x << "," << y;
+  const std::string csv = slurp(dir.file("w_spectrum.csv"));
+  const std::string firstRow = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  EXPECT_NE(firstRow.find(",,"), std::string::npos) << firstRow;  // no closed-form spectrum
+
+  gt::test::ScratchDir bad;
+  const std::string spec = bad.file("bad.json");
+  std::ofstream(spec) << "{\"type\": \"wavelet\", \"weights\": [1, -0.5]}";
+  const Result file = gabortrace(bad, "--spec '" + spec + "' -o '" + bad.file("o.exr") + "'");
+  EXPECT_NE(file.code, 0);
+  EXPECT_NE(file.err.find(spec + ": /weights/1: must be a finite number >= 0"), std::string::npos) << file.err;
+  const std::string out = " -o '" + bad.file("o.exr") + "'";
+  // Each case is a process start (~0.7 s on the loaded CI machine); the config tests cover
+  // the other values.
+  const std::pair<std::string, std::string> cases[] = {
+      {"--type wavelet --bands 0", "--bands: must be an integer in [1, 24]"},
+      {"--type wavelet --tile-size 15", "--tile-size: must be an even integer in [8, 256]"},
+      {"--bands 2", "--bands: unknown key (a noise spec has"},  // a Gabor spec has no bands
+  };
+  for (const auto& [args, message] : cases) {
+    const Result e = gabortrace(bad, args + out);
+    EXPECT_NE(e.code, 0) << args;
+    EXPECT_NE(e.err.find(message), std::string::npos) << args << ": " << e.err;
+  }
+  EXPECT_EQ(bad.entries(), std::vector<std::string>{"bad.json"});
 }
