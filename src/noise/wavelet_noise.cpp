@@ -341,15 +341,20 @@ float WaveletNoise::band3(const double q[3], Vec3* gradient) const {
   const int n = T.size();
   const float* c = T.coefficients().data();
   const Weights wx = weights(q[0]), wy = weights(q[1]), wz = weights(q[2]);
+  std::size_t ix[3], iy[3], iz[3];  // wrapped once, not per coefficient
+  for (int i = 0; i < 3; ++i) {
+    ix[i] = std::size_t(wrap(wx.mid + i - 1, n));
+    iy[i] = std::size_t(wrap(wy.mid + i - 1, n)) * std::size_t(n);
+    iz[i] = std::size_t(wrap(wz.mid + i - 1, n)) * std::size_t(n) * std::size_t(n);
+  }
   float v = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f;
   for (int k = 0; k < 3; ++k) {
-    const std::size_t slab = std::size_t(wrap(wz.mid + k - 1, n)) * std::size_t(n) * std::size_t(n);
     float sv = 0.0f, sx = 0.0f, sy = 0.0f;
     for (int j = 0; j < 3; ++j) {
-      const std::size_t row = slab + std::size_t(wrap(wy.mid + j - 1, n)) * std::size_t(n);
+      const std::size_t row = iz[k] + iy[j];
       float rv = 0.0f, rd = 0.0f;
       for (int i = 0; i < 3; ++i) {
-        const float a = c[row + std::size_t(wrap(wx.mid + i - 1, n))];
+        const float a = c[row + ix[i]];
         rv += wx.w[i] * a;
         rd += wx.dw[i] * a;
       }
@@ -398,21 +403,27 @@ float WaveletNoise::bandProjected(const double q[3], Vec3 nrm, Vec3* gradient) c
     lo[i] = int64_t(std::ceil(q[i] - s)) - base[i];
     hi[i] = int64_t(std::floor(q[i] + s)) - base[i];
   }
+  // At most 7 coefficients per axis (|u_i| < 3): their wrapped offsets, computed once.
+  std::size_t off[3][8];
+  const std::size_t stride[3] = {1, std::size_t(n), std::size_t(n) * std::size_t(n)};
+  for (int i = 0; i < 3; ++i)
+    for (int64_t d = lo[i]; d <= hi[i]; ++d) off[i][d - lo[i]] = std::size_t(wrap(base[i] + d, n)) * stride[i];
   float v = 0.0f, h[3] = {0.0f, 0.0f, 0.0f};
   for (int64_t dz = lo[2]; dz <= hi[2]; ++dz) {
-    const std::size_t slab = std::size_t(wrap(base[2] + dz, n)) * std::size_t(n) * std::size_t(n);
+    const std::size_t slab = off[2][dz - lo[2]];
     const float uz = frac[2] - float(dz);
     for (int64_t dy = lo[1]; dy <= hi[1]; ++dy) {
-      const std::size_t row = slab + std::size_t(wrap(base[1] + dy, n)) * std::size_t(n);
+      const std::size_t row = slab + off[1][dy - lo[1]];
       const float uy = frac[1] - float(dy);
+      const float partial = nv[1] * uy + nv[2] * uz;
       for (int64_t dx = lo[0]; dx <= hi[0]; ++dx) {
         const float u[3] = {frac[0] - float(dx), uy, uz};
-        const float half = 0.5f * (nv[0] * u[0] + nv[1] * u[1] + nv[2] * u[2]);
+        const float half = 0.5f * (nv[0] * u[0] + partial);
         const float m[3] = {u[0] - half * nv[0], u[1] - half * nv[1], u[2] - half * nv[2]};
+        if (!(std::fabs(m[0]) < 1.5f && std::fabs(m[1]) < 1.5f && std::fabs(m[2]) < 1.5f)) continue;
         const float b0 = bspline(m[0]), b1 = bspline(m[1]), b2 = bspline(m[2]);
         const float w = b0 * b1 * b2;
-        if (w == 0.0f && !gradient) continue;
-        const float a = c[row + std::size_t(wrap(base[0] + dx, n))];
+        const float a = c[row + off[0][dx - lo[0]]];
         v += w * a;
         if (gradient) {
           h[0] += a * bsplineDerivative(m[0]) * b1 * b2;
