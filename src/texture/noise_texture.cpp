@@ -43,6 +43,7 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
   }
   if (desc_.kind == NoiseKind::Wavelet) {
     wavelet_ = std::make_unique<gabor::WaveletNoise>(desc_.wavelet);  // 3D in either domain
+    wavelet_->tile3();  // build (or share) the tile now, not in the first render thread
     referenceVariance_ = wavelet_->variance();
     return;
   }

@@ -130,7 +130,8 @@ TEST(WaveletNoise, GradientsMatchCentralDifferences) {
     n.evaluateProjected(p, nrm, &gp);
     for (const Vec3 d : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, nrm}) {
       const float fd = (n.evaluateProjected(p + hp * d, nrm) - n.evaluateProjected(p - hp * d, nrm)) / (2 * hp);
-      // The projected basis sums up to ~6^3 coefficients along the normal: 3x the bound.
+      // Still C1 and piecewise quadratic along a line, but up to 6^3 coefficients (not
+      // 3^3) have knots near a point, so the knot-jump bound grows: 3x the tolerance.
       ASSERT_NEAR(fd, gabor::dot(gp, d), 3 * tol(gabor::dot(gp, d))) << i;
     }
   }
