@@ -9,6 +9,7 @@ add_library(gt_imageio STATIC
   content_hash.cpp
   assemble.cpp
   statistical_compare.cpp
+  spectral_synthesis.cpp
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_imageio PUBLIC OpenImageIO::OpenImageIO)
