@@ -29,6 +29,8 @@
 
 namespace gt::app {
 
+void addStudySpectraCommand(CLI::App& study);  // `study spectra`, study_spectra.cpp
+
 namespace {
 
 // The built-in study scene: a large plane seen from a low camera pitched 30 degrees down
@@ -246,6 +248,7 @@ void addStudyCommand(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress or summary");
   cmd->callback([o] { run(*o); });
   addStudyModesCommand(*study);
+  addStudySpectraCommand(*study);
 }
 
 }  // namespace gt::app
