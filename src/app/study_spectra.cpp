@@ -167,9 +167,11 @@ std::vector<NoiseEntry> noiseTable(int N) {
   gabor::SparseConvolutionParams sc;
   sc.radius = 16.0f;
   sc.impulses = 32.0f;
-  auto scSpectrum = std::make_shared<io::Image>(io::sampleSpectrum(N, N, 1.0, [noise = gabor::SparseConvolutionNoise(sc)](double fx, double fy) {
-    return noise.spectrum2D(std::hypot(fx, fy));
-  }));
+  struct LazySpectrum {
+    std::once_flag once;
+    io::Image S;
+  };
+  auto scSpectrum = std::make_shared<LazySpectrum>();
   table.push_back({"sparse-convolution", "sparse convolution (8b)",
                    [N, sc](uint32_t seed) {
                      gabor::SparseConvolutionParams p = sc;
@@ -180,7 +182,16 @@ std::vector<NoiseEntry> noiseTable(int N) {
                        for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
                      return img;
                    },
-                   [scSpectrum]() -> const io::Image& { return *scSpectrum; }, 1.0, 2.02 * sc.radius, ""});
+                   [scSpectrum, sc, N]() -> const io::Image& {
+                     std::call_once(scSpectrum->once, [&] {
+                       const gabor::SparseConvolutionNoise noise(sc);
+                       scSpectrum->S = io::sampleSpectrum(N, N, 1.0, [&](double fx, double fy) {
+                         return noise.spectrum2D(std::hypot(fx, fy));
+                       });
+                     });
+                     return scSpectrum->S;
+                   },
+                   1.0, 2.02 * sc.radius, ""});
   return table;
 }
 
