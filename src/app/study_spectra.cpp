@@ -94,11 +94,13 @@ struct GaborSpec {
   }
 };
 
-// The global seed offset of realisation s. Not base + s: cells are seeded with their
-// index plus the offset (Eq. 16, and the Morton code in the nonperiodic case), so offset
-// + 1 turns cell i + 1's impulses into cell i's and realisation s + 1 is realisation s
-// shifted by one cell, with the same periodogram. Offsets spaced by the golden ratio of
-// 2^32 stay millions apart for any 256 realisations, far beyond the cells in an image.
+// The global seed of realisation s: spaced by 0x9E3779B9 (the golden ratio of 2^32), not
+// base + s. The sparse convolution noise seeds each cell with scramble(Morton(cell) +
+// seed), so seed + 1 hands many cells the impulses of a neighbouring cell: realisation
+// 4001 shifted by one cell correlates 0.52 with 4000 (measured), and the periodogram
+// average is over fewer independent images than it claims. (Gabor derives a hashed
+// offset per layer: its consecutive seeds correlate ~0.01.) Spaced seeds stay millions
+// apart for 256 realisations, far beyond the cell codes in an image.
 uint32_t seedOffset(uint32_t base, uint32_t s) { return base + s * 0x9E3779B9u; }
 
 gabor::LayerParams layer(gabor::Band band, float a, float weight = 1.0f) {

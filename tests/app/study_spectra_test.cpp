@@ -75,10 +75,10 @@ TEST(StudySpectra, SmallRunMatchesTheAnalyticSpectra) {
       const double radial = std::stod(r.at("radial_rel_l2")), radialFloor = std::stod(r.at("radial_floor"));
       // The floors are the expected distances from 16 realisations' estimation noise
       // (~4-10 % at 128^2). A squared distance is a sum over the blocks (annuli) carrying
-      // the energy, a few dozen, so the distance itself rarely exceeds its expectation by
-      // 1.5x; 2x plus 2 % for the Gabor periodogram's leakage at this small size (its
-      // expectation is S convolved with the 128-sample Fejer kernel). A wrong scale,
-      // orientation or pixel size gives >= 50 %.
+      // the energy, only a handful for a narrow band (and P_-k = P_k halves them), so the
+      // distance fluctuates by a good part of itself: measured up to 1.96x (gabor-layered
+      // radial, 10.1 % against 5.2 %). 2x plus 2 %; a wrong scale, orientation or pixel
+      // size gives >= 50 %. The seeds are fixed, so the run is deterministic.
       EXPECT_LT(block, 2.0 * blockFloor + 0.02) << name << " block floor " << blockFloor;
       EXPECT_LT(radial, 2.0 * radialFloor + 0.02) << name << " radial floor " << radialFloor;
       // Mean square against Eq. 9: 5 standard deviations of the estimate.
