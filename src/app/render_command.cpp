@@ -33,7 +33,7 @@ namespace {
 
 struct RenderCommandOptions {
   std::string scene, output = "render.exr";
-  std::string spp, maxDepth, threads, seed, res, crop, pixelBounds, tile, exposure, pixelSigma, frames;
+  std::string spp, maxDepth, threads, seed, res, crop, pixelBounds, tile, exposure, pixelSigma, frames, animation;
   std::string progress = "bar", checkpoint, maxMemory;
   bool quiet = false, skipExisting = false, resume = false;
 };
@@ -100,8 +100,16 @@ void run(const RenderCommandOptions& o) {
 
   scene::Scene sc;
   std::vector<std::string> warnings;
+  scene::LoadOptions load;
+  load.animation = o.animation;
+  if (!o.frames.empty()) {
+    load.fitFirst = firstFrame;  // the automatic camera and ground fit every frame rendered
+    load.fitLast = lastFrame;
+  }
+  load.fitSceneRange = o.frames.empty() && pattern.width > 0;
+  if (o.scene.empty() && !o.animation.empty()) fail("--animation: the built-in default scene has no glTF animations");
   try {
-    sc = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene, &warnings);
+    sc = o.scene.empty() ? scene::defaultScene() : scene::loadScene(o.scene, &warnings, load);
   } catch (const scene::SceneError& e) {
     fail(e.what());
   } catch (const std::exception& e) {
@@ -285,6 +293,10 @@ void addRenderCommand(CLI::App& app) {
                   "needs a run of # for the zero-padded frame number (out_####.exr). A # name without --frames "
                   "renders the scene's own frame range")
       ->type_name("FIRST:LAST");
+  cmd->add_option("--animation", o->animation,
+                  "the glTF animation clip that plays, by name or index (default: the first clip alone); in a JSON "
+                  "scene, for gltf shapes without their own \"animation\"")
+      ->type_name("NAME|INDEX");
   cmd->add_flag("--quiet", o->quiet, "no progress bar or summary");
   cmd->callback([o] { run(*o); });
 }

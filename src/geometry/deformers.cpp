@@ -139,4 +139,57 @@ void deform(const std::vector<Deformer>& deformers, float time, const std::vecto
   });
 }
 
+void linearBlendSkin(const std::vector<Imath::M44f>& jointMatrices, int influences,
+                     const std::vector<std::uint16_t>& joints, const std::vector<float>& weights,
+                     const std::vector<V3f>& rest, const std::vector<V3f>& restNormals,
+                     const std::vector<Imath::V4f>& restTangents, std::vector<V3f>& positions,
+                     std::vector<V3f>& normals, std::vector<Imath::V4f>& tangents) {
+  const std::size_t n = rest.size();
+  positions.resize(n);
+  normals.resize(restNormals.empty() ? 0 : restNormals.size());
+  tangents.resize(restTangents.empty() ? 0 : restTangents.size());
+  const std::size_t stride = std::size_t(std::max(influences, 0));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      Imath::M44f m(0.0f);
+      for (std::size_t k = 0; k < stride; ++k) {
+        const float w = weights[i * stride + k];
+        if (w == 0.0f) continue;
+        const Imath::M44f& j = jointMatrices[joints[i * stride + k]];
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) m[a][b] += w * j[a][b];
+      }
+      V3f p;
+      m.multVecMatrix(rest[i], p);
+      positions[i] = p;
+      if (normals.empty() && tangents.empty()) continue;
+      // Row vectors: a direction d maps to d A with A = m's 3x3 block, a normal to
+      // n (A^-1)^T = n C / det A, C the cofactor matrix (C[r][c] = cofactor of A[r][c]).
+      Mat3 a;
+      for (int x = 0; x < 3; ++x)
+        for (int y = 0; y < 3; ++y) a.m[x][y] = m[x][y];
+      const Mat3 c = a.cofactor();
+      const float det = a.m[0][0] * c.m[0][0] + a.m[0][1] * c.m[0][1] + a.m[0][2] * c.m[0][2];
+      const float sign = det < 0.0f ? -1.0f : 1.0f;
+      if (i < normals.size()) {
+        const V3f& q = restNormals[i];
+        const V3f v = V3f(q.x * c.m[0][0] + q.y * c.m[1][0] + q.z * c.m[2][0],
+                          q.x * c.m[0][1] + q.y * c.m[1][1] + q.z * c.m[2][1],
+                          q.x * c.m[0][2] + q.y * c.m[1][2] + q.z * c.m[2][2]) * sign;
+        const float len = v.length();
+        normals[i] = len > 0.0f ? v / len : q;
+      }
+      if (i < tangents.size()) {
+        const Imath::V4f& t = restTangents[i];
+        V3f v;
+        m.multDirMatrix(V3f(t.x, t.y, t.z), v);
+        const float len = v.length();
+        if (len > 0.0f) v /= len;
+        else v = V3f(t.x, t.y, t.z);
+        tangents[i] = Imath::V4f(v.x, v.y, v.z, t.w * sign);
+      }
+    }
+  });
+}
+
 }  // namespace gt::geom

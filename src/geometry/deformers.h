@@ -4,7 +4,10 @@
 // deformer's analytic Jacobian (exact for the deformed smooth surface, no re-averaging
 // over faces, so normals stay identical for a vertex however the mesh is tessellated).
 #pragma once
+#include <Imath/ImathMatrix.h>
 #include <Imath/ImathVec.h>
+
+#include <cstdint>
 
 #include <limits>
 #include <string>
@@ -65,5 +68,18 @@ struct Deformer {
 void deform(const std::vector<Deformer>& deformers, float time, const std::vector<Imath::V3f>& rest,
             const std::vector<Imath::V3f>& restNormals, std::vector<Imath::V3f>& positions,
             std::vector<Imath::V3f>& normals);
+
+// Linear-blend skinning (glTF 2.0, 3.7.3.3): vertex i's matrix is the weighted sum
+// M = sum_k w_k jointMatrices[joints[i * influences + k]] (weights sum to 1; Imath
+// row vectors), p' = p M. Normals (when restNormals is not empty) go through the inverse
+// transpose of M's 3x3 part (its cofactor over the determinant), tangents (when
+// restTangents is not empty) through the 3x3 part itself, both renormalised; a tangent's
+// handedness w flips where det < 0 (a mirroring pose). Outputs are resized to the rest
+// sizes; they may alias the inputs. Parallel (TBB).
+void linearBlendSkin(const std::vector<Imath::M44f>& jointMatrices, int influences,
+                     const std::vector<std::uint16_t>& joints, const std::vector<float>& weights,
+                     const std::vector<Imath::V3f>& rest, const std::vector<Imath::V3f>& restNormals,
+                     const std::vector<Imath::V4f>& restTangents, std::vector<Imath::V3f>& positions,
+                     std::vector<Imath::V3f>& normals, std::vector<Imath::V4f>& tangents);
 
 }  // namespace gt::geom

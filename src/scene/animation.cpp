@@ -43,6 +43,36 @@ bool singular(const M44f& m) { return !(std::abs(m.determinant()) > 1e-30f); }
 
 }  // namespace
 
+std::vector<M44f> GltfRig::worldMatrices(float t) const {
+  std::vector<M44f> world(nodes.size());
+  std::vector<char> done(nodes.size(), 0);
+  // Parents first; a parent index outside the rig or a cycle (the loader refuses
+  // both) would end the walk at that node, treated as a root.
+  std::function<const M44f&(int)> eval = [&](int n) -> const M44f& {
+    if (done[n]) return world[n];
+    done[n] = 1;
+    const GltfNode& node = nodes[n];
+    const M44f local = node.hasMatrix ? node.matrix
+                                      : trs(node.translationTrack.at(t, node.translation),
+                                            node.rotationTrack.at(t, node.rotation), node.scaleTrack.at(t, node.scale));
+    const bool root = node.parent < 0 || node.parent >= int(nodes.size()) || done[node.parent] == 1;
+    world[n] = root ? local : local * eval(node.parent);
+    done[n] = 2;
+    return world[n];
+  };
+  for (std::size_t n = 0; n < nodes.size(); ++n) eval(int(n));
+  return world;
+}
+
+void applySkin(const MeshDeformation& d, const GltfRig& rig, const std::vector<M44f>& world,
+               const std::vector<V3f>& positions, const std::vector<V3f>& normals, geom::TriangleMesh& mesh) {
+  const GltfSkin& skin = rig.skins[d.skin];
+  std::vector<M44f> joints(skin.joints.size());
+  for (std::size_t k = 0; k < joints.size(); ++k) joints[k] = skin.inverseBind[k] * world[skin.joints[k]];
+  geom::linearBlendSkin(joints, d.influences, d.joints, d.jointWeights, positions, normals, d.restTangents,
+                        mesh.positions, mesh.normals, mesh.tangents);
+}
+
 MeshDeformation& deformationFor(Scene& scene, int shapeIndex) {
   Shape& shape = scene.shapes[shapeIndex];
   Animation& a = scene.animation;
@@ -115,20 +145,11 @@ void applyFrame(Scene& scene, float t) {
   for (std::size_t i = 0; i < scene.shapes.size(); ++i)
     if (a.transformAnimated[i]) scene.shapes[i].objectToWorld = a.restTransforms[i];
 
-  for (const GltfRig& rig : a.rigs) {
-    std::vector<M44f> world(rig.nodes.size());
-    std::vector<bool> done(rig.nodes.size(), false);
-    std::function<const M44f&(int)> eval = [&](int n) -> const M44f& {
-      if (done[n]) return world[n];
-      const GltfNode& node = rig.nodes[n];
-      const M44f local = node.hasMatrix ? node.matrix
-                                        : trs(node.translationTrack.at(t, node.translation),
-                                              node.rotationTrack.at(t, node.rotation), node.scaleTrack.at(t, node.scale));
-      world[n] = node.parent < 0 ? local : local * eval(node.parent);
-      done[n] = true;
-      return world[n];
-    };
-    for (const auto& b : rig.shapes) scene.shapes[b.shape].objectToWorld = eval(b.node) * b.post;
+  std::vector<std::vector<M44f>> rigWorld(a.rigs.size());
+  for (std::size_t r = 0; r < a.rigs.size(); ++r) {
+    const GltfRig& rig = a.rigs[r];
+    rigWorld[r] = rig.worldMatrices(t);
+    for (const auto& b : rig.shapes) scene.shapes[b.shape].objectToWorld = rigWorld[r][b.node] * b.post;
   }
 
   for (const TransformTrack& k : a.transforms) {
@@ -136,7 +157,7 @@ void applyFrame(Scene& scene, float t) {
     scene.shapes[k.shape].objectToWorld = scene.shapes[k.shape].objectToWorld * keyed;  // keyed acts after static
   }
 
-  std::vector<V3f> morphed, morphedNormals;
+  std::vector<V3f> morphed, morphedNormals, skinned, skinnedNormals;
   for (const MeshDeformation& d : a.deformations) {
     geom::TriangleMesh& mesh = scene.meshes[d.mesh];
     const std::vector<V3f>* p = &mesh.restPositions;
@@ -159,6 +180,14 @@ void applyFrame(Scene& scene, float t) {
       }
       p = &morphed;
       n = &morphedNormals;
+    }
+    if (d.rig >= 0) {
+      applySkin(d, a.rigs[d.rig], rigWorld[d.rig], *p, *n, mesh);
+      if (d.deformers.empty()) continue;
+      skinned = mesh.positions;
+      skinnedNormals = mesh.normals;
+      p = &skinned;
+      n = &skinnedNormals;
     }
     geom::deform(d.deformers, t, *p, *n, mesh.positions, mesh.normals);
   }

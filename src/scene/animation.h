@@ -9,6 +9,7 @@
 #include <Imath/ImathVec.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "geometry/deformers.h"
@@ -40,10 +41,22 @@ struct GltfNode {
   geom::Track<Imath::Quatf> rotationTrack;
 };
 
+// A glTF skin (glTF 2.0, 3.7.3): its joints (nodes of the rig) and their inverse bind
+// matrices (identity when the file gives none). Joint k's skinning matrix is
+// inverseBind[k] * world(joint k) in Imath's row-vector convention: mesh space at bind
+// time -> the joint's space -> glTF world in the current pose.
+struct GltfSkin {
+  std::vector<int> joints;                 // indices into GltfRig::nodes
+  std::vector<Imath::M44f> inverseBind;    // one per joint
+};
+
 // One glTF file's animated node hierarchy (only files with animations get one).
 struct GltfRig {
   std::vector<GltfNode> nodes;  // the file's nodes, same indices
+  std::vector<GltfSkin> skins;  // the file's skins, same indices
   Imath::M44f placement;        // glTF world -> scene world given to the loader
+  // Every node's local -> glTF world matrix at `seconds` (keyed channels applied).
+  std::vector<Imath::M44f> worldMatrices(float seconds) const;
   struct Binding {
     int shape = -1, node = -1;
     Imath::M44f post;  // node world -> shape world (placement), set by bindAnimation
@@ -62,14 +75,30 @@ struct WeightTrack {
 };
 
 // Per-vertex deformation of one scene mesh (its rest pose is in TriangleMesh::rest*):
-// morph targets first (rest + sum_i w_i delta_i), then the deformers in order.
+// morph targets first (rest + sum_i w_i delta_i), then the glTF skin (linear-blend
+// skinning, glTF 2.0 3.7.3.3), then the deformers in order.
 struct MeshDeformation {
   int mesh = -1;  // index into Scene::meshes; a deformed mesh belongs to one shape
   std::vector<std::vector<Imath::V3f>> targetPositions, targetNormals;  // glTF deltas
   std::vector<float> weights;  // default weights (glTF mesh "weights", else 0)
   WeightTrack weightTrack;
+  // Skin: skin `skin` of Animation::rigs[rig] (-1: none). `influences` joints per vertex
+  // (4 per JOINTS_n/WEIGHTS_n pair), indices into the skin's joints, weights summing to
+  // 1. The skinned positions are in glTF world space (the shape's transform is only the
+  // placement); restTangents are the mesh's tangents before skinning (empty: none).
+  int rig = -1, skin = -1;
+  int influences = 0;
+  std::vector<std::uint16_t> joints;
+  std::vector<float> jointWeights;
+  std::vector<Imath::V4f> restTangents;
   std::vector<geom::Deformer> deformers;
 };
+
+// Poses `mesh` by the skin of `d` with the rig's node world matrices `world`, from the
+// (morphed) rest positions/normals given; tangents from d.restTangents.
+void applySkin(const MeshDeformation& d, const GltfRig& rig, const std::vector<Imath::M44f>& world,
+               const std::vector<Imath::V3f>& positions, const std::vector<Imath::V3f>& normals,
+               geom::TriangleMesh& mesh);
 
 struct Animation {
   bool present = false;   // the scene has an animation block (or animated glTF content)

@@ -35,14 +35,15 @@ std::string lowerExtension(const std::string& path) {
 
 class GltfReader {
  public:
-  GltfReader(Scene& scene, const std::string& path, std::vector<std::string>* warnings)
-      : scene_(scene), path_(path), warnings_(warnings) {}
+  GltfReader(Scene& scene, const std::string& path, std::vector<std::string>* warnings, std::string animation)
+      : scene_(scene), path_(path), warnings_(warnings), animationChoice_(std::move(animation)) {}
 
   GltfImport run(const M44f& placement, bool takeCamera) {
     load();
     GltfImport result;
     result.firstShape = scene_.shapes.size();
     takeCamera_ = takeCamera;
+    placement_ = placement;
     std::vector<int> roots;
     const int sceneIndex = model_.defaultScene >= 0 ? model_.defaultScene : 0;
     if (!model_.scenes.empty()) {
@@ -62,6 +63,8 @@ class GltfReader {
     result.shapeCount = scene_.shapes.size() - result.firstShape;
     importAnimations(placement);
     result.cameraSet = cameraSet_;
+    for (const auto& a : model_.animations) result.animations.push_back(a.name);
+    result.animation = clip_;
     result.worldBounds = bounds_;
     if (result.shapeCount == 0) fail("", "no triangle meshes or points in the scene");
     return result;
@@ -279,6 +282,7 @@ class GltfReader {
       case TINYGLTF_TYPE_VEC2: return 2;
       case TINYGLTF_TYPE_VEC3: return 3;
       case TINYGLTF_TYPE_VEC4: return 4;
+      case TINYGLTF_TYPE_MAT4: return 16;  // skins' inverseBindMatrices
       default: return 0;
     }
   }
@@ -462,8 +466,8 @@ class GltfReader {
       const bool normalMapped = prim.material >= 0 && prim.material < int(model_.materials.size()) &&
                                 model_.materials[prim.material].normalTexture.index >= 0;
       if (normalMapped && !mesh.hasTangents() && mesh.hasNormals() && mesh.hasUvs()) {
-        if (prim.targets.empty()) geom::generateTangents(mesh);
-        else warn(pointer + ": normal map on a morphing mesh without TANGENT: tangents follow each triangle's uvs");
+        if (prim.targets.empty() && !prim.attributes.count("JOINTS_0")) geom::generateTangents(mesh);
+        else warn(pointer + ": normal map on a morphing or skinned mesh without TANGENT: tangents follow each triangle's uvs");
       }
       result = int(scene_.meshes.size());
       if (!prim.targets.empty()) readTargets(prim, m, mesh, pointer, result);
@@ -772,10 +776,22 @@ class GltfReader {
                    (m.primitives.size() > 1 ? "/" + std::to_string(p) : "");
       shape.material = sceneMaterial(m.primitives[p].material);
       shape.objectToWorld = toWorld;
-      for (const V3f& pos : *positions) {
-        V3f w;
-        toWorld.multVecMatrix(pos, w);
-        bounds_.extendBy(w);
+      // A skinned mesh's own node transform is ignored (glTF 2.0, 3.7.3.3): its joints
+      // pose it in glTF world space, which the placement alone takes to the scene.
+      const bool skinned = node.skin >= 0 && shape.kind == ShapeKind::Mesh &&
+                           m.primitives[p].attributes.count("JOINTS_0") && m.primitives[p].attributes.count("WEIGHTS_0");
+      if (node.skin >= 0 && shape.kind == ShapeKind::Mesh && !skinned)
+        warn("/meshes/" + std::to_string(node.mesh) + "/primitives/" + std::to_string(p) +
+             ": node " + std::to_string(nodeIndex) + " has a skin but the primitive has no JOINTS_0/WEIGHTS_0; not skinned");
+      if (skinned) {
+        shape.objectToWorld = placement_;
+        skinned_.push_back({int(scene_.shapes.size()), nodeIndex, node.mesh, int(p)});
+      } else {
+        for (const V3f& pos : *positions) {
+          V3f w;
+          toWorld.multVecMatrix(pos, w);
+          bounds_.extendBy(w);
+        }
       }
       shapeNodes_.push_back({int(scene_.shapes.size()), nodeIndex});
       scene_.shapes.push_back(std::move(shape));
@@ -864,7 +880,9 @@ class GltfReader {
     }
     bool transformsAnimated = false;
     float duration = 0.0f;
+    clip_ = chooseClip();
     for (size_t a = 0; a < model_.animations.size(); ++a) {
+      if (int(a) != clip_) continue;  // one clip plays
       const tinygltf::Animation& anim = model_.animations[a];
       for (size_t c = 0; c < anim.channels.size(); ++c) {
         const tinygltf::AnimationChannel& ch = anim.channels[c];
@@ -934,12 +952,17 @@ class GltfReader {
     }
 
     Animation& anim = scene_.animation;
-    poseMorphs(weightTracks);
-    if (transformsAnimated) {
-      GltfRig rig;
-      rig.nodes = std::move(nodes);
-      rig.placement = placement;
-      for (const auto& [shape, node] : shapeNodes_) rig.shapes.push_back({shape, node, M44f()});
+    const bool morphsAnimated = poseMorphs(weightTracks);
+    GltfRig rig;
+    rig.nodes = std::move(nodes);
+    rig.placement = placement;
+    std::set<int> skinnedShapes;
+    for (const SkinnedShape& k : skinned_) skinnedShapes.insert(k.shape);
+    for (const auto& [shape, node] : shapeNodes_)
+      if (!skinnedShapes.count(shape)) rig.shapes.push_back({shape, node, M44f()});
+    const bool animated = transformsAnimated || morphsAnimated;
+    if (!skinned_.empty()) bindSkins(rig, animated);
+    if (animated && (transformsAnimated || !skinned_.empty())) {
       anim.rigs.push_back(std::move(rig));
       anim.present = true;
     }
@@ -949,11 +972,222 @@ class GltfReader {
     }
   }
 
+  // The clip that plays: animationChoice_ by name, else as an index; by default the
+  // first (glTF clips are alternatives, e.g. walk and run: merged they fight over the
+  // same nodes). -1 when the file has none.
+  int chooseClip() {
+    const int count = int(model_.animations.size());
+    auto list = [&] {
+      std::string names;
+      for (int a = 0; a < count; ++a)
+        names += (a ? ", " : "") + std::to_string(a) + " '" + model_.animations[size_t(a)].name + "'";
+      return names;
+    };
+    if (animationChoice_.empty()) {
+      if (count > 1)
+        warn("has " + std::to_string(count) + " animations; only the first plays (choose one with --animation NAME|INDEX, or "
+             "\"animation\" on a gltf shape): " + list());
+      return count > 0 ? 0 : -1;
+    }
+    if (count == 0) fail("/animations", "animation '" + animationChoice_ + "' was asked for but the file has no animations");
+    for (int a = 0; a < count; ++a)
+      if (model_.animations[size_t(a)].name == animationChoice_) return a;
+    const std::string& c = animationChoice_;
+    if (c.size() <= 9 && std::all_of(c.begin(), c.end(), [](unsigned char ch) { return std::isdigit(ch); })) {
+      const int index = std::stoi(c);
+      if (index < count) return index;
+    }
+    fail("/animations", "no animation named or numbered '" + c + "'; the file's animations are: " + list());
+  }
+
+  // --- skins -----------------------------------------------------------------------
+
+  struct SkinnedShape {
+    int shape = -1, node = -1, gltfMesh = -1, prim = -1;
+  };
+
+  // Skin `index` of the file as rig data: joints checked, inverse bind matrices read
+  // (identity without the accessor).
+  GltfSkin readSkin(int index) {
+    const std::string pointer = "/skins/" + std::to_string(index);
+    const tinygltf::Skin& k = model_.skins[size_t(index)];
+    GltfSkin skin;
+    if (k.joints.empty()) fail(pointer + "/joints", "a skin needs at least one joint");
+    if (k.joints.size() > 65536) fail(pointer + "/joints", "more than 65536 joints");
+    for (size_t j = 0; j < k.joints.size(); ++j)
+      if (k.joints[j] < 0 || k.joints[j] >= int(model_.nodes.size()))
+        fail(pointer + "/joints/" + std::to_string(j), "node " + std::to_string(k.joints[j]) + " does not exist");
+    skin.joints = k.joints;
+    skin.inverseBind.assign(k.joints.size(), M44f());
+    if (k.inverseBindMatrices >= 0) {
+      const std::vector<float> v = readFloats(k.inverseBindMatrices, 16, pointer + "/inverseBindMatrices");
+      if (v.size() / 16 < k.joints.size())
+        fail(pointer + "/inverseBindMatrices", "has " + std::to_string(v.size() / 16) + " matrices for " +
+                                                   std::to_string(k.joints.size()) + " joints");
+      for (size_t j = 0; j < k.joints.size(); ++j)
+        for (int e = 0; e < 16; ++e) {
+          const float x = v[16 * j + size_t(e)];
+          if (!std::isfinite(x)) fail(pointer + "/inverseBindMatrices", "non-finite value in matrix " + std::to_string(j));
+          skin.inverseBind[j][e / 4][e % 4] = x;  // column-major column-vector = Imath row-major row-vector
+        }
+    }
+    return skin;
+  }
+
+  // JOINTS_n/WEIGHTS_n of a primitive into `d` (4 influences per set). Weights that do
+  // not sum to 1 are renormalised, with one warning per file; a vertex whose weights are
+  // all zero follows its first joint.
+  void readInfluences(const SkinnedShape& k, size_t vertices, size_t jointCount, MeshDeformation& d) {
+    const tinygltf::Primitive& prim = model_.meshes[size_t(k.gltfMesh)].primitives[size_t(k.prim)];
+    const std::string pointer = "/meshes/" + std::to_string(k.gltfMesh) + "/primitives/" + std::to_string(k.prim) + "/attributes/";
+    int sets = 0;
+    while (prim.attributes.count("JOINTS_" + std::to_string(sets)) && prim.attributes.count("WEIGHTS_" + std::to_string(sets))) ++sets;
+    d.influences = 4 * sets;
+    d.joints.assign(vertices * size_t(d.influences), 0);
+    d.jointWeights.assign(vertices * size_t(d.influences), 0.0f);
+    for (int set = 0; set < sets; ++set) {
+      const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
+      const int ja = prim.attributes.at(jn), wa = prim.attributes.at(wn);
+      const int jct = accessor(ja, pointer + jn).componentType;
+      if (jct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && jct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
+        fail(pointer + jn, "joints must be unsigned byte or unsigned short");
+      if (accessor(ja, pointer + jn).normalized) fail(pointer + jn, "joints must not be normalized");
+      const int wct = accessor(wa, pointer + wn).componentType;
+      if (wct != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+          !((wct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || wct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) &&
+            accessor(wa, pointer + wn).normalized))
+        fail(pointer + wn, "weights must be float or normalized unsigned byte/short");
+      const std::vector<float> j = readFloats(ja, 4, pointer + jn), w = readFloats(wa, 4, pointer + wn);
+      if (j.size() / 4 != vertices || w.size() / 4 != vertices)
+        fail(pointer + (j.size() / 4 != vertices ? jn : wn), "has " + std::to_string((j.size() / 4 != vertices ? j : w).size() / 4) +
+                                                                " elements for " + std::to_string(vertices) + " positions");
+      for (size_t v = 0; v < vertices; ++v)
+        for (int c = 0; c < 4; ++c) {
+          const float weight = w[4 * v + size_t(c)];
+          const size_t at = v * size_t(d.influences) + size_t(4 * set + c);
+          if (!std::isfinite(weight) || weight < 0.0f)
+            fail(pointer + wn, "weight " + std::to_string(weight) + " of vertex " + std::to_string(v) + " is not a finite number >= 0");
+          if (weight == 0.0f) continue;  // its joint index may be anything
+          const float joint = j[4 * v + size_t(c)];
+          if (joint >= float(jointCount))
+            fail(pointer + jn, "vertex " + std::to_string(v) + " names joint " + std::to_string(int(joint)) + " of a skin with " +
+                                   std::to_string(jointCount) + " joints");
+          d.joints[at] = uint16_t(joint);
+          d.jointWeights[at] = weight;
+        }
+    }
+    size_t renormalised = 0, unweighted = 0;
+    for (size_t v = 0; v < vertices; ++v) {
+      float* w = &d.jointWeights[v * size_t(d.influences)];
+      double sum = 0.0;
+      for (int c = 0; c < d.influences; ++c) sum += w[c];
+      if (sum == 0.0) {
+        w[0] = 1.0f;
+        ++unweighted;
+      } else if (std::abs(sum - 1.0) > 2e-3) {  // more than 8-bit quantisation leaves
+        for (int c = 0; c < d.influences; ++c) w[c] = float(w[c] / sum);
+        ++renormalised;
+      }
+    }
+    if (renormalised + unweighted > 0)
+      warnOnce("skin weights", pointer.substr(0, pointer.size() - 12) + ": " + std::to_string(renormalised) +
+                                   " vertices have joint weights that do not sum to 1 (renormalised)" +
+                                   (unweighted ? ", " + std::to_string(unweighted) + " have none (they follow their first joint)" : "") +
+                                   "; further skinned primitives likewise");
+  }
+
+  // Gives each skinned shape its skin: a MeshDeformation on its mesh (copied first when
+  // the mesh is also used unskinned or by another skin), posed now at t = 0. Not
+  // animated: the pose is baked and the mesh does not deform.
+  void bindSkins(GltfRig& rig, bool animated) {
+    Animation& anim = scene_.animation;
+    for (size_t i = 0; i < model_.skins.size(); ++i) rig.skins.push_back(readSkin(int(i)));
+    const int rigIndex = int(anim.rigs.size());
+    const std::vector<M44f> world = rig.worldMatrices(0.0f);
+    std::map<std::pair<int, int>, int> targets;  // (scene mesh, skin) -> posed mesh
+    for (const SkinnedShape& k : skinned_) {
+      const int skin = model_.nodes[size_t(k.node)].skin;
+      if (skin >= int(model_.skins.size())) fail("/nodes/" + std::to_string(k.node) + "/skin", "skin " + std::to_string(skin) + " does not exist");
+      Shape& shape = scene_.shapes[size_t(k.shape)];
+      const int base = shape.mesh;
+      if (auto t = targets.find({base, skin}); t != targets.end()) {
+        shape.mesh = t->second;
+        continue;
+      }
+      // Other users of the mesh: unskinned shapes, or shapes with another skin.
+      bool shared = false;
+      for (size_t s = 0; s < scene_.shapes.size(); ++s) {
+        if (int(s) == k.shape || scene_.shapes[s].kind != ShapeKind::Mesh || scene_.shapes[s].mesh != base) continue;
+        bool sameSkin = false;
+        for (const SkinnedShape& o : skinned_) sameSkin |= o.shape == int(s) && model_.nodes[size_t(o.node)].skin == skin;
+        shared |= !sameSkin;
+      }
+      int target = base;
+      MeshDeformation* d = nullptr;
+      for (auto& e : anim.deformations)
+        if (e.mesh == base) d = &e;
+      if (shared) {
+        geom::TriangleMesh copy = scene_.meshes[size_t(base)];
+        copy.name += " (skin " + std::to_string(skin) + ")";
+        target = int(scene_.meshes.size());
+        scene_.meshes.push_back(std::move(copy));
+        if (d) {
+          MeshDeformation c = *d;
+          c.mesh = target;
+          anim.deformations.push_back(std::move(c));
+          d = &anim.deformations.back();
+        } else {
+          d = nullptr;
+        }
+      }
+      targets[{base, skin}] = target;
+      shape.mesh = target;
+      geom::TriangleMesh& mesh = scene_.meshes[size_t(target)];
+      MeshDeformation fresh;
+      MeshDeformation& def = d ? *d : fresh;
+      def.mesh = target;
+      def.rig = rigIndex;
+      def.skin = skin;
+      if (!d) {  // no morph: the mesh as loaded (static morph weights baked) is the rest
+        mesh.restPositions = mesh.positions;
+        mesh.restNormals = mesh.normals;
+      }
+      def.restTangents = mesh.tangents;
+      readInfluences(k, mesh.positions.size(), rig.skins[size_t(skin)].joints.size(), def);
+      // Pose at t = 0 (morph weights at their t = 0 values first), so the mesh's
+      // positions and this file's bounds are a real pose before any applyFrame.
+      std::vector<V3f> p = mesh.restPositions, n = mesh.restNormals;
+      if (d && !def.targetPositions.empty()) {
+        std::vector<float> w = def.weights;
+        def.weightTrack.at(0.0f, w.size(), w);
+        for (size_t t = 0; t < w.size(); ++t)
+          for (size_t v = 0; v < def.targetPositions[t].size(); ++v) p[v] += def.targetPositions[t][v] * w[t];
+      }
+      applySkin(def, rig, world, p, n, mesh);
+      if (!animated) {
+        mesh.restPositions.clear();  // a still pose: nothing deforms
+        mesh.restNormals.clear();
+      } else if (!d) {
+        anim.deformations.push_back(std::move(fresh));
+      }
+    }
+    for (const SkinnedShape& k : skinned_) {
+      const Shape& shape = scene_.shapes[size_t(k.shape)];
+      for (const V3f& pos : scene_.meshes[size_t(shape.mesh)].positions) {
+        V3f w;
+        shape.objectToWorld.multVecMatrix(pos, w);
+        bounds_.extendBy(w);
+      }
+    }
+  }
+
   // Gives every node instance of a morphed mesh its own weights. The first node using a
   // scene mesh keeps it; a later node with a different pose (its own weights channel, or
   // other static weights) gets its own copy of the unposed mesh, as copy on deform does
   // for JSON deformers. Nodes with equal static weights keep sharing one baked mesh.
-  void poseMorphs(const std::map<int, WeightTrack>& weightTracks) {
+  // True when some mesh's weights are animated.
+  bool poseMorphs(const std::map<int, WeightTrack>& weightTracks) {
+    bool animated = false;
     Animation& anim = scene_.animation;
     std::map<int, geom::TriangleMesh> unposed;  // scene mesh -> before any bake
     for (const auto& [sceneMesh, morph] : morphs_) unposed[sceneMesh] = scene_.meshes[sceneMesh];
@@ -1006,10 +1240,12 @@ class GltfReader {
           d.weightTrack = *track;
           anim.deformations.push_back(std::move(d));
           anim.present = true;
+          animated = true;
         }
       }
       scene_.shapes[shapeIndex].mesh = target;
     }
+    return animated;
   }
 
   // positions += sum w_k delta_k (normals likewise, renormalised): a still pose.
@@ -1036,6 +1272,10 @@ class GltfReader {
   detail::GltfPrepass prepass_;
   long long texels_ = 0;              // decoded so far, against kMaxTexelsPerImage
   bool takeCamera_ = true, cameraSet_ = false;
+  M44f placement_;
+  std::string animationChoice_;  // --animation: a clip's name or index; empty = the first
+  int clip_ = -1;                // the clip that plays (-1: none)
+  std::vector<SkinnedShape> skinned_;
   Imath::Box3f bounds_;
   std::map<std::pair<int, int>, int> meshCache_, pointsCache_;
   bool pointsWarned_ = false;
@@ -1054,10 +1294,10 @@ bool isGltfFileExtension(const std::string& path) {
 }
 
 GltfImport appendGltf(Scene& scene, const std::string& path, const M44f& placement, bool takeCamera,
-                      std::vector<std::string>* warnings) {
+                      std::vector<std::string>* warnings, const std::string& animation) {
   // Build into a copy so a failure half-way leaves the caller's scene untouched.
   Scene work = scene;
-  GltfReader reader(work, path, warnings);
+  GltfReader reader(work, path, warnings, animation);
   GltfImport result = reader.run(placement, takeCamera);
   scene = std::move(work);
   return result;

@@ -37,8 +37,8 @@ std::string escapePointerToken(const std::string& key) { return config::pointerT
 
 class JsonSceneParser : JsonReader {
  public:
-  JsonSceneParser(std::string source, std::string baseDir, std::vector<std::string>* warnings)
-      : JsonReader(std::move(source), std::move(baseDir), warnings, &scene_.inputFiles) {}
+  JsonSceneParser(std::string source, std::string baseDir, std::vector<std::string>* warnings, LoadOptions options)
+      : JsonReader(std::move(source), std::move(baseDir), warnings, &scene_.inputFiles), options_(std::move(options)) {}
 
   Scene parse(const std::string& text) {
     json root;
@@ -82,8 +82,19 @@ class JsonSceneParser : JsonReader {
       if (cameraFromGltf_) fail("/camera", "give either 'camera' or a gltf shape with \"camera\": true, not both");
       parseCamera(root["camera"], "/camera");
     } else if (!cameraFromGltf_ && !scene_.shapes.empty()) {
-      scene_.camera = frameBounds(sceneBounds(scene_), aspect);
+      // Fitted to the frames to be rendered when the caller names them (a still: the
+      // scene as written, as before).
+      if (options_.fitFirst >= 0 || options_.fitSceneRange) {
+        int first = 0, last = 0;
+        fitRange(scene_, options_, first, last);
+        scene_.camera = frameBounds(boundsOverFrames(scene_, first, last), aspect);
+      } else {
+        scene_.camera = frameBounds(sceneBounds(scene_), aspect);
+      }
     }
+    if (!options_.animation.empty() && !animationOptionUsed_)
+      throw SceneError(source_ + ": --animation '" + options_.animation +
+                       "' was given but no gltf shape of this scene plays it (none, or each chooses its own \"animation\")");
     return std::move(scene_);
   }
 
@@ -462,7 +473,7 @@ class JsonSceneParser : JsonReader {
       scene_.pointClouds.push_back(parsePointsShape(*this, j, ptr));
       shape.points = int(scene_.pointClouds.size()) - 1;
     } else if (type == "gltf") {
-      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "camera"});
+      checkKeys(j, ptr, {"type", "name", "material", "transform", "file", "camera", "animation"});
       addGltf(j, ptr, toWorld);
       return;
     } else {
@@ -481,6 +492,7 @@ class JsonSceneParser : JsonReader {
     bool hasCamera = false;
     Camera camera;              // in glTF world space
     int firstShape = 0;         // scene index of shapes[0] in the first placement
+    int firstRig = 0;           // scene index of rigs[0] (skins name their rig by index)
     std::vector<GltfRig> rigs;  // as the loader added them (shape indices of the first placement)
     std::vector<MeshDeformation> morphs;  // the file's animated morphs (first placement's meshes)
   };
@@ -489,7 +501,19 @@ class JsonSceneParser : JsonReader {
     const std::string path = existingFile(required(j, "file", ptr), ptr + "/file");
     const bool takeCamera = boolean(j, "camera", ptr, false);
     const int materialOverride = j.contains("material") ? materialFor(j, ptr) : -1;
-    auto cached = gltfCache_.find(path);
+    // "animation": the clip that plays, by name or index; else --animation, else the first.
+    std::string clip;
+    if (j.contains("animation")) {
+      const json& a = j["animation"];
+      if (a.is_number_integer() && a.get<long long>() >= 0) clip = std::to_string(a.get<long long>());
+      else if (a.is_string() && !a.get<std::string>().empty()) clip = a.get<std::string>();
+      else fail(ptr + "/animation", "expected an animation's name or index (an integer >= 0), got " + a.dump());
+    } else if (!options_.animation.empty()) {
+      clip = options_.animation;
+      animationOptionUsed_ = true;
+    }
+    const std::string cacheKey = path + '\n' + clip;  // another clip is another animation
+    auto cached = gltfCache_.find(cacheKey);
     if (cached == gltfCache_.end()) {
       GltfContent content;
       const Camera sceneCamera = scene_.camera;
@@ -498,9 +522,10 @@ class JsonSceneParser : JsonReader {
       const std::size_t rigsBefore = scene_.animation.rigs.size();
       const std::size_t morphsBefore = scene_.animation.deformations.size();
       try {
-        imp = appendGltf(scene_, path, M44f(), true, &gltfWarnings);
+        imp = appendGltf(scene_, path, M44f(), true, &gltfWarnings, clip);
       } catch (const SceneError& e) {
-        fail(ptr + "/file", e.what());
+        const std::string what = e.what();  // an unknown clip is the "animation" key's fault
+        fail(ptr + (j.contains("animation") && what.find(": /animations: ") != std::string::npos ? "/animation" : "/file"), what);
       }
       for (const auto& w : gltfWarnings) warn(source_ + ": " + ptr + "/file: " + w);
       content.shapes.assign(scene_.shapes.begin() + imp.firstShape, scene_.shapes.end());
@@ -509,12 +534,13 @@ class JsonSceneParser : JsonReader {
       content.camera = scene_.camera;
       scene_.camera = sceneCamera;
       content.firstShape = int(imp.firstShape);
+      content.firstRig = int(rigsBefore);
       Animation& anim = scene_.animation;
       // The file was loaded unplaced; its rigs are placed by this shape's transform.
       for (std::size_t r = rigsBefore; r < anim.rigs.size(); ++r) anim.rigs[r].placement = placement;
       content.rigs.assign(anim.rigs.begin() + long(rigsBefore), anim.rigs.end());
       content.morphs.assign(anim.deformations.begin() + long(morphsBefore), anim.deformations.end());
-      cached = gltfCache_.emplace(path, std::move(content)).first;
+      cached = gltfCache_.emplace(cacheKey, std::move(content)).first;
     } else {
       instanceGltfAnimation(cached->second, placement, ptr);
     }
@@ -547,6 +573,7 @@ class JsonSceneParser : JsonReader {
   void instanceGltfAnimation(const GltfContent& content, const M44f& placement, const std::string& ptr) {
     Animation& anim = scene_.animation;
     const int offset = int(scene_.shapes.size()) - content.firstShape;
+    const int rigOffset = int(anim.rigs.size()) - content.firstRig;
     for (GltfRig rig : content.rigs) {
       rig.placement = placement;
       for (auto& b : rig.shapes) b.shape += offset;
@@ -559,6 +586,7 @@ class JsonSceneParser : JsonReader {
       const int fresh = int(scene_.meshes.size()) - 1;
       morphCopies_[d.mesh] = fresh;
       d.mesh = fresh;
+      if (d.rig >= 0) d.rig += rigOffset;  // this placement's copy of the skin's rig
       anim.deformations.push_back(std::move(d));
     }
   }
@@ -623,23 +651,25 @@ class JsonSceneParser : JsonReader {
   int defaultMaterial_ = -1;
   float fps_ = Animation{}.fps;
   bool cameraFromGltf_ = false;
+  LoadOptions options_;
+  bool animationOptionUsed_ = false;  // some gltf shape plays options_.animation
 };
 
 }  // namespace
 
 Scene parseJsonScene(const std::string& text, const std::string& source, const std::string& baseDir,
-                     std::vector<std::string>* warnings) {
-  return JsonSceneParser(source, baseDir, warnings).parse(text);
+                     std::vector<std::string>* warnings, const LoadOptions& options) {
+  return JsonSceneParser(source, baseDir, warnings, options).parse(text);
 }
 
-Scene loadJsonScene(const std::string& path, std::vector<std::string>* warnings) {
+Scene loadJsonScene(const std::string& path, std::vector<std::string>* warnings, const LoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
   if (!in || fs::is_directory(path, ec)) throw SceneError(path + ": cannot open scene file");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw SceneError(path + ": read error");
-  return parseJsonScene(text.str(), path, fs::path(path).parent_path().string(), warnings);
+  return parseJsonScene(text.str(), path, fs::path(path).parent_path().string(), warnings, options);
 }
 
 }  // namespace gt::scene

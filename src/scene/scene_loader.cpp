@@ -13,6 +13,7 @@
 #include "geometry/point_cloud_loader.h"
 #include "geometry/point_cloud_ply.h"
 #include "geometry/shapes.h"
+#include "scene/animation.h"
 #include "scene/gltf_loader.h"
 
 namespace gt::scene {
@@ -49,6 +50,33 @@ Imath::Box3f sceneBounds(const Scene& scene) {
     }
   }
   return box;
+}
+
+Imath::Box3f boundsOverFrames(Scene& scene, int first, int last) {
+  if (!isAnimated(scene)) return sceneBounds(scene);
+  std::vector<Texture> textures = std::move(scene.textures);  // posing never needs them
+  Scene work = scene;
+  scene.textures = std::move(textures);
+  Imath::Box3f box;
+  const long long frames = (long long)last - first + 1;
+  const long long poses = std::min<long long>(std::max<long long>(frames, 1), kMaxFitFrames);
+  for (long long i = 0; i < poses; ++i) {
+    const double frame = poses == 1 ? first : first + double(last - first) * double(i) / double(poses - 1);
+    applyFrame(work, work.animation.timeOfFrame(float(frame)));
+    box.extendBy(sceneBounds(work));
+  }
+  return box;
+}
+
+void fitRange(const Scene& scene, const LoadOptions& options, int& first, int& last) {
+  first = last = scene.animation.firstFrame;
+  if (options.fitFirst >= 0) {
+    first = options.fitFirst;
+    last = std::max(options.fitLast, options.fitFirst);
+  } else if (options.fitSceneRange) {
+    first = scene.animation.firstFrame;
+    last = scene.animation.lastFrame;
+  }
 }
 
 M44f lookAt(const V3f& from, const V3f& to, const V3f& up) {
@@ -121,10 +149,10 @@ void addDefaultGround(Scene& scene, const Imath::Box3f& bounds) {
   scene.shapes.push_back(s);
 }
 
-Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
+Scene loadScene(const std::string& path, std::vector<std::string>* warnings, const LoadOptions& options) {
   if (const std::string why = geom::notARegularFile(path); !why.empty()) throw SceneError(path + ": " + why);
   const std::string ext = lowerExtension(path);
-  if (ext == ".json") return loadJsonScene(path, warnings);
+  if (ext == ".json") return loadJsonScene(path, warnings, options);
   const bool gltf = isGltfFileExtension(path);
   if (!gltf && !geom::isMeshFileExtension(path))
     throw SceneError(path + ": unknown scene file extension '" + ext +
@@ -134,8 +162,10 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
   if (!gltf) scene.inputFiles.push_back(path);  // the glTF reader lists its own files
   bool haveCamera = false;
   if (gltf) {
-    haveCamera = appendGltf(scene, path, M44f(), true, warnings).cameraSet;
+    haveCamera = appendGltf(scene, path, M44f(), true, warnings, options.animation).cameraSet;
   } else {
+    if (!options.animation.empty())
+      throw SceneError(path + ": --animation chooses a glTF animation, and this mesh file has none");
     // A PLY of vertices only is a point cloud, not a mesh without triangles.
     const bool points = geom::plyIsPointCloud(path);
     try {
@@ -161,7 +191,11 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings) {
     s.material = 0;
     scene.shapes.push_back(s);
   }
-  const Imath::Box3f bounds = sceneBounds(scene);
+  // Camera and ground fit every frame that will be rendered, so an animated model stays
+  // in the picture and above the ground.
+  int first = 0, last = 0;
+  fitRange(scene, options, first, last);
+  const Imath::Box3f bounds = boundsOverFrames(scene, first, last);
   if (!haveCamera)
     scene.camera = frameBounds(bounds, float(scene.settings.width) / float(scene.settings.height));
   addDefaultLighting(scene);

@@ -11,18 +11,30 @@
 
 namespace gt::scene {
 
+// What the caller (gabortrace render) knows before loading that changes the scene.
+struct LoadOptions {
+  // --animation: the glTF clip that plays, by name or index (empty: each file's first).
+  // For a JSON scene it is the default of gltf shapes without their own "animation".
+  std::string animation;
+  // Frames the automatic camera and ground of a model file (and a JSON scene without a
+  // camera) are fitted to: [fitFirst, fitLast] (--frames), or the scene's own range
+  // (fitSceneRange: a '#' output without --frames); otherwise the first frame.
+  int fitFirst = -1, fitLast = -1;
+  bool fitSceneRange = false;
+};
+
 // Dispatches on the extension: .json -> loadJsonScene; .gltf/.glb and .obj/.ply/.off/
 // .stl -> the model as a whole scene (its own camera if a glTF file has one, else a
 // default camera framing it; default lighting). Throws SceneError naming the file and,
 // for JSON, the JSON pointer of the bad field. Warnings (dropped degenerate triangles,
 // ignored glTF features) are appended to `warnings` when given.
-Scene loadScene(const std::string& path, std::vector<std::string>* warnings = nullptr);
+Scene loadScene(const std::string& path, std::vector<std::string>* warnings = nullptr, const LoadOptions& options = {});
 
 // Parses a JSON scene. Relative file names inside it resolve against `baseDir`;
 // `source` names the document in messages ("scenes/x.json").
 Scene parseJsonScene(const std::string& text, const std::string& source, const std::string& baseDir,
-                     std::vector<std::string>* warnings = nullptr);
-Scene loadJsonScene(const std::string& path, std::vector<std::string>* warnings = nullptr);
+                     std::vector<std::string>* warnings = nullptr, const LoadOptions& options = {});
+Scene loadJsonScene(const std::string& path, std::vector<std::string>* warnings = nullptr, const LoadOptions& options = {});
 
 // The built-in default scene (compiled in, meshes procedural): spheres of several
 // materials on a ground plane under an area light. Its JSON text is defaultSceneJson().
@@ -31,6 +43,15 @@ const char* defaultSceneJson();
 
 // World-space bounds of all shapes (empty box when there are none).
 Imath::Box3f sceneBounds(const Scene& scene);
+
+// The union of sceneBounds over the frames [first, last] of an animated scene, posed on
+// a copy (`scene` is unchanged; its textures are moved aside while it is copied). At most
+// kMaxFitFrames poses, evenly spread, for long ranges. sceneBounds for a still scene.
+constexpr int kMaxFitFrames = 256;
+Imath::Box3f boundsOverFrames(Scene& scene, int first, int last);
+
+// The frames LoadOptions asks the automatic camera to fit, for `scene` once loaded.
+void fitRange(const Scene& scene, const LoadOptions& options, int& first, int& last);
 
 // Camera-to-world matrix of a camera at `from` looking at `to` (down its -Z) with
 // +Y towards `up`. Throws std::invalid_argument when to == from or up is parallel.

@@ -6,6 +6,7 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
   farm_command_test.cpp
   interrupt_test.cpp
   point_files_render_test.cpp
+  skinned_gltf_render_test.cpp
 )
 target_link_libraries(gt_app_tests PRIVATE gt_imageio gt_config gt_noise TinyGLTF::TinyGLTF)
 target_link_libraries(gt_app_tests PRIVATE nlohmann_json::nlohmann_json)
