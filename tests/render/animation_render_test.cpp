@@ -2,9 +2,11 @@
 // are deterministic (alone or in a sequence), the BVH follows the deformation, and the
 // rest-pose data at a point of a deforming mesh is the same in every frame.
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "render/embree_scene.h"
@@ -12,6 +14,7 @@
 #include "render/renderer.h"
 #include "scene/animation.h"
 #include "scene/scene_loader.h"
+#include "../scene/skinned_strip.h"
 
 namespace gt::render {
 namespace {
@@ -228,6 +231,68 @@ TEST(AnimationRender, RestSpaceNoiseSticksToTheDeformingSurface) {
     if (std::abs(worldValue[0] - worldValue[1]) > 1e-3f * float(world.noise().sigma())) ++worldChanged;
   }
   EXPECT_GE(worldChanged, 3);
+}
+
+}  // namespace
+}  // namespace gt::render
+
+namespace gt::render {
+namespace {
+
+// The same for a glTF skin (tests/scene/skinned_strip.h): the strip's tip triangles turn
+// by 90 degrees between frames 0 and 24, their rest data stays the bind pose.
+TEST(AnimationRender, RestSpaceNoiseSticksToASkinnedSurface) {
+  const std::string path = (std::filesystem::temp_directory_path() / "gt_anim_render_strip.glb").string();
+  const tinygltf::Model model = gt::test::skinnedStrip();
+  tinygltf::TinyGLTF writer;
+  ASSERT_TRUE(writer.WriteGltfSceneToFile(&model, path, true, true, true, true));
+  scene::Scene s = scene::loadScene(path);
+  std::filesystem::remove(path);
+  tex::ProceduralTextureDesc d;
+  d.noise.noise.layers[0].band = gabor::Band::isotropic(0.0625f);
+  d.noise.scale = 40.0f;  // kernels ~0.05 across: the tip moves by up to 1.4
+  d.noise.filter = false;
+  d.stops = {{0, {0, 0, 0}}, {1, {1, 1, 1}}};
+  d.noise.space = tex::NoiseSpace::Rest;
+  const tex::ProceduralTexture rest(d);
+  d.noise.space = tex::NoiseSpace::World;
+  const tex::ProceduralTexture world(d);
+  RayHit at;
+  at.shape = 0;
+  at.u = 0.3f;
+  at.v = 0.3f;
+  at.t = 1.0f;
+  Ray any;
+  any.o = V3f(0, 0, 5);
+  any.d = V3f(0, 0, -1);
+  scene::applyFrame(s, 0.0f);
+  EmbreeScene embree(s);
+  const auto& mesh = s.meshes[s.shapes[0].mesh];
+  ASSERT_TRUE(mesh.deforming());
+  int worldChanged = 0;
+  for (int prim : {6, 7}) {  // the outer segment, x in [1.5, 2], all on joint 1
+    at.prim = prim;
+    const uint32_t* t = &mesh.indices[3 * prim];
+    const V3f bind = mesh.restPositions[t[0]] * 0.4f + mesh.restPositions[t[1]] * 0.3f + mesh.restPositions[t[2]] * 0.3f;
+    float restValue[2], worldValue[2];
+    V3f p[2];
+    for (int k = 0; k < 2; ++k) {
+      scene::applyFrame(s, s.animation.timeOfFrame(k == 0 ? 0 : 24));
+      embree.update(s);
+      const SurfaceHit hit = embree.surfaceHit(any, at);
+      ASSERT_TRUE(hit.hasRest);
+      EXPECT_NEAR(length(hit.pRest - bind), 0.0f, 1e-6f);
+      p[k] = hit.p;
+      const ProceduralMaterials procedural(s);
+      const tex::ShadingPoint sp = procedural.shadingPoint(hit);
+      restValue[k] = rest.noise().sample(sp, false, false).value;
+      worldValue[k] = world.noise().sample(sp, false, false).value;
+    }
+    EXPECT_GT(length(p[0] - p[1]), 0.5f) << "triangle " << prim;
+    EXPECT_EQ(restValue[0], restValue[1]) << "triangle " << prim;
+    if (std::abs(worldValue[0] - worldValue[1]) > 1e-3f * float(world.noise().sigma())) ++worldChanged;
+  }
+  EXPECT_GE(worldChanged, 1);
 }
 
 }  // namespace
