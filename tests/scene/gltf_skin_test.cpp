@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "geometry/deformers.h"
 #include "scene/animation.h"
 #include "scene/gltf_loader.h"
 #include "scene/scene_loader.h"
@@ -126,6 +127,32 @@ TEST_F(Skin, AJointOutsideTheSkinNamesTheAccessor) {
   }
 }
 
+TEST_F(Skin, MalformedSkinsNameTheirPointer) {
+  auto expectError = [&](tinygltf::Model m, const std::string& name, const std::string& message) {
+    const std::string path = (dir_ / name).string();
+    tinygltf::TinyGLTF writer;
+    ASSERT_TRUE(writer.WriteGltfSceneToFile(&m, path, true, true, true, false));
+    try {
+      loadScene(path);
+      ADD_FAILURE() << "no error for " << name;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": " + message);
+    }
+  };
+  tinygltf::Model m = gt::test::skinnedStrip();
+  m.skins[0].joints = {0, 9};
+  expectError(m, "joint.gltf", "/skins/0/joints/1: node 9 does not exist");
+  m = gt::test::skinnedStrip();
+  m.accessors[size_t(m.skins[0].inverseBindMatrices)].count = 1;
+  expectError(m, "ibm.gltf", "/skins/0/inverseBindMatrices: has 1 matrices for 2 joints");
+  m = gt::test::skinnedStrip();
+  m.nodes[2].skin = 3;
+  expectError(m, "skin.gltf", "/nodes/2/skin: skin 3 does not exist");
+  m = gt::test::skinnedStrip();
+  m.accessors[size_t(m.meshes[0].primitives[0].attributes["JOINTS_0"])].normalized = true;
+  expectError(m, "normalized.gltf", "/meshes/0/primitives/0/attributes/JOINTS_0: joints must not be normalized");
+}
+
 TEST_F(Skin, OneClipPlaysChosenByNameOrIndex) {
   const std::string path = save();
   std::vector<std::string> warnings;
@@ -219,3 +246,28 @@ TEST_F(Skin, AutomaticCameraAndGroundFitEveryFrameRendered) {
   for (int f : {0, 12, 24, 36, 48}) EXPECT_EQ(outside(b, pose, f), 0) << "frame " << f;
   EXPECT_GT(outside(a, pose, 48), 0);
 }
+
+TEST(LinearBlendSkin, NormalsByInverseTransposeTangentsByTheMatrixMirrorsFlipHandedness) {
+  // Joint 0 stretches x by 2 (normals and tangents then differ), joint 1 mirrors x.
+  M44f stretch, mirror;
+  stretch.setScale(V3f(2, 1, 1));
+  mirror.setScale(V3f(-1, 1, 1));
+  const std::vector<uint16_t> joints = {0, 1, 1, 0, 0, 1};
+  const std::vector<float> weights = {1, 0, 1, 0, 0.5f, 0.5f};
+  const float r = std::sqrt(0.5f);
+  const std::vector<V3f> rest = {{1, 1, 1}, {1, 0, 0}, {2, 0, 0}};
+  const std::vector<V3f> normals = {{r, r, 0}, {1, 0, 0}, {0, 0, 1}};
+  const std::vector<Imath::V4f> tangents = {{r, -r, 0, 1}, {0, 1, 0, 1}, {1, 0, 0, 1}};
+  std::vector<V3f> p, n;
+  std::vector<Imath::V4f> t;
+  gt::geom::linearBlendSkin({stretch, mirror}, 2, joints, weights, rest, normals, tangents, p, n, t);
+  EXPECT_EQ(p[0], V3f(2, 1, 1));
+  EXPECT_NEAR((n[0] - V3f(0.5f, 1, 0).normalized()).length(), 0.0f, 1e-6f);  // diag(1/2, 1, 1) n
+  EXPECT_NEAR((V3f(t[0].x, t[0].y, t[0].z) - V3f(2, -1, 0).normalized()).length(), 0.0f, 1e-6f);  // diag(2, 1, 1) t
+  EXPECT_EQ(t[0].w, 1.0f);
+  EXPECT_EQ(p[1], V3f(-1, 0, 0));
+  EXPECT_NEAR((n[1] - V3f(-1, 0, 0)).length(), 0.0f, 1e-6f);
+  EXPECT_EQ(t[1].w, -1.0f);  // bitangent = w n x t keeps pointing the mirrored way
+  EXPECT_EQ(p[2], V3f(1, 0, 0));  // (diag(2,1,1) + diag(-1,1,1)) / 2 = diag(1/2, 1, 1)
+}
+
