@@ -8,14 +8,20 @@ namespace gt::render {
 
 using scene::MaterialType;
 
-MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit) {
+namespace {
+
+UvFootprint footprintOf(const SurfaceHit& hit) { return {hit.dudx, hit.dvdx, hit.dudy, hit.dvdy}; }
+
+// Constants and image textures; `images` (null: bilinear) filters base colour and
+// metallic-roughness over the hit's uv footprint.
+MaterialParams resolveConstants(const scene::Scene& scene, const SurfaceHit& hit, const FilteredTextures* images) {
   MaterialParams p;
   if (hit.materialId < 0 || hit.materialId >= int(scene.materials.size())) return p;
   const scene::Material& m = scene.materials[hit.materialId];
   if (m.type == MaterialType::Mix) {  // without textures: the first material
     SurfaceHit first = hit;
     first.materialId = m.mixA;
-    return resolveMaterial(scene, first);
+    return resolveConstants(scene, first, images);
   }
   p.type = m.type;
   p.baseColor = m.baseColor;
@@ -24,11 +30,11 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   p.ior = m.ior > 0.0f ? m.ior : 1.5f;
   // glTF 2.0 (3.9.2): factors times textures; metallic in B, roughness in G.
   if (m.baseColorMap.present()) {
-    const Imath::V4f c = sampleTexture(scene, m.baseColorMap, hit.uv);
+    const Imath::V4f c = sampleTexture(scene, m.baseColorMap, hit.uv, footprintOf(hit), images);
     p.baseColor = mul(p.baseColor, C3f(c.x, c.y, c.z));
   }
   if (m.metallicRoughnessMap.present()) {
-    const Imath::V4f mr = sampleTexture(scene, m.metallicRoughnessMap, hit.uv);
+    const Imath::V4f mr = sampleTexture(scene, m.metallicRoughnessMap, hit.uv, footprintOf(hit), images);
     p.roughness = std::clamp(p.roughness * mr.y, 0.0f, 1.0f);
     p.metallic = std::clamp(p.metallic * mr.z, 0.0f, 1.0f);
   }
@@ -37,10 +43,18 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit)
   return p;
 }
 
+}  // namespace
+
+MaterialParams resolveMaterial(const scene::Scene& scene, const SurfaceHit& hit) {
+  return resolveConstants(scene, hit, nullptr);
+}
+
 namespace {
 
 // glTF 2.0 (3.9.3): the normal texture holds a tangent-space normal, xy scaled by
-// normalTexture.scale, in the frame (tangent, bitangent = w cross(n, t), n).
+// normalTexture.scale, in the frame (tangent, bitangent = w cross(n, t), n). Looked up
+// bilinearly, not filtered: averaging normals over a large footprint only flattens the
+// bumps (the lost detail belongs in the roughness, Toksvig 2005 / LEAN, not done here).
 void applyNormalMap(const scene::Scene& scene, const scene::Material& m, SurfaceHit& hit) {
   if (!m.normalMap.present() || !hit.hasUv) return;
   const Imath::V4f c = sampleTexture(scene, m.normalMap, hit.uv);
@@ -65,7 +79,7 @@ MaterialParams resolveMaterial(const scene::Scene& scene, const ProceduralMateri
     hit.shading = chosen.shading;
     return p;
   }
-  MaterialParams p = resolveMaterial(scene, hit);
+  MaterialParams p = resolveConstants(scene, hit, procedural ? procedural->imageTextures() : nullptr);
   applyNormalMap(scene, m, hit);
   if (procedural) procedural->apply(m, hit, p);  // a bump slot tilts the mapped normal
   return p;

@@ -180,6 +180,7 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
   out.Li = a.radiance;
   const scene::Material& m = scene_.materials[scene_.shapes[a.shape].material];
   if (m.emissiveMap.present()) {
+    // A light sample has no footprint: bilinear (only the sampling estimate uses it).
     const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, embree_.uvAt(a.shape, prim, b1, b2));
     out.Li = mul(out.Li, C3f(c.x, c.y, c.z));
   }
@@ -209,7 +210,8 @@ C3f LightSet::emitted(const SurfaceHit& hit) const {
   }
   const scene::Material& m = scene_.materials[scene_.shapes[hit.shapeId].material];
   if (m.emissiveMap.present()) {  // glTF: emissiveFactor x emissiveTexture
-    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, hit.uv);
+    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, hit.uv, {hit.dudx, hit.dvdx, hit.dudy, hit.dvdy},
+                                       procedural_ ? procedural_->imageTextures() : nullptr);  // filtered by the footprint
     L = mul(L, C3f(c.x, c.y, c.z));
   }
   if (procedural_ && procedural_->hasEmissionSlot(m))

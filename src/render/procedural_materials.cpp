@@ -24,6 +24,8 @@ ProceduralMaterials::ProceduralMaterials(const scene::Scene& scene) : scene_(sce
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) f.gradientToWorld[3 * r + c] = f.worldToObject[r][c];
   }
+  if (!scene.textures.empty() && scene.settings.textureFilter == scene::TextureFilter::Anisotropic)
+    images_ = std::make_unique<FilteredTextures>(scene);
 }
 
 const tex::ProceduralTexture* ProceduralMaterials::slot(const scene::Material& m, const char* param) const {

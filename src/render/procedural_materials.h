@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "render/filtered_textures.h"
 #include "render/math_util.h"
 #include "render/surface_hit.h"
 #include "scene/scene.h"
@@ -40,6 +41,12 @@ class ProceduralMaterials {
   // The mask of a mix material at the hit, in [0, 1] (0.5 without a mask slot).
   float mask(const scene::Material& m, const SurfaceHit& hit) const;
 
+  // The scene's image textures, filtered from the same footprint as the slots; null when
+  // the scene has none or asks for "texture_filter": "bilinear" (render/texture.h).
+  // Lives here because this is the per-render texture state every material and light
+  // lookup already receives.
+  const FilteredTextures* imageTextures() const { return images_.get(); }
+
  private:
   const tex::ProceduralTexture* slot(const scene::Material& m, const char* param) const;
 
@@ -51,6 +58,7 @@ class ProceduralMaterials {
   const scene::Scene& scene_;
   std::map<std::string, std::unique_ptr<tex::ProceduralTexture>> textures_;
   std::vector<ObjectFrame> frames_;  // per shape
+  std::unique_ptr<FilteredTextures> images_;
 };
 
 }  // namespace gt::render

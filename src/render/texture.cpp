@@ -76,6 +76,26 @@ V2f transformUv(const scene::TextureRef& ref, const V2f& uv) {
   return {ref.offset.x + c * v.x - s * v.y, ref.offset.y + s * v.x + c * v.y};
 }
 
+UvFootprint transformFootprint(const scene::TextureRef& ref, const UvFootprint& d) {
+  if (ref.rotation == 0.0f && ref.scale == V2f(1, 1)) return d;
+  const float c = std::cos(ref.rotation), s = std::sin(ref.rotation);
+  auto map = [&](float du, float dv) {
+    const float x = du * ref.scale.x, y = dv * ref.scale.y;
+    return V2f(c * x - s * y, s * x + c * y);
+  };
+  const V2f dx = map(d.dudx, d.dvdx), dy = map(d.dudy, d.dvdy);
+  return {dx.x, dx.y, dy.x, dy.y};
+}
+
+V4f sampleTexture(const scene::Scene& scene, const scene::TextureRef& ref, const V2f& uv, const UvFootprint& d,
+                  const FilteredTextures* filtered) {
+  V4f out;
+  if (filtered && !ref.nearest && ref.texture >= 0 &&
+      filtered->lookup(ref.texture, transformUv(ref, uv), transformFootprint(ref, d), ref.wrapS, ref.wrapT, out))
+    return out;
+  return sampleTexture(scene, ref, uv);
+}
+
 V4f sampleTexture(const scene::Scene& scene, const scene::TextureRef& ref, const V2f& uvIn) {
   if (ref.texture < 0 || ref.texture >= int(scene.textures.size())) return V4f(1.0f);
   const scene::Texture& t = scene.textures[ref.texture];

@@ -3,6 +3,7 @@
 #pragma once
 #include <Imath/ImathVec.h>
 
+#include "render/filtered_textures.h"
 #include "render/math_util.h"
 #include "scene/scene.h"
 
@@ -19,5 +20,14 @@ C3f texel(const scene::Texture& texture, int x, int y);
 Imath::V4f sampleTexture(const scene::Scene& scene, const scene::TextureRef& ref, const V2f& uv);
 // The uv KHR_texture_transform maps `uv` to.
 V2f transformUv(const scene::TextureRef& ref, const V2f& uv);
+// The footprint in the transformed uv: the transform's linear part R(rotation) S(scale)
+// applied to the derivatives (the offset drops out).
+UvFootprint transformFootprint(const scene::TextureRef& ref, const UvFootprint& d);
+
+// The same lookup filtered over the footprint `d` (in the mesh's uv, before the
+// transform) through `filtered` (MIP maps, anisotropic filter); the plain lookup above
+// when `filtered` is null, the sampler is NEAREST (nearest stays nearest), or OIIO fails.
+Imath::V4f sampleTexture(const scene::Scene& scene, const scene::TextureRef& ref, const V2f& uv, const UvFootprint& d,
+                         const FilteredTextures* filtered);
 
 }  // namespace gt::render

@@ -155,7 +155,7 @@ class JsonSceneParser : JsonReader {
 
   void parseRender(const json& j, const std::string& ptr) {
     requireObject(j, ptr);
-    checkKeys(j, ptr, {"resolution", "spp", "max_depth", "seed", "tile_size", "exposure", "pixel_sigma"});
+    checkKeys(j, ptr, {"resolution", "spp", "max_depth", "seed", "tile_size", "exposure", "pixel_sigma", "texture_filter"});
     RenderSettings& s = scene_.settings;
     if (j.contains("resolution")) {
       const json& r = j["resolution"];
@@ -175,6 +175,12 @@ class JsonSceneParser : JsonReader {
     s.tileSize = integer(j, "tile_size", ptr, s.tileSize, 1, 4096);
     s.exposure = number(j, "exposure", ptr, s.exposure, -30.0f, 30.0f);
     s.pixelSigma = number(j, "pixel_sigma", ptr, s.pixelSigma, 0.0f, 16.0f);
+    if (j.contains("texture_filter")) {
+      const std::string f = string(j["texture_filter"], ptr + "/texture_filter");
+      if (f == "anisotropic") s.textureFilter = TextureFilter::Anisotropic;
+      else if (f == "bilinear") s.textureFilter = TextureFilter::Bilinear;
+      else fail(ptr + "/texture_filter", "expected \"anisotropic\" or \"bilinear\", got \"" + f + "\"");
+    }
   }
 
   void parseSlots(const json& j, const std::string& ptr) {

@@ -140,6 +140,11 @@ struct Camera {
   float focusDistance = 1.0f;
 };
 
+// How image textures are looked up at camera and specular-path hits: through
+// OpenImageIO's TextureSystem, MIP-mapped and anisotropically filtered over the hit's uv
+// footprint (render/filtered_textures.h), or bilinearly at the hit's uv (for comparison).
+enum class TextureFilter : uint8_t { Anisotropic, Bilinear };
+
 struct RenderSettings {
   int width = 640, height = 480;
   int spp = 16;
@@ -148,6 +153,7 @@ struct RenderSettings {
   int tileSize = 32;
   float exposure = 0.0f;     // stops, for the PNG preview
   float pixelSigma = 0.0f;   // pixel filter: 0 = box, > 0 = Gaussian of this sigma (pixels)
+  TextureFilter textureFilter = TextureFilter::Anisotropic;  // `texture_filter`
 };
 
 struct Scene {

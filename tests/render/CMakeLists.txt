@@ -11,6 +11,7 @@ gt_add_test_suite(gt_render_tests NEEDS_APP
   surface_hit_test.cpp
   shading_normal_test.cpp
   gltf_materials_test.cpp
+  filtered_textures_test.cpp
   procedural_test.cpp
   implicit_render_test.cpp
   points_render_test.cpp
