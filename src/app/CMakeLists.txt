@@ -11,6 +11,7 @@ add_library(gt_app STATIC
   assemble_command.cpp
   study_command.cpp
   study_modes.cpp
+  study_textures.cpp
   points_command.cpp
   design_api.cpp
   design_server.cpp

@@ -29,6 +29,7 @@ void addNoiseCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 void addStudyModesCommand(CLI::App& study);  // `study modes`, registered by addStudyCommand
+void addStudyTexturesCommand(CLI::App& study);  // `study textures`, likewise
 void addPointsCommand(CLI::App& app);
 void addAssembleCommand(CLI::App& app);
 void addDesignCommand(CLI::App& app);

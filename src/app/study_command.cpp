@@ -246,6 +246,7 @@ void addStudyCommand(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress or summary");
   cmd->callback([o] { run(*o); });
   addStudyModesCommand(*study);
+  addStudyTexturesCommand(*study);
 }
 
 }  // namespace gt::app
