@@ -9,6 +9,7 @@
 
 #include "render/filtered_textures.h"
 #include "render/texture.h"
+#include "scene/scene_loader.h"
 #include "test_scenes.h"
 
 namespace gt::render {
@@ -214,6 +215,24 @@ TEST(FilteredTextures, RendersAreIdenticalAcrossThreadsAndDifferFromBilinear) {
   // the filtered path).
   const RenderResult bilinear = render(grazingFloor(scene::TextureFilter::Bilinear), o);
   EXPECT_FALSE(identical(one.image, bilinear.image));
+}
+
+}  // namespace gt::render
+
+namespace gt::render {
+
+TEST(FilteredTextures, TheSceneSettingParsesAndBadValuesNameThePointer) {
+  EXPECT_EQ(scene::parseJsonScene("{}", "a.json", "").settings.textureFilter, scene::TextureFilter::Anisotropic);
+  EXPECT_EQ(scene::parseJsonScene(R"({"render": {"texture_filter": "bilinear"}})", "a.json", "").settings.textureFilter,
+            scene::TextureFilter::Bilinear);
+  try {
+    scene::parseJsonScene(R"({"render": {"texture_filter": "ewa"}})", "b.json", "");
+    ADD_FAILURE() << "accepted an unknown filter";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.json: /render/texture_filter: expected \"anisotropic\" or \"bilinear\""),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace gt::render
