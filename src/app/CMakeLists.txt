@@ -12,6 +12,7 @@ add_library(gt_app STATIC
   study_command.cpp
   study_modes.cpp
   study_spectra.cpp
+  study_textures.cpp
   points_command.cpp
   design_api.cpp
   design_server.cpp

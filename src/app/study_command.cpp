@@ -249,6 +249,7 @@ void addStudyCommand(CLI::App& app) {
   cmd->callback([o] { run(*o); });
   addStudyModesCommand(*study);
   addStudySpectraCommand(*study);
+  addStudyTexturesCommand(*study);
 }
 
 }  // namespace gt::app

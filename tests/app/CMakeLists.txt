@@ -4,6 +4,7 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
   comparison_noise_command_test.cpp
   study_command_test.cpp
   study_spectra_test.cpp
+  study_textures_test.cpp
   farm_command_test.cpp
   interrupt_test.cpp
   point_files_render_test.cpp
