@@ -22,6 +22,7 @@
 
 #include "geometry/mesh_normalise.h"
 #include "geometry/mesh_prescan.h"
+#include "geometry/srgb.h"
 #include "geometry/mesh_validate.h"
 
 namespace gt::geom {
@@ -143,7 +144,7 @@ struct CornerUvs {
 
 // Converts the triangulated OpenMesh mesh, splitting vertices whose corners carry
 // different uvs (OBJ and PLY may store uvs per face corner).
-TriangleMesh convert(const OmMesh& om, const CornerUvs* cornerUvs, bool vertexUvs, bool normals) {
+TriangleMesh convert(const OmMesh& om, const CornerUvs* cornerUvs, bool vertexUvs, bool normals, bool colors) {
   TriangleMesh m;
   m.positions.reserve(om.n_vertices());
   // For each OpenMesh vertex: the output vertices made from it, with their uv.
@@ -161,6 +162,10 @@ TriangleMesh convert(const OmMesh& om, const CornerUvs* cornerUvs, bool vertexUv
     }
     // Files store OpenGL-style uvs (v up); the renderer uses glTF's (v down).
     if (cornerUvs || vertexUvs) m.uvs.emplace_back(uv[0], 1.0f - uv[1]);
+    if (colors) {  // 8-bit sRGB-encoded, as exporters (and Blender) write them
+      const auto& c = om.color(vh);
+      m.colors.emplace_back(srgbToLinear(c[0] / 255.0f), srgbToLinear(c[1] / 255.0f), srgbToLinear(c[2] / 255.0f), 1.0f);
+    }
     list.emplace_back(uv, index);
     return index;
   };
@@ -227,7 +232,9 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
   om.request_halfedge_texcoords2D();
-  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
+  om.request_vertex_colors();
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord |
+                              OpenMesh::IO::Options::VertexColor;
   if (!options.faceted) opt += OpenMesh::IO::Options::VertexNormal;
   std::string log;
   {
@@ -283,7 +290,8 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   if (cornerUvs) corners.record(om);
   om.triangulate();
   const bool normals = !options.faceted && fileNormals;
-  TriangleMesh mesh = convert(om, cornerUvs ? &corners : nullptr, vertexUvs, normals);
+  const bool colors = !stl && opt.vertex_has_color();  // vertex colours become the albedo's tint
+  TriangleMesh mesh = convert(om, cornerUvs ? &corners : nullptr, vertexUvs, normals, colors);
   mesh.name = path;
   // Averaging across a cube's edges would tilt its shading normals away from the
   // viewer and leave dark wedges: computed normals stay sharp beyond the crease angle.

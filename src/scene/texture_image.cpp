@@ -9,13 +9,12 @@
 #include <fstream>
 #include <limits>
 
+#include "geometry/srgb.h"
 #include "scene/scene_error.h"
 
 namespace gt::scene {
 
-float srgbToLinear(float v) {
-  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-}
+float srgbToLinear(float v) { return geom::srgbToLinear(v); }
 
 namespace {
 

@@ -325,3 +325,26 @@ TEST(ValidateMesh, CatchesBrokenInMemoryMeshes) {
     EXPECT_STREQ(e.what(), "mem: vertex 2 has a non-finite coordinate");
   }
 }
+
+TEST_F(MeshLoader, VertexColoursBecomeLinearColours) {
+  // PLY uchar red/green/blue and OBJ's `v x y z r g b` (0..1): 8-bit sRGB decoded to
+  // linear (sRGB 188/255 -> 0.503), alpha 1; the render multiplies the albedo by them.
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n"
+      "0 0 0 255 0 0\n1 0 0 0 188 0\n0 1 0 0 0 255\n3 0 1 2\n";
+  const TriangleMesh m = loadMesh(write("c.ply", ply));
+  ASSERT_EQ(m.colors.size(), m.positions.size());
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    const Imath::V4f expect = m.positions[i].x > 0.5f   ? Imath::V4f(0, 0.5029f, 0, 1)
+                              : m.positions[i].y > 0.5f ? Imath::V4f(0, 0, 1, 1)
+                                                        : Imath::V4f(1, 0, 0, 1);
+    EXPECT_NEAR((m.colors[i] - expect).length(), 0.0f, 1e-3f) << i;
+  }
+  const TriangleMesh o = loadMesh(write("c.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n"));
+  ASSERT_EQ(o.colors.size(), o.positions.size());
+  for (size_t i = 0; i < o.positions.size(); ++i) EXPECT_NEAR(o.colors[i].x + o.colors[i].y + o.colors[i].z, 1.0f, 1e-3f);
+  // Without colours in the file there are none.
+  EXPECT_TRUE(loadMesh(write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).colors.empty());
+}
