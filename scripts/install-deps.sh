@@ -14,6 +14,7 @@ packages=(
   slurm-wlm munge
   python3-venv
   libcpp-httplib-dev  # gabortrace design: the local web server
+  pybind11-dev python3-dev  # the Python module (src/python), for Debian's python3 with numpy
   # browser tests of the design page (tests/app/design_browser_test.py), run by ctest
   chromium chromium-driver python3-selenium python3-pytest python3-numpy python3-openimageio
 )
