@@ -65,16 +65,6 @@ uint32_t seed(const json& v, const std::string& at) {
   return uint32_t(v.get<uint64_t>());
 }
 
-std::string shortestDecimal(float f) {
-  char buf[40];
-  for (int precision = 6; precision <= 9; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, double(f));
-    if (std::strtof(buf, nullptr) == f) break;
-  }
-  return buf;
-}
-double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullptr); }
-
 }  // namespace
 
 bool isPerlinSpec(const json& spec) { return hasType(spec, "perlin"); }

@@ -192,11 +192,9 @@ std::string shortestDecimal(float f) {
   return buf;
 }
 
-// The double whose shortest form reads back as exactly `f`, so the JSON shows 0.05, not
-// 0.05000000074505806.
-double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullptr); }
-
 }  // namespace
+
+double asDouble(float f) { return std::strtod(shortestDecimal(f).c_str(), nullptr); }
 
 std::string pointerToken(const std::string& key) {
   std::string out;

@@ -48,6 +48,10 @@ gabor::NoiseParams loadNoiseSpecFile(const std::string& path);
 // form. parseNoiseSpec(toJson(p)) == p.
 nlohmann::json toJson(const gabor::NoiseParams& params);
 
+// The double whose shortest decimal form reads back as exactly `f`, so canonical JSON
+// shows 0.05, not 0.05000000074505806 (every spec's toJson uses it).
+double asDouble(float f);
+
 // Escapes a key for use in a JSON pointer ("~" -> "~0", "/" -> "~1").
 std::string pointerToken(const std::string& key);
 
