@@ -41,6 +41,7 @@
 #include "noise/gabor_noise2d.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
+#include "noise/wavelet_noise.h"
 #include "noise/spectrum.h"
 
 namespace gt::app {
@@ -159,6 +160,22 @@ std::vector<NoiseEntry> noiseTable(int N) {
                      p.frequency = 0.0625f;
                      p.octaves = 1;
                      const gabor::PerlinNoise noise(p);
+                     std::vector<float> img(std::size_t(N) * N);
+                     for (int y = 0; y < N; ++y)
+                       for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
+                     return img;
+                   },
+                   {}, 1.0, 0.0, ""});
+  // Wavelet noise (Cook and DeRose 2005; Fig. 8(c)-(d)'s band-limited comparison): one
+  // band, 1/8 coefficient per pixel, so its band is [1/32, 1/16] cycles per pixel; the
+  // tile (128 coefficients, 1024 pixels) is larger than the image. No closed form here.
+  table.push_back({"wavelet", "wavelet (8c)",
+                   [N](uint32_t seed) {
+                     gabor::WaveletParams p;
+                     p.seed = seedOffset(5000u, seed);
+                     p.frequency = 0.125f;
+                     p.bands = 1;
+                     const gabor::WaveletNoise noise(p);
                      std::vector<float> img(std::size_t(N) * N);
                      for (int y = 0; y < N; ++y)
                        for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
@@ -522,7 +539,7 @@ void addStudySpectraCommand(CLI::App& study) {
   auto o = std::make_shared<SpectraOptions>();
   CLI::App* cmd = study.add_subcommand(
       "spectra",
-      "Fig. 3, 4 and 8: for Gabor noises, their FFT references, Perlin and sparse convolution noise, an image, the "
+      "Fig. 3, 4 and 8: for Gabor noises, their FFT references, Perlin, wavelet and sparse convolution noise, an image, the "
       "periodogram averaged over realisations against the analytic spectrum; writes results.csv, summary.md, "
       "montage.png.");
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
