@@ -96,12 +96,10 @@ struct GaborSpec {
 };
 
 // The global seed of realisation s: spaced by 0x9E3779B9 (the golden ratio of 2^32), not
-// base + s. The sparse convolution noise seeds each cell with scramble(Morton(cell) +
-// seed), so seed + 1 hands many cells the impulses of a neighbouring cell: realisation
-// 4001 shifted by one cell correlates 0.52 with 4000 (measured), and the periodogram
-// average is over fewer independent images than it claims. (Gabor derives a hashed
-// offset per layer: its consecutive seeds correlate ~0.01.) Spaced seeds stay millions
-// apart for 256 realisations, far beyond the cell codes in an image.
+// base + s. The sparse convolution noise used to seed each cell with scramble(Morton(cell)
+// + seed), so seed + 1 handed many cells the impulses of a neighbouring cell (realisation
+// 4001 shifted by one cell correlated 0.52 with 4000, found here); it now hashes the seed
+// as Gabor does, and the spacing stays as a guard for any noise seeded that way.
 uint32_t seedOffset(uint32_t base, uint32_t s) { return base + s * 0x9E3779B9u; }
 
 gabor::LayerParams layer(gabor::Band band, float a, float weight = 1.0f) {

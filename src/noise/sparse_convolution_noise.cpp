@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "noise/prng.h"
+#include "noise/evaluation_common.h"
 #include "noise/seeding.h"
 
 namespace gabor {
@@ -68,6 +69,7 @@ SparseConvolutionNoise::SparseConvolutionNoise(const SparseConvolutionParams& pa
   raw3_ = lambda3_ * kEW2 * r * r * r * powerKernelIntegral(2 * kPower, 3);
   scale2_ = float(1.0 / std::sqrt(raw2_));
   scale3_ = float(1.0 / std::sqrt(raw3_));
+  offset_ = detail::layerOffset(params_.seed, 0);
 }
 
 double SparseConvolutionNoise::spectrum2D(double f) const {
@@ -90,7 +92,7 @@ float SparseConvolutionNoise::eval2(float x, float y, float* gx, float* gy) cons
     const float ux = cx - fi, uy = cy - fj;  // position inside its cell
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
-        Prng rng(scrambleSeed(nonperiodicSeed2(i0 + di, j0 + dj, params_.seed)));
+        Prng rng(scrambleSeed(nonperiodicSeed2(i0 + di, j0 + dj, offset_)));
         const unsigned count = rng.poisson(expNegMean2_);
         for (unsigned k = 0; k < count; ++k) {
           const float px = float(di) + rng.uniform(), py = float(dj) + rng.uniform();
@@ -122,7 +124,7 @@ float SparseConvolutionNoise::eval3(Vec3 p, Vec3* gradient) const {
     for (int dk = -1; dk <= 1; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {
-          Prng rng(scrambleSeed(nonperiodicSeed3(i0 + di, j0 + dj, k0 + dk, params_.seed)));
+          Prng rng(scrambleSeed(nonperiodicSeed3(i0 + di, j0 + dj, k0 + dk, offset_)));
           const unsigned count = rng.poisson(expNegMean3_);
           for (unsigned n = 0; n < count; ++n) {
             const float px = float(di) + rng.uniform(), py = float(dj) + rng.uniform(),

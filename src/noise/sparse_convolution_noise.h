@@ -75,6 +75,10 @@ class SparseConvolutionNoise {
   double expNegMean2_ = 0, expNegMean3_ = 0;  // exp(-impulses per cell), Knuth's Poisson
   double raw2_ = 1, raw3_ = 1;
   float scale2_ = 1, scale3_ = 1;          // 1 / sqrt(raw variance)
+  // The seed hashed (as Gabor's layer offsets): cells are seeded by Morton code + offset,
+  // and the raw seed would make seed + 1 hand each cell its neighbour's impulses
+  // (consecutive seeds correlated 0.52, measured by study spectra).
+  uint32_t offset_ = 0;
 };
 
 }  // namespace gabor

@@ -129,3 +129,25 @@ TEST(SparseConvolutionNoise, ImpossibleParametersAreRejected) {
     }
   }
 }
+
+TEST(SparseConvolution, ConsecutiveSeedsAreUncorrelated) {
+  // Cells are seeded by Morton code + a hash of the seed: with the raw seed, seed + 1
+  // gave many cells their neighbour's impulses (correlation 0.52 at a one-cell shift).
+  // Over n = 4000 independent points (10 radii apart) the sample correlation of two
+  // independent noises has standard deviation 1/sqrt(n) = 0.016: 5 of those bound it,
+  // at any shift by whole cells.
+  gabor::SparseConvolutionParams a;
+  a.seed = 4000;
+  gabor::SparseConvolutionParams b = a;
+  b.seed = 4001;
+  const gabor::SparseConvolutionNoise na(a), nb(b);
+  for (float shift : {0.0f, a.radius, -a.radius, 2.0f * a.radius}) {
+    double sab = 0, saa = 0, sbb = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const float x = float(i % 64) * 10.0f * a.radius, y = float(i / 64) * 10.0f * a.radius;
+      const double va = na.evaluate(x, y), vb = nb.evaluate(x + shift, y);
+      sab += va * vb, saa += va * va, sbb += vb * vb;
+    }
+    EXPECT_LT(std::abs(sab / std::sqrt(saa * sbb)), 5.0 / std::sqrt(4000.0)) << "shift " << shift;
+  }
+}
