@@ -41,11 +41,24 @@ else
 fi
 
 # Python tools from PyPI, pinned, in a venv inside the checkout (.venv, git-ignored):
-# the Open Job Description CLI that runs farm/openjd/ templates locally (tests/farm/).
+# the Open Job Description CLI that runs farm/openjd/ templates locally (tests/farm/), and
+# NVIDIA's FLIP metric (flip-evaluator, with the numpy it loads images into) for
+# `gabortrace study filtering` (src/app/flip_score.py).
 repo=$(cd "$(dirname "$0")/.." && pwd)
 openjd_version=0.8.0
 if ! "$repo/.venv/bin/openjd" --version 2>/dev/null | grep -q "$openjd_version"; then
   echo "install-deps: installing openjd-cli $openjd_version into $repo/.venv"
   python3 -m venv "$repo/.venv"
   "$repo/.venv/bin/python" -m pip install -q --disable-pip-version-check "openjd-cli==$openjd_version"
+fi
+flip_version=1.6
+numpy_version=2.2.6
+if ! "$repo/.venv/bin/python" -c "
+import sys, numpy, flip_evaluator
+from importlib.metadata import version
+sys.exit(version('flip-evaluator') != '$flip_version' or numpy.__version__ != '$numpy_version')" 2>/dev/null; then
+  echo "install-deps: installing flip-evaluator $flip_version, numpy $numpy_version into $repo/.venv"
+  [ -x "$repo/.venv/bin/python" ] || python3 -m venv "$repo/.venv"
+  "$repo/.venv/bin/python" -m pip install -q --disable-pip-version-check \
+    "flip-evaluator==$flip_version" "numpy==$numpy_version"
 fi

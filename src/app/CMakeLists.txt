@@ -10,6 +10,7 @@ add_library(gt_app STATIC
   memory_budget.cpp
   assemble_command.cpp
   study_command.cpp
+  study_flip.cpp
   study_modes.cpp
   study_spectra.cpp
   study_textures.cpp
@@ -34,6 +35,9 @@ foreach(_f IN LISTS GT_DESIGN_WEB_FILES)
   list(APPEND _web_outputs ${CMAKE_CURRENT_BINARY_DIR}/design_web/${_f})
 endforeach()
 add_custom_target(gt_design_web ALL DEPENDS ${_web_outputs})
+# The filtering study's FLIP helper: the script in the source tree, run by the venv's python.
+set_source_files_properties(study_flip.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GABORTRACE_FLIP_SCRIPT=\"${CMAKE_CURRENT_SOURCE_DIR}/flip_score.py\";GABORTRACE_VENV_PYTHON=\"${PROJECT_SOURCE_DIR}/.venv/bin/python\"")
 set_source_files_properties(design_command.cpp PROPERTIES
   COMPILE_DEFINITIONS "GABORTRACE_DESIGN_WEB_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/design_web\"")
 

@@ -3,6 +3,7 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
   noise_command_test.cpp
   comparison_noise_command_test.cpp
   study_command_test.cpp
+  study_methods_test.cpp
   study_spectra_test.cpp
   study_textures_test.cpp
   farm_command_test.cpp

@@ -36,18 +36,21 @@ int gabortrace(const gt::test::ScratchDir& dir, const std::string& args, std::st
 TEST(StudyCommand, FilteringStudyWritesResultsAndFilteringHelps) {
   gt::test::ScratchDir dir;
   const std::string out = dir.file("study");
-  ASSERT_EQ(gabortrace(dir, "study filtering --quiet --res 64x40 --reference-spp 32 --spp 1,4 --sigmas 0.35,0.5 --out '" + out + "'"), 0);
+  ASSERT_EQ(gabortrace(dir, "study filtering --quiet --methods gabor --flip-python /nonexistent --res 64x40 --reference-spp 32 --spp 1,4 "
+                           "--sigmas 0.35,0.5 --out '" + out + "'"), 0);
   std::ifstream csv(out + "/results.csv");
   ASSERT_TRUE(csv.good());
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "name,filtered,sigma,spp,seconds,rmse,psnr");
+  EXPECT_EQ(line, "method,name,filtered,sigma,spp,seconds,rmse,psnr,flip");
   std::map<std::string, double> rmse;
   while (std::getline(csv, line)) {
     std::stringstream ss(line);
-    std::string field[7];
+    std::string field[9];
     for (auto& f : field) std::getline(ss, f, ',');
-    rmse[field[0]] = std::stod(field[5]);
+    EXPECT_EQ(field[0], "gabor");
+    EXPECT_EQ(field[8], "") << "FLIP without its Python is skipped";
+    rmse[field[1]] = std::stod(field[6]);
   }
   ASSERT_EQ(rmse.size(), 1u + 2u + 2u + 2u);  // reference, filtered (with and without map
                                              // prefiltering), 2 unfiltered, 2 sweep
@@ -58,7 +61,7 @@ TEST(StudyCommand, FilteringStudyWritesResultsAndFilteringHelps) {
   const gt::io::Image montage = gt::io::readImage(out + "/montage.png");
   EXPECT_GT(montage.width, 4 * 64);  // filtered, 2 unfiltered, reference side by side
   EXPECT_GT(montage.height, 2 * 40);  // images above their error maps
-  EXPECT_EQ(gt::io::readImage(out + "/filtered_1spp.exr").width, 64);
+  EXPECT_EQ(gt::io::readImage(out + "/gabor/filtered_1spp.exr").width, 64);
 }
 
 TEST(StudyCommand, BadInputFailsClearly) {
@@ -66,6 +69,8 @@ TEST(StudyCommand, BadInputFailsClearly) {
   std::string err;
   EXPECT_EQ(gabortrace(dir, "study filtering --sigmas -1 --out '" + dir.file("s") + "'", &err), 1);
   EXPECT_NE(err.find("--sigmas"), std::string::npos) << err;
+  EXPECT_EQ(gabortrace(dir, "study filtering --methods gabor,simplex --out '" + dir.file("s") + "'", &err), 1);
+  EXPECT_NE(err.find("--methods: unknown method 'simplex'"), std::string::npos) << err;
   // A scene without procedural textures has nothing to study.
   const std::string scene = std::string(testEnv("GABORTRACE_SOURCE_DIR")) + "/scenes/cornell.json";
   EXPECT_EQ(gabortrace(dir, "study filtering '" + scene + "' --out '" + dir.file("s") + "'", &err), 1);
