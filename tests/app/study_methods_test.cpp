@@ -53,7 +53,8 @@ std::map<std::string, Row> readResults(const std::string& path) {
   return rows;
 }
 
-const char* kSmallRun = "study filtering --quiet --res 48x30 --reference-spp 16 --spp 1,4 --sigmas 0.5 ";
+// Tiny: the run's cost is mostly wavelet noise's tile precomputation (~0.45 s per render).
+const char* kSmallRun = "study filtering --quiet --res 48x30 --reference-spp 16 --sigmas 0.5 ";
 
 }  // namespace
 
@@ -62,7 +63,7 @@ TEST(StudyMethods, EveryMethodAgainstItsReferenceWithFlip) {
   gt::test::ScratchDir dir;
   const std::string out = dir.file("study");
   std::string err;
-  ASSERT_EQ(gabortrace(dir, std::string(kSmallRun) + "--out '" + out + "'", &err), 0) << err;
+  ASSERT_EQ(gabortrace(dir, std::string(kSmallRun) + "--spp 1,4 --out '" + out + "'", &err), 0) << err;
   const auto rows = readResults(out + "/results.csv");
   // Per method: reference, filtered, filtered without map prefiltering, 2 unfiltered, 1 sweep.
   ASSERT_EQ(rows.size(), 3u * 6u);
@@ -107,13 +108,13 @@ TEST(StudyMethods, MissingFlipPythonIsSkippedWithOneWarning) {
   gt::test::ScratchDir dir;
   const std::string out = dir.file("study");
   std::string err;
-  ASSERT_EQ(gabortrace(dir, std::string(kSmallRun) + "--methods perlin --flip-python '" + dir.file("no_python") +
+  ASSERT_EQ(gabortrace(dir, std::string(kSmallRun) + "--spp 1 --methods perlin --flip-python '" + dir.file("no_python") +
                                 "' --out '" + out + "'", &err), 0) << err;
   std::size_t warnings = 0;
   for (std::size_t at = err.find("warning"); at != std::string::npos; at = err.find("warning", at + 1)) ++warnings;
   EXPECT_EQ(warnings, 1u) << err;
   EXPECT_NE(err.find("FLIP skipped"), std::string::npos) << err;
   const auto rows = readResults(out + "/results.csv");
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 5u);  // reference, filtered, no prefilter, unfiltered 1 spp, sweep
   for (const auto& [name, row] : rows) EXPECT_EQ(row.flip, "") << name;
 }
