@@ -8,6 +8,7 @@ default 67 pixels per degree. Writes {"flip": [mean per pair, in order], "versio
 Exit 1 with a one-line message on stderr when flip_evaluator is missing or a file fails.
 """
 import json
+import os
 import sys
 
 
@@ -25,6 +26,10 @@ def main(argv):
     scores = []
     pairs = argv[2:]
     for ref, test in zip(pairs[0::2], pairs[1::2]):
+        for path in (ref, test):  # flip_evaluator itself only prints "invalid path" and exits
+            if not os.path.isfile(path):
+                print(f"{path}: no such image", file=sys.stderr)
+                return 1
         try:
             _, mean, _ = flip_evaluator.evaluate(ref, test, "LDR")
         except Exception as e:  # a bad file: name it, no traceback
