@@ -5,6 +5,8 @@ add_library(gt_geometry STATIC
   mesh_prescan.cpp
   mesh_normalise.cpp
   mesh_loader.cpp
+  mtl_file.cpp
+  mesh_split.cpp
   crease_normals.cpp
   tangents.cpp
   implicit_surface.cpp

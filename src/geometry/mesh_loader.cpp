@@ -191,6 +191,11 @@ bool isMeshFileExtension(const std::string& path) {
 
 TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
                       std::vector<std::string>* warnings) {
+  return loadMeshFile(path, options, warnings).mesh;
+}
+
+MeshFile loadMeshFile(const std::string& path, const MeshLoadOptions& options,
+                      std::vector<std::string>* warnings) {
   const std::string ext = lowerExtension(path);
   if (!isMeshFileExtension(path))
     throw MeshError(path + ": unknown mesh file extension '" + ext + "' (expected .obj, .ply, .off or .stl)");
@@ -204,6 +209,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   const bool stl = fromFile;
   std::string content;
   detail::FileCounts declared;
+  ObjMaterials objMaterials;
   if (stl) {
     declared = detail::prescanStl(path);
   } else {
@@ -213,6 +219,7 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
       declared = detail::prescanObj(path, text);
       content = detail::fixObjTexcoords(path, std::move(text), declared.texcoords, declared.facesWithUv,
                                         declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);
+      if (options.readMaterials) objMaterials = scanObjMaterials(path, content, warnings);
     } else if (ext == ".off") {
       if (detail::isBinaryOff(bytes)) {
         declared = detail::prescanOffBinary(path, bytes);
@@ -288,7 +295,26 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   const bool vertexUvs = !stl && !cornerUvs && opt.vertex_has_texcoord();
   CornerUvs corners;
   if (cornerUvs) corners.record(om);
+  // Face materials: OpenMesh adds the faces in file order, so face i is the i-th face the
+  // scan kept, provided the counts agree; the index survives triangulation as a property.
+  const bool anyMaterial = std::any_of(objMaterials.faceMaterial.begin(), objMaterials.faceMaterial.end(),
+                                       [](int m) { return m >= 0; });
+  bool faceMaterials = anyMaterial && objMaterials.faceMaterial.size() == om.n_faces();
+  if (anyMaterial && !faceMaterials && warnings)
+    warnings->push_back(path + ": MTL materials ignored: OpenMesh kept " + std::to_string(om.n_faces()) +
+                        " faces of the " + std::to_string(objMaterials.faceMaterial.size()) +
+                        " the file has, so faces cannot be matched to their usemtl");
+  OpenMesh::FPropHandleT<int> faceMaterial;
+  if (faceMaterials) {
+    om.add_property(faceMaterial);
+    for (auto fh : om.faces()) om.property(faceMaterial, fh) = objMaterials.faceMaterial[fh.idx()];
+  }
   om.triangulate();
+  std::vector<int> triangleMaterial;
+  if (faceMaterials) {
+    triangleMaterial.reserve(om.n_faces());
+    for (auto fh : om.faces()) triangleMaterial.push_back(om.property(faceMaterial, fh));
+  }
   const bool normals = !options.faceted && fileNormals;
   const bool colors = !stl && opt.vertex_has_color();  // vertex colours become the albedo's tint
   TriangleMesh mesh = convert(om, cornerUvs ? &corners : nullptr, vertexUvs, normals, colors);
@@ -297,8 +323,22 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options,
   // viewer and leave dark wedges: computed normals stay sharp beyond the crease angle.
   if (!options.faceted && !fileNormals && options.computeNormals && options.creaseAngle > 0.0f)
     computeCreaseNormals(mesh, options.creaseAngle);
+  const std::vector<uint32_t> before = faceMaterials ? mesh.indices : std::vector<uint32_t>();
   validateMesh(mesh, warnings);
-  return mesh;
+  MeshFile file;
+  if (faceMaterials) {
+    // validateMesh drops degenerate triangles and keeps the others in order; a dropped
+    // triangle never equals a kept one (it repeats an index or has no area), so walking
+    // both lists in step finds the survivors.
+    size_t kept = 0;
+    for (size_t t = 0; t < before.size() / 3; ++t)
+      if (kept < mesh.triangleCount() && std::equal(&before[3 * t], &before[3 * t] + 3, &mesh.indices[3 * kept]))
+        file.triangleMaterial.push_back(triangleMaterial[t]), ++kept;
+    file.materials = std::move(objMaterials.materials);
+  }
+  file.materialFiles = std::move(objMaterials.files);
+  file.mesh = std::move(mesh);
+  return file;
 }
 
 }  // namespace gt::geom

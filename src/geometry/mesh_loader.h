@@ -8,6 +8,7 @@
 
 #include "geometry/crease_normals.h"
 #include "geometry/mesh_error.h"
+#include "geometry/mtl_file.h"
 #include "geometry/triangle_mesh.h"
 
 namespace gt::geom {
@@ -18,6 +19,7 @@ struct MeshLoadOptions {
   // Faces meeting at more than this (degrees) keep a sharp edge in the computed normals;
   // <= 0 computes none (faceted). Normals stored in the file are used as they are.
   float creaseAngle = kDefaultCreaseAngle;
+  bool readMaterials = true;  // OBJ: read mtllib / usemtl (loadMeshFile)
 };
 
 // True for the extensions loadMesh reads: .obj .ply .off .stl (case-insensitive).
@@ -30,6 +32,19 @@ bool isMeshFileExtension(const std::string& path);
 // split off by OpenMesh, repaired normals) append a message to `warnings` if given.
 // The result has passed validateMesh; its name is `path`.
 TriangleMesh loadMesh(const std::string& path, const MeshLoadOptions& options = {},
+                      std::vector<std::string>* warnings = nullptr);
+
+// A mesh file with its OBJ materials (mtl_file.h): `triangleMaterial` gives, per triangle
+// of `mesh`, an index into `materials` or -1 (no material: the shape's). Both are empty
+// for other formats and for an OBJ without usable materials (when OpenMesh kept a
+// different number of faces than the OBJ has, a warning says the materials are ignored).
+struct MeshFile {
+  TriangleMesh mesh;
+  std::vector<MtlMaterial> materials;
+  std::vector<int> triangleMaterial;
+  std::vector<std::string> materialFiles;  // MTL files read
+};
+MeshFile loadMeshFile(const std::string& path, const MeshLoadOptions& options = {},
                       std::vector<std::string>* warnings = nullptr);
 
 }  // namespace gt::geom

@@ -9,6 +9,7 @@ add_library(gt_scene STATIC
   json_animation.cpp
   animation.cpp
   scene_loader.cpp
+  mesh_materials.cpp
   default_scene.cpp
 )
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -16,6 +16,7 @@
 
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validate.h"
+#include "scene/mesh_materials.h"
 #include "geometry/point_cloud_loader.h"
 #include "geometry/point_cloud_ply.h"
 #include "geometry/shapes.h"
@@ -439,35 +440,65 @@ class JsonSceneParser : JsonReader {
       shape.faceted = boolean(j, "faceted", ptr, false);
       geom::MeshLoadOptions load;
       load.creaseAngle = number(j, "crease_angle", ptr, geom::kDefaultCreaseAngle, 0.0f, 180.0f);
+      // A `material` overrides the file's MTL materials: the mesh stays whole. The MTL is
+      // read on first load even then, so that a file without materials is loaded once
+      // for all its shapes; only a split file is loaded again, whole.
       const std::string cacheKey = "file:" + path + ":" + std::to_string(load.creaseAngle);
-      auto it = meshCache_.find(cacheKey);
-      if (it != meshCache_.end()) {
-        shape.mesh = it->second;  // instancing: one mesh, several transforms
-      } else if (auto pc = meshCache_.find("points-file:" + path); pc != meshCache_.end()) {
-        shape.kind = ShapeKind::Points;  // a PLY of vertices only, met before
-        shape.points = pc->second;
-      } else if (geom::plyIsPointCloud(path)) {
-        // A PLY of vertices only is drawn as the point cloud it is (with a warning).
-        std::vector<std::string> cloudWarnings;
-        try {
-          scene_.pointClouds.push_back(geom::loadFacelessPly(path, &cloudWarnings));
-        } catch (const geom::MeshError& e) {
-          fail(ptr + "/file", e.what());
+      const std::string wholeKey = cacheKey + ":whole";  // a file with MTL materials, overridden
+      auto parts = meshParts_.find(cacheKey);  // instancing: one mesh, several transforms
+      if (j.contains("material")) {
+        if (parts == meshParts_.end()) {
+          parts = meshParts_.find(wholeKey);
+        } else if (parts->second.size() > 1 || parts->second[0].material >= 0) {
+          load.readMaterials = false;  // split by its MTL: load it again, whole
+          parts = meshParts_.find(wholeKey);
         }
-        for (const auto& w : cloudWarnings) warn(source_ + ": " + ptr + "/file: " + w);
-        shape.kind = ShapeKind::Points;
-        shape.points = int(scene_.pointClouds.size()) - 1;
-        meshCache_["points-file:" + path] = shape.points;
-      } else {
-        std::vector<std::string> meshWarnings;
-        try {
-          scene_.meshes.push_back(geom::loadMesh(path, load, &meshWarnings));
-        } catch (const geom::MeshError& e) {
-          fail(ptr + "/file", e.what());
+      }
+      if (parts == meshParts_.end()) {
+        if (auto pc = meshCache_.find("points-file:" + path); pc != meshCache_.end()) {
+          shape.kind = ShapeKind::Points;  // a PLY of vertices only, met before
+          shape.points = pc->second;
+        } else if (geom::plyIsPointCloud(path)) {
+          // A PLY of vertices only is drawn as the point cloud it is (with a warning).
+          std::vector<std::string> cloudWarnings;
+          try {
+            scene_.pointClouds.push_back(geom::loadFacelessPly(path, &cloudWarnings));
+          } catch (const geom::MeshError& e) {
+            fail(ptr + "/file", e.what());
+          }
+          for (const auto& w : cloudWarnings) warn(source_ + ": " + ptr + "/file: " + w);
+          shape.kind = ShapeKind::Points;
+          shape.points = int(scene_.pointClouds.size()) - 1;
+          meshCache_["points-file:" + path] = shape.points;
+        } else {
+          std::vector<std::string> meshWarnings;
+          geom::MeshFile file;
+          try {
+            file = geom::loadMeshFile(path, load, &meshWarnings);
+          } catch (const geom::MeshError& e) {
+            fail(ptr + "/file", e.what());
+          }
+          const bool whole = j.contains("material") && (!load.readMaterials || !file.materials.empty());
+          if (whole) {  // the shape's material overrides the MTL
+            file.materials.clear();
+            file.triangleMaterial.clear();
+          }
+          std::vector<MeshPart> made = addMeshFile(scene_, std::move(file), textureCache_, &meshWarnings);
+          for (const auto& w : meshWarnings) warn(source_ + ": " + ptr + "/file: " + w);
+          parts = meshParts_.emplace(whole ? wholeKey : cacheKey, std::move(made)).first;
         }
-        for (const auto& w : meshWarnings) warn(source_ + ": " + ptr + "/file: " + w);
-        shape.mesh = int(scene_.meshes.size()) - 1;
-        meshCache_[cacheKey] = shape.mesh;
+      }
+      if (parts != meshParts_.end()) {
+        // One shape per MTL material ("<name>/<material>"); faces without one get the
+        // shape's material.
+        for (const MeshPart& p : parts->second) {
+          Shape s = shape;
+          s.mesh = p.mesh;
+          s.material = p.material >= 0 ? p.material : materialFor(j, ptr);
+          s.name += p.suffix;
+          scene_.shapes.push_back(std::move(s));
+        }
+        return;
       }
     } else if (type == "implicit") {
       shape.kind = ShapeKind::Implicit;
@@ -652,6 +683,8 @@ class JsonSceneParser : JsonReader {
   Scene scene_;
   std::map<std::string, int> materialIndex_;
   std::map<std::string, int> meshCache_;
+  std::map<std::string, std::vector<MeshPart>> meshParts_;  // mesh files: key -> parts (mesh_materials.h)
+  std::map<std::string, int> textureCache_;                 // MTL map_Kd path -> Scene::textures
   std::map<std::string, GltfContent> gltfCache_;
   std::map<int, int> morphCopies_;  // during addGltf: the file's morphed mesh -> this placement's copy
   int defaultMaterial_ = -1;

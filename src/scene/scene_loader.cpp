@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "geometry/mesh_loader.h"
@@ -15,6 +16,7 @@
 #include "geometry/shapes.h"
 #include "scene/animation.h"
 #include "scene/gltf_loader.h"
+#include "scene/mesh_materials.h"
 
 namespace gt::scene {
 namespace {
@@ -168,9 +170,10 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings, con
       throw SceneError(path + ": --animation chooses a glTF animation, and this mesh file has none");
     // A PLY of vertices only is a point cloud, not a mesh without triangles.
     const bool points = geom::plyIsPointCloud(path);
+    geom::MeshFile file;
     try {
       if (points) scene.pointClouds.push_back(geom::loadFacelessPly(path, warnings));
-      else scene.meshes.push_back(geom::loadMesh(path, {}, warnings));
+      else file = geom::loadMeshFile(path, {}, warnings);
     } catch (const geom::MeshError& e) {
       throw SceneError(e.what());
     }
@@ -182,14 +185,22 @@ Scene loadScene(const std::string& path, std::vector<std::string>* warnings, con
     scene.materials.push_back(m);
     Shape s;
     s.name = std::filesystem::path(path).filename().string();
+    s.material = 0;
     if (points) {
       s.kind = ShapeKind::Points;
       s.points = 0;
+      scene.shapes.push_back(s);
     } else {
-      s.mesh = 0;
+      // An OBJ's MTL materials replace the default one on the faces that use them.
+      std::map<std::string, int> textureCache;
+      for (const MeshPart& part : addMeshFile(scene, std::move(file), textureCache, warnings)) {
+        Shape p = s;
+        p.mesh = part.mesh;
+        if (part.material >= 0) p.material = part.material;
+        p.name += part.suffix;
+        scene.shapes.push_back(p);
+      }
     }
-    s.material = 0;
-    scene.shapes.push_back(s);
   }
   // Camera and ground fit every frame that will be rendered, so an animated model stays
   // in the picture and above the ground.
