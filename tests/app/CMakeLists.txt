@@ -31,3 +31,9 @@ set_tests_properties(design_browser PROPERTIES
   ENVIRONMENT "GABORTRACE_BIN=$<TARGET_FILE:gabortrace>;GABORTRACE_BUILD_DIR=${CMAKE_BINARY_DIR}"
   SKIP_RETURN_CODE 77 TIMEOUT 240
   RUN_SERIAL TRUE)  # it measures the live update rate: no other suite on the cores meanwhile
+
+# A mesh file's MTL materials through `gabortrace render` (own small binary: quick to build).
+gt_add_test_suite(gt_mtl_render_tests NEEDS_APP
+  mtl_render_test.cpp
+)
+target_link_libraries(gt_mtl_render_tests PRIVATE gt_imageio)
