@@ -219,7 +219,9 @@ MeshFile loadMeshFile(const std::string& path, const MeshLoadOptions& options,
       declared = detail::prescanObj(path, text);
       content = detail::fixObjTexcoords(path, std::move(text), declared.texcoords, declared.facesWithUv,
                                         declared.facesWithoutUv, declared.firstFaceWithoutUvLine, warnings);
-      if (options.readMaterials) objMaterials = scanObjMaterials(path, content, warnings);
+      // (A second pass over the text: skipped for the many files without materials.)
+      if (options.readMaterials && content.find("usemtl") != std::string::npos)
+        objMaterials = scanObjMaterials(path, content, warnings);
     } else if (ext == ".off") {
       if (detail::isBinaryOff(bytes)) {
         declared = detail::prescanOffBinary(path, bytes);
