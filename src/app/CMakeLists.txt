@@ -14,6 +14,7 @@ add_library(gt_app STATIC
   study_modes.cpp
   study_spectra.cpp
   study_textures.cpp
+  study_images.cpp
   points_command.cpp
   design_api.cpp
   design_server.cpp

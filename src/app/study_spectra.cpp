@@ -33,6 +33,7 @@
 
 #include "app/cli_parse.h"
 #include "app/commands.h"
+#include "app/study_images.h"
 #include "imageio/atomic_file.h"
 #include "imageio/image.h"
 #include "imageio/montage.h"
@@ -401,11 +402,6 @@ io::Image plot(int T, double x0, double x1, double ymax, const std::vector<Curve
   return t;
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 std::string pct(double v) { return std::isfinite(v) ? fmt("%.2f %%", 100 * v) : std::string(""); }
 std::string num(double v) { return std::isfinite(v) ? fmt("%.6g", v) : std::string(""); }
 
