@@ -112,6 +112,15 @@ gabor::LayerParams layer(gabor::Band band, float a, float weight = 1.0f) {
   return l;
 }
 
+// An N x N image of a 2D noise at the pixel centres (one unit per pixel).
+template <class Noise>
+std::vector<float> atPixelCentres(const Noise& noise, int N) {
+  std::vector<float> img(std::size_t(N) * N);
+  for (int y = 0; y < N; ++y)
+    for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
+  return img;
+}
+
 // The study's noises: one table, so that a further noise (wavelet noise) is one more
 // entry: a name, a label, a realisation function and, if known, its analytic spectrum.
 std::vector<NoiseEntry> noiseTable(int N) {
@@ -159,10 +168,7 @@ std::vector<NoiseEntry> noiseTable(int N) {
                      p.frequency = 0.0625f;
                      p.octaves = 1;
                      const gabor::PerlinNoise noise(p);
-                     std::vector<float> img(std::size_t(N) * N);
-                     for (int y = 0; y < N; ++y)
-                       for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
-                     return img;
+                     return atPixelCentres(noise, N);
                    },
                    {}, 1.0, 0.0, ""});
   // Wavelet noise (Cook and DeRose 2005; Fig. 8(c)-(d)'s band-limited comparison): one
@@ -175,10 +181,7 @@ std::vector<NoiseEntry> noiseTable(int N) {
                      p.frequency = 0.125f;
                      p.bands = 1;
                      const gabor::WaveletNoise noise(p);
-                     std::vector<float> img(std::size_t(N) * N);
-                     for (int y = 0; y < N; ++y)
-                       for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
-                     return img;
+                     return atPixelCentres(noise, N);
                    },
                    {}, 1.0, 0.0, ""});
   // Sparse convolution (Fig. 8(b)): its closed-form spectrum lambda E[w^2] |H(f)|^2.
@@ -195,10 +198,7 @@ std::vector<NoiseEntry> noiseTable(int N) {
                      gabor::SparseConvolutionParams p = sc;
                      p.seed = seedOffset(4000u, seed);
                      const gabor::SparseConvolutionNoise noise(p);
-                     std::vector<float> img(std::size_t(N) * N);
-                     for (int y = 0; y < N; ++y)
-                       for (int x = 0; x < N; ++x) img[std::size_t(y) * N + x] = noise.evaluate(x + 0.5f, y + 0.5f);
-                     return img;
+                     return atPixelCentres(noise, N);
                    },
                    [scSpectrum, sc, N]() -> const io::Image& {
                      std::call_once(scSpectrum->once, [&] {
