@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "noise/prng.h"
+#include "noise/footprint_fade.h"
 #include "noise/seeding.h"
 
 namespace gabor {
@@ -58,11 +59,6 @@ inline VG lerp(float t, float dt, int axis, const VG& a, const VG& b) {
     r.g[axis] += dt * (b.v - a.v);
   }
   return r;
-}
-
-inline float smoothstep(double a, double b, double x) {
-  const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
-  return float(t * t * (3.0 - 2.0 * t));
 }
 
 }  // namespace
@@ -199,18 +195,10 @@ double PerlinNoise::octaveCount(double len) const {
 
 double PerlinNoise::octaveCount(const Footprint& f, float sigma) const {
   if (!(sigma > 0.0f)) return params_.octaves;
-  const double lx = std::sqrt(double(f.dpdx.x) * f.dpdx.x + double(f.dpdx.y) * f.dpdx.y + double(f.dpdx.z) * f.dpdx.z);
-  const double ly = std::sqrt(double(f.dpdy.x) * f.dpdy.x + double(f.dpdy.y) * f.dpdy.y + double(f.dpdy.z) * f.dpdy.z);
-  const double len = 2.0 * double(sigma) * std::max(lx, ly);
-  return octaveCount(std::isnan(lx) || std::isnan(ly) ? HUGE_VAL : len);
+  return octaveCount(detail::samplingSpacing(f, sigma));
 }
 
-double PerlinNoise::octaveWeight(int i, double n) {
-  const double whole = std::floor(n);
-  if (double(i) < whole) return 1.0;
-  if (double(i) == whole) return smoothstep(0.3, 0.7, n - whole);
-  return 0.0;
-}
+double PerlinNoise::octaveWeight(int i, double n) { return detail::fadedLevelWeight(i, n); }
 
 int PerlinNoise::octavesEvaluated(double n) const {
   int count = 0;

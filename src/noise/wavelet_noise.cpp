@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "noise/prng.h"
+#include "noise/footprint_fade.h"
 #include "noise/seeding.h"
 
 namespace gabor {
@@ -60,11 +61,6 @@ inline float bsplineDerivative(float x) {
   if (a < 0.5f) return -2.0f * x;
   if (a < 1.5f) return x > 0.0f ? -(1.5f - a) : (1.5f - a);
   return 0.0f;
-}
-
-inline float smoothstep(double a, double b, double x) {
-  const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
-  return float(t * t * (3.0 - 2.0 * t));
 }
 
 // Coordinates beyond this (coefficient units) lose the sub-coefficient position in a
@@ -450,18 +446,10 @@ double WaveletNoise::bandCount(double len) const {
 
 double WaveletNoise::bandCount(const Footprint& f, float sigma) const {
   if (!(sigma > 0.0f)) return params_.bands;
-  const double lx = std::sqrt(double(f.dpdx.x) * f.dpdx.x + double(f.dpdx.y) * f.dpdx.y + double(f.dpdx.z) * f.dpdx.z);
-  const double ly = std::sqrt(double(f.dpdy.x) * f.dpdy.x + double(f.dpdy.y) * f.dpdy.y + double(f.dpdy.z) * f.dpdy.z);
-  const double len = 2.0 * double(sigma) * std::max(lx, ly);
-  return bandCount(std::isnan(lx) || std::isnan(ly) ? HUGE_VAL : len);
+  return bandCount(detail::samplingSpacing(f, sigma));
 }
 
-double WaveletNoise::bandWeight(int b, double n) {
-  const double whole = std::floor(n);
-  if (double(b) < whole) return 1.0;
-  if (double(b) == whole) return smoothstep(0.3, 0.7, n - whole);
-  return 0.0;
-}
+double WaveletNoise::bandWeight(int b, double n) { return detail::fadedLevelWeight(b, n); }
 
 int WaveletNoise::bandsEvaluated(double n) const {
   int count = 0;

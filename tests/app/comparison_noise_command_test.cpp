@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "../imageio/test_dir.h"
+#include "run_gabortrace.h"
 #include "imageio/image.h"
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
@@ -17,10 +18,6 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -29,19 +26,10 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
+using Result = gt::test::RunResult;
+
 Result gabortrace(const gt::test::ScratchDir& dir, const std::string& args) {
-  const char* bin = testEnv("GABORTRACE_BIN");
-  if (!bin) throw std::runtime_error("GABORTRACE_BIN is not set");
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + bin + "' noise " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return r;
+  return gt::test::runGabortrace(dir, "noise " + args);
 }
 
 }  // namespace

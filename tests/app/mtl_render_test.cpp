@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../imageio/test_dir.h"
+#include "run_gabortrace.h"
 #include "imageio/image.h"
 #include "test_env.h"
 
@@ -17,14 +18,9 @@ TEST(MtlRender, TwoMaterialQuadsShowBothKdInTheAlbedo) {
                                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
                                          "usemtl red\nf 1 2 3 4\nusemtl green\nf 2 5 6 3\n";
   std::ofstream(dir.file("pair.mtl")) << "newmtl red\nKd 0.9 0.1 0.1\nnewmtl green\nKd 0.1 0.8 0.2\n";
-  const char* bin = testEnv("GABORTRACE_BIN");
-  ASSERT_TRUE(bin) << "GABORTRACE_BIN is not set";
-  const std::string cmd = std::string("'") + bin + "' render '" + dir.file("pair.obj") + "' -o '" +
-                          dir.file("pair.exr") + "' --res 64x48 --spp 1 --quiet 2>'" + dir.file("err.txt") + "'";
-  const int status = std::system(cmd.c_str());
-  std::stringstream err;
-  err << std::ifstream(dir.file("err.txt")).rdbuf();
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err.str();
+  const gt::test::RunResult r = gt::test::runGabortrace(
+      dir, "render '" + dir.file("pair.obj") + "' -o '" + dir.file("pair.exr") + "' --res 64x48 --spp 1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
   const gt::io::Image a =
       gt::io::withChannels(gt::io::readImage(dir.file("pair.exr")), {"albedo.R", "albedo.G", "albedo.B"});
   // The albedo AOV is the first hit's base colour, noise-free: pixels fully inside a

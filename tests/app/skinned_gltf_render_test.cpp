@@ -10,30 +10,18 @@
 #include <sstream>
 
 #include "../imageio/test_dir.h"
+#include "run_gabortrace.h"
 #include "../scene/skinned_strip.h"
 #include "imageio/image.h"
 #include "test_env.h"
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
+
+using Result = gt::test::RunResult;
 
 Result render(const gt::test::ScratchDir& dir, const std::string& args) {
-  const char* bin = testEnv("GABORTRACE_BIN");
-  if (!bin) throw std::runtime_error("GABORTRACE_BIN is not set");
-  const std::string err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + bin + "' render " + args + " --quiet 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  return r;
+  return gt::test::runGabortrace(dir, "render " + args + " --quiet");
 }
 
 std::string saveStrip(const gt::test::ScratchDir& dir) {

@@ -12,22 +12,15 @@
 #include <sstream>
 
 #include "../imageio/test_dir.h"
+#include "run_gabortrace.h"
 #include "imageio/image.h"
 
 namespace {
 
 int gabortrace(const gt::test::ScratchDir& dir, const std::string& args, std::string* err = nullptr) {
-  const std::string errFile = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + testEnv("GABORTRACE_BIN") + "' " + args + " >/dev/null 2>'" + errFile + "'";
-  const int status = std::system(cmd.c_str());
-  if (err) {
-    std::ifstream in(errFile);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *err = ss.str();
-  }
-  std::remove(errFile.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const gt::test::RunResult r = gt::test::runGabortrace(dir, args);
+  if (err) *err = r.err;
+  return r.code;
 }
 
 }  // namespace
