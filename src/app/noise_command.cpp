@@ -30,6 +30,7 @@
 #include "noise/perlin_noise.h"
 #include "noise/sparse_convolution_noise.h"
 #include "noise/wavelet_noise.h"
+#include "noise/phasor.h"
 #include "noise/spectrum.h"
 
 namespace gt::app {
@@ -61,6 +62,8 @@ const std::map<std::string, std::string>& flagOfKey() {
       // Perlin specs (top-level keys).
       {"frequency", "--frequency"}, {"octaves", "--octaves"}, {"lacunarity", "--lacunarity"}, {"gain", "--gain"},
       {"fractal", "--fractal"},
+      // Gabor outputs (Tricard et al. 2019 phasors).
+      {"output", "--signal"}, {"profile", "--profile"},
       // Sparse convolution specs (--impulses is shared with Gabor layers).
       {"radius", "--radius"},
       // Wavelet specs (--frequency, --gain, --seed and --tile-size are shared).
@@ -146,6 +149,8 @@ json mergeFlags(const NoiseOptions& o, json spec) {
   for (const char* k : {"frequency", "octaves", "lacunarity", "gain", "radius", "bands"})
     if (given(k)) spec[k] = numberJson(flag(k), value(k));
   if (given("fractal")) spec["fractal"] = value("fractal");
+  if (given("output")) spec["output"] = value("output");
+  if (given("profile")) spec["profile"] = value("profile");
 
   std::string firstLayerFlag;
   for (const char* k : kLayerFlagKeys)
@@ -282,11 +287,16 @@ std::string stemPath(const std::string& path) {
   return (p.parent_path() / p.stem()).string();
 }
 
-// Display mapping from the spec: 0.5 + 0.5 n / (3 sigma), clamped to [0, 1] by the writer.
-io::Image displayImage(const io::Image& noise, double sigma) {
+// Display mapping from the spec: 0.5 + 0.5 n / (3 sigma), clamped to [0, 1] by the writer;
+// the other outputs as texture slots map them: phase (-pi, pi] -> [0, 1), a phasor
+// profile [-1, 1] -> [0, 1], intensity [0, 3 sigma] -> [0, 1].
+io::Image displayImage(const io::Image& noise, double sigma, gabor::NoiseOutput output) {
   io::Image img(noise.width, noise.height, {"Y"});
-  const double s = sigma > 0.0 ? 1.0 / (3.0 * sigma) : 0.0;
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(0.5 + 0.5 * noise.pixels[i] * s);
+  double scale = sigma > 0.0 ? 0.5 / (3.0 * sigma) : 0.0, offset = 0.5;
+  if (output == gabor::NoiseOutput::Phase) scale = 0.5 / M_PI;
+  if (output == gabor::NoiseOutput::Phasor) scale = 0.5;
+  if (output == gabor::NoiseOutput::Intensity) scale = sigma > 0.0 ? 1.0 / (3.0 * sigma) : 0.0, offset = 0.0;
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = float(offset + noise.pixels[i] * scale);
   return img;
 }
 
@@ -381,7 +391,7 @@ void runNoise(const NoiseOptions& o) {
       io::writeImage(exrPath, image);
       written.push_back(exrPath);
     }
-    io::writeImage(pngPath, displayImage(image, sigma));
+    io::writeImage(pngPath, displayImage(image, sigma, gaborNoise ? params.output : gabor::NoiseOutput::Value));
     written.push_back(pngPath);
     if (o.spectrum) {
       const io::Image psd = io::periodogram(image, o.scale);
@@ -390,7 +400,9 @@ void runNoise(const NoiseOptions& o) {
       // Perlin and wavelet noise have no closed-form spectrum here: their analytic
       // column stays empty; sparse convolution noise's is lambda E[w^2] |H(f)|^2.
       std::unique_ptr<gabor::AnalyticSpectrum> analytic;
-      if (!perlin && !sparse && !wavelet) analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
+      // The other Gabor outputs are nonlinear in the noise: no closed form either.
+      if (gaborNoise && params.output == gabor::NoiseOutput::Value)
+        analytic = std::make_unique<gabor::AnalyticSpectrum>(params, /*exact=*/true);
       std::ostringstream csv;
       csv.precision(9);
       csv << "frequency,measured,analytic,samples\n";
@@ -412,8 +424,18 @@ void runNoise(const NoiseOptions& o) {
     for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
     // Perlin's and wavelet's are the variances their normalisations give (docs/NOISE.md),
     // not closed forms.
-    std::printf("noise %dx%d in %.3f s (%d threads): mean %.6g, variance %.6g, %s variance %.6g -> %s\n", W, H,
-                seconds, threads, mean, variance, perlin || wavelet ? "expected" : "analytic", expectedVariance, files.c_str());
+    if (gaborNoise && params.output != gabor::NoiseOutput::Value) {
+      // Phase, intensity and phasor: their Gaussian-limit moments (noise/phasor.h).
+      const gabor::OutputMoments m = gabor::outputMoments(params.output, params.profile, expectedVariance);
+      std::printf("noise %dx%d (%s) in %.3f s (%d threads): mean %.6g, variance %.6g, Gaussian-limit mean %.6g, "
+                  "variance %.6g -> %s\n",
+                  W, H, gabor::toString(params.output), seconds, threads, mean, variance, m.mean, m.variance,
+                  files.c_str());
+    } else {
+      std::printf("noise %dx%d in %.3f s (%d threads): mean %.6g, variance %.6g, %s variance %.6g -> %s\n", W, H,
+                  seconds, threads, mean, variance, perlin || wavelet ? "expected" : "analytic", expectedVariance,
+                  files.c_str());
+    }
   }
 }
 
@@ -455,6 +477,9 @@ void addNoiseCommand(CLI::App& app) {
   value("--gain", "gain", "Perlin: amplitude ratio of successive octaves, (0, 1); wavelet: of successive bands, (0, 1]");
   value("--bands", "bands", "wavelet: bands of the sum, 1..24 (band b at frequency * 2^b)");
   value("--fractal", "fractal", "Perlin: fbm | turbulence");
+  value("--signal", "output",
+        "Gabor: which output: value (the paper's noise) | phase | intensity | phasor (Tricard et al. 2019)");
+  value("--profile", "profile", "Gabor, --signal phasor: the phase's profile: sine | square | saw");
   cmd->add_option("--size", o->size, "N or WxH pixels")->capture_default_str();
   cmd->add_option("--scale", o->scale, "units per pixel")->capture_default_str();
   cmd->add_option("--origin", o->origin, "x,y of the image's top-left corner (units)")->capture_default_str();

@@ -49,8 +49,11 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
   const double cell = noise.layers().empty() ? 0.0 : double(noise.layers()[0].cellSize);
   const std::vector<int> cx = spans(W, ox, scale, cell), cy = spans(H, oy, scale, cell);
   const int bx = int(cx.size()) - 1, by = int(cy.size()) - 1;
+  const gabor::NoiseOutput output = noise.params().output;
+  const gabor::PhasorProfile profile = noise.params().profile;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, by, 0, bx), [&](const tbb::blocked_range2d<int>& r) {
     std::vector<float> xs, ys, vs;
+    std::vector<gabor::Phasor> zs;
     for (int b = r.rows().begin(); b != r.rows().end(); ++b)
       for (int a = r.cols().begin(); a != r.cols().end(); ++a) {
         const int i0 = cx[a], i1 = cx[a + 1], j0 = cy[b], j1 = cy[b + 1];
@@ -62,7 +65,13 @@ void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double sca
             xs[k] = float(ox + (i + 0.5) * scale);
             ys[k] = float(oy + (j + 0.5) * scale);
           }
-        noise.evaluate(xs.data(), ys.data(), vs.data(), n);
+        if (output == gabor::NoiseOutput::Value) {
+          noise.evaluate(xs.data(), ys.data(), vs.data(), n);
+        } else {
+          zs.resize(n);
+          noise.evaluatePhasor(xs.data(), ys.data(), zs.data(), n);
+          for (std::size_t q = 0; q < n; ++q) vs[q] = gabor::outputOf(zs[q], output, profile);
+        }
         k = 0;
         for (int j = j0; j < j1; ++j)
           for (int i = i0; i < i1; ++i, ++k) out[std::size_t(j) * W + i] = vs[k];
@@ -100,6 +109,8 @@ void sampleNoiseImage(const gabor::WaveletNoise& noise, int W, int H, double sca
 
 void rasterizeNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                          float* out) {
+  // The splatting path sums real kernels only; the phasor outputs take the exact one.
+  if (noise.params().output != gabor::NoiseOutput::Value) return sampleNoiseImage(noise, W, H, scale, ox, oy, out);
   constexpr int kTile = 256;  // kernels reaching several tiles are drawn by each
   const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, ty, 0, tx), [&](const tbb::blocked_range2d<int>& r) {

@@ -13,7 +13,8 @@ namespace gt::app {
 // Pixel (i, j) of the W x H image holds the noise at x = ox + (i + 0.5) scale,
 // y = oy + (j + 0.5) scale (row j = 0 at the top). Rows are independent batch calls
 // (gabor_noise2d.cpp's coherent fast path) spread over TBB's threads in the current
-// arena, so the result does not depend on the thread count.
+// arena, so the result does not depend on the thread count. The spec's output
+// (noise/phasor.h: value, phase, intensity or a phasor profile), unfiltered.
 void sampleNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                       float* out);
 
@@ -27,7 +28,8 @@ void sampleNoiseImage(const gabor::WaveletNoise& noise, int W, int H, double sca
 
 // The same image by GaborNoise2D::rasterize (splatting separable kernels): equal up to
 // float rounding, several times faster; what the design page shows while dragging.
-// Tiles of the image are rasterised in parallel (TBB).
+// Tiles of the image are rasterised in parallel (TBB). Outputs other than the value are
+// sampled by sampleNoiseImage.
 void rasterizeNoiseImage(const gabor::GaborNoise2D& noise, int W, int H, double scale, double ox, double oy,
                          float* out);
 

@@ -16,7 +16,7 @@ using nlohmann::json;
 namespace {
 
 const char* const kGlobalKeys[] = {"mode", "seed", "period", "tile_size", "cutoff", "window", "stratified",
-                                   "layers", "comment"};
+                                   "output", "profile", "layers", "comment"};
 const char* const kLayerKeys[] = {"type", "weight", "K", "a", "impulses", "F0", "omega0", "theta0"};
 
 template <std::size_t N>
@@ -248,6 +248,25 @@ gabor::NoiseParams parseNoiseSpec(const json& j, const std::string& prefix, gabo
   }
   if (j.contains("window")) p.window = boolean(j["window"], prefix + "/window");
   if (j.contains("stratified")) p.stratified = boolean(j["stratified"], prefix + "/stratified");
+  if (j.contains("output")) {
+    const json& o = j["output"];
+    const std::string s = o.is_string() ? o.get<std::string>() : std::string();
+    if (s == "value") p.output = gabor::NoiseOutput::Value;
+    else if (s == "phase") p.output = gabor::NoiseOutput::Phase;
+    else if (s == "intensity") p.output = gabor::NoiseOutput::Intensity;
+    else if (s == "phasor") p.output = gabor::NoiseOutput::Phasor;
+    else fail(prefix + "/output", "must be \"value\", \"phase\", \"intensity\" or \"phasor\", got " + got(o));
+  }
+  if (j.contains("profile")) {
+    const json& o = j["profile"];
+    const std::string s = o.is_string() ? o.get<std::string>() : std::string();
+    if (s == "sine") p.profile = gabor::PhasorProfile::Sine;
+    else if (s == "square") p.profile = gabor::PhasorProfile::Square;
+    else if (s == "saw") p.profile = gabor::PhasorProfile::Saw;
+    else fail(prefix + "/profile", "must be \"sine\", \"square\" or \"saw\", got " + got(o));
+    if (p.output != gabor::NoiseOutput::Phasor)
+      fail(prefix + "/profile", "only for \"output\": \"phasor\" (the profile shapes the phasor's phase)");
+  }
 
   if (hasLayers) {
     const json& layers = j["layers"];
@@ -374,6 +393,8 @@ json toJson(const gabor::NoiseParams& p) {
   j["cutoff"] = asDouble(p.cutoff);
   j["window"] = p.window;
   j["stratified"] = p.stratified;
+  if (p.output != gabor::NoiseOutput::Value) j["output"] = gabor::toString(p.output);
+  if (p.output == gabor::NoiseOutput::Phasor) j["profile"] = gabor::toString(p.profile);
   json layers = json::array();
   for (const gabor::LayerParams& l : p.layers) {
     json layer;

@@ -1,6 +1,7 @@
 #include "config/texture_json.h"
 
 #include "config/comparison_noise_json.h"
+#include "noise/phasor.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -144,6 +145,16 @@ gt::tex::ProceduralTextureDesc parseTextureSlot(const json& j, const std::string
     d.prefilter = j["prefilter"].get<bool>();
   }
   if (j.contains("bump")) d.bump = number(j["bump"], at + "/bump");
+  // Phasor outputs (noise/phasor.h): what each can be combined with.
+  const gabor::NoiseOutput out = d.noise.noise.output;
+  if (out != gabor::NoiseOutput::Value) {
+    const std::string name = gabor::toString(out);
+    if (d.noise.filter && !gabor::filterable(out)) fail(at + "/noise/output", gabor::phaseFilterRefusal());
+    if (d.bump != 0.0f)
+      fail(at + "/bump", "needs the noise's value output, not \"" + name + "\" (gradients are computed for the value only)");
+    if (j.contains("range") && out != gabor::NoiseOutput::Intensity)
+      fail(at + "/range", "does not apply to output \"" + name + "\", which fills the map exactly");
+  }
   return d;
 }
 

@@ -1,6 +1,7 @@
 # The noise library: standard C++ only, no third-party headers.
 add_library(gt_noise STATIC
   params.cpp
+  phasor.cpp
   gabor_noise2d.cpp
   spectrum.cpp
   filter.cpp

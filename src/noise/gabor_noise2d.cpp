@@ -72,6 +72,21 @@ inline float kernelValue(float piA2, float invRadius2, float amp, float d2, floa
   return v;
 }
 
+// The complex kernel (Tricard et al. 2019): re as kernelValue, im with sin for cos.
+template <bool kWindow>
+inline void kernelPhasor(float piA2, float invRadius2, float amp, float d2, float phase, float& re, float& im) {
+  float s, c;
+  fastmath::sinCos(phase, s, c);
+  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
+  re = e * c;
+  im = e * s;
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    re *= t * t;
+    im *= t * t;
+  }
+}
+
 inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) {
   return F.window ? kernelValue<true>(F.piA2, F.invRadius2, amp, d2, phase)
                   : kernelValue<false>(F.piA2, F.invRadius2, amp, d2, phase);
@@ -234,6 +249,22 @@ void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const floa
     kernelTermsLoop<false>(F.piA2, F.invRadius2, n, d2, phase, amp, term);
 }
 
+template <bool kWindow>
+inline void kernelTermsPhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                                  const float* __restrict phase, const float* __restrict amp, float* __restrict re,
+                                  float* __restrict im) {
+  for (std::size_t i = 0; i < n; ++i) kernelPhasor<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i], re[i], im[i]);
+}
+
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+void kernelTermsPhasor(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
+                       float* re, float* im) {
+  if (F.window)
+    kernelTermsPhasorLoop<true>(F.piA2, F.invRadius2, n, d2, phase, amp, re, im);
+  else
+    kernelTermsPhasorLoop<false>(F.piA2, F.invRadius2, n, d2, phase, amp, re, im);
+}
+
 // Gradient with respect to the point, in cell units (the caller divides by the cell size):
 // d/dx [e(d2) cos(phase) W(d2)] = e W (-2 pi a^2 dx cos - fx sin) + e cos W' 2 dx.
 template <bool kWindow>
@@ -296,9 +327,11 @@ inline void cellOf(const Layer2D& L, float x, float y, int32_t& ci, int32_t& cj,
 }
 
 // Single-point evaluation of one layer, culling during generation. Terms are summed in
-// the same (generation, mod-8) order as the batch path.
-template <bool kGrad>
+// the same (generation, mod-8) order as the batch path. kOut: 0 value, 1 value and
+// gradient (gx, gy), 2 phasor (gx = imaginary part).
+template <int kOut>
 void evaluateLayerPoint(const Layer2D& L, float x, float y, float& v, float& gx, float& gy) {
+  constexpr bool kGrad = kOut == 1;
   const LayerFrame F(L);
   int32_t ci, cj;
   float lx, ly;
@@ -326,6 +359,12 @@ void evaluateLayerPoint(const Layer2D& L, float x, float y, float& v, float& gx,
               sv.add(index, tv);
               sx.add(index, tx);
               sy.add(index, ty);
+            } else if constexpr (kOut == 2) {
+              float re, im;
+              if (F.window) kernelPhasor<true>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
+              else kernelPhasor<false>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
+              sv.add(index, re);
+              sx.add(index, im);
             } else {
               sv.add(index, kernelValue(F, amp, d2k, fx * dxk + fy * dyk));
             }
@@ -333,7 +372,7 @@ void evaluateLayerPoint(const Layer2D& L, float x, float y, float& v, float& gx,
           });
     }
   v = sv.total();
-  gx = sx.total() * L.invCellSize;
+  gx = kOut == 2 ? sx.total() : sx.total() * L.invCellSize;
   gy = sy.total() * L.invCellSize;
 }
 
@@ -384,7 +423,7 @@ float GaborNoise2D::evaluate(float x, float y) const {
   float total = 0.0f;
   for (const Layer2D& L : layers_) {
     float v, gx, gy;
-    evaluateLayerPoint<false>(L, x, y, v, gx, gy);
+    evaluateLayerPoint<0>(L, x, y, v, gx, gy);
     total += L.weight * v;
   }
   return total;
@@ -394,7 +433,7 @@ ValueGrad2 GaborNoise2D::evaluateGrad(float x, float y) const {
   ValueGrad2 r;
   for (const Layer2D& L : layers_) {
     float v, gx, gy;
-    evaluateLayerPoint<true>(L, x, y, v, gx, gy);
+    evaluateLayerPoint<1>(L, x, y, v, gx, gy);
     r.value += L.weight * v;
     r.dx += L.weight * gx;
     r.dy += L.weight * gy;
@@ -402,7 +441,48 @@ ValueGrad2 GaborNoise2D::evaluateGrad(float x, float y) const {
   return r;
 }
 
+Phasor GaborNoise2D::evaluatePhasor(float x, float y) const {
+  Phasor z;
+  for (const Layer2D& L : layers_) {
+    float v, im, unused;
+    evaluateLayerPoint<2>(L, x, y, v, im, unused);
+    z.re += L.weight * v;
+    z.im += L.weight * im;
+  }
+  return z;
+}
+
 namespace {
+
+// Batch phasors: the value path's cull, then complex terms.
+void evaluatePhasorBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n,
+                         Phasor* out) {
+  std::vector<Neighbourhood> hoods(layers.size());
+  std::vector<LayerFrame> frames;
+  frames.reserve(layers.size());
+  for (const Layer2D& L : layers) frames.emplace_back(L);
+  Compact c;
+  for (std::size_t p = 0; p < n; ++p) {
+    Phasor z;
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      const Layer2D& L = layers[k];
+      const LayerFrame& F = frames[k];
+      int32_t ci, cj;
+      float lx, ly;
+      cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
+      Neighbourhood& h = hoods[k];
+      if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
+      const std::size_t m = cull(h, F, lx, ly, c);
+      kernelTermsPhasor(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data(), c.gx.data());
+      Sum8 sre, sim;
+      sre.addAll(c.term.data(), m);
+      sim.addAll(c.gx.data(), m);
+      z.re += L.weight * sre.total();
+      z.im += L.weight * sim.total();
+    }
+    out[p] = z;
+  }
+}
 
 template <bool kGrad, class Out>
 void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, Out&& out) {
@@ -560,6 +640,10 @@ void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, f
 
 void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::size_t n) const {
   evaluateBatch<false>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
+}
+
+void GaborNoise2D::evaluatePhasor(const float* xs, const float* ys, Phasor* out, std::size_t n) const {
+  evaluatePhasorBatch(layers_, xs, ys, n, out);
 }
 
 void GaborNoise2D::evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "noise/params.h"
+#include "noise/phasor.h"
 
 namespace gabor {
 
@@ -49,6 +50,10 @@ class GaborNoise2D {
   // neighbourhood's impulses, so coherent batches (image rows) are much cheaper per point.
   void evaluate(const float* xs, const float* ys, float* out, std::size_t n) const;
   void evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const;
+  // The sum of complex kernels (noise/phasor.h): re equals evaluate() bit for bit, im is
+  // the same kernels with sin for cos. Point and batch (same bits).
+  Phasor evaluatePhasor(float x, float y) const;
+  void evaluatePhasor(const float* xs, const float* ys, Phasor* out, std::size_t n) const;
 
   // Raster evaluation: the noise at the pixel centres x = ox + (i + 0.5) scale,
   // y = oy + (j + 0.5) scale of a W x H image (row j = 0 first), into out[j * W + i].

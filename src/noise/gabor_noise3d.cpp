@@ -131,14 +131,17 @@ namespace {
 
 template <int kMode>
 float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma,
-                                 Evaluator evaluator) const {
+                                 Evaluator evaluator, float* imag) const {
+  constexpr bool kSlice = kMode == lanes::kSolidSlice || kMode == lanes::kSolidSlicePhasor;
+  constexpr bool kPhasor = kMode == lanes::kSolidPhasor || kMode == lanes::kSolidSlicePhasor;
+  if (imag) *imag = 0.0f;
   if (!isFinite(p)) {
     if (grad) *grad = Vec3{};
     return 0.0f;
   }
   Vec3 n{}, t{}, b{};
-  if constexpr (kMode == lanes::kSolidSlice) detail::tangentFrame(*s, n, t, b);
-  float total = 0.0f;
+  if constexpr (kSlice) detail::tangentFrame(*s, n, t, b);
+  float total = 0.0f, totalIm = 0.0f;
   Vec3 g{};
   for (const Layer& L : layers_) {
     lanes::SolidFrame F{};
@@ -146,7 +149,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     F.cell = L.cell, F.r2 = L.radius * L.radius, F.invR2 = 1.0f / F.r2;
     F.piA2 = float(M_PI) * L.a * L.a;
     F.window = L.window ? 1.0f : 0.0f;
-    if constexpr (kMode == lanes::kSolidSlice) {
+    if constexpr (kSlice) {
       // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
       const PixelFilter filter(L.a, *J, sigma);
       if (filter.killsAll()) continue;
@@ -168,6 +171,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const std::size_t m = detail::solidTerms(F, kMode, nb, ls);
       sv.addAll(ls.val.data(), m);
+      if constexpr (kPhasor) sx.addAll(ls.g0.data(), m);
       if constexpr (kMode == lanes::kSolidGrad) {
         sx.addAll(ls.g0.data(), m);
         sy.addAll(ls.g1.data(), m);
@@ -202,8 +206,10 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     }
     total += L.weight * sv.total();
     if constexpr (kMode == lanes::kSolidGrad) g = g + L.weight * Vec3{sx.total(), sy.total(), sz.total()};
+    if constexpr (kPhasor) totalIm += L.weight * sx.total();
   }
   if (grad) *grad = g;
+  if (imag) *imag = totalIm;
   return total;
 }
 
@@ -220,6 +226,21 @@ float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, 
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
   if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluate(s.p, e);
   return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, &s, &J, sigma, e);
+}
+
+Phasor GaborNoise3D::evaluatePhasor(Vec3 p, Evaluator e) const {
+  Phasor z;
+  z.re = evaluateImpl<lanes::kSolidPhasor>(p, nullptr, nullptr, nullptr, 0.0f, e, &z.im);
+  return z;
+}
+
+Phasor GaborNoise3D::evaluatePhasorFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
+  if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluatePhasor(s.p, e);
+  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluatePhasor(s.p, e);
+  Phasor z;
+  z.re = evaluateImpl<lanes::kSolidSlicePhasor>(s.p, nullptr, &s, &J, sigma, e, &z.im);
+  return z;
 }
 
 }  // namespace gabor

@@ -29,6 +29,12 @@ class GaborNoise3D {
   // pixel footprint. Equals evaluate(s.p) when the footprint is zero.
   float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e = Evaluator::Cached) const;
 
+  // The sum of complex kernels (noise/phasor.h): re = evaluate(p) bit for bit, im the
+  // same kernels with sin for cos; filtered: the complex kernels of the filtered slice
+  // (re = evaluateFiltered).
+  Phasor evaluatePhasor(Vec3 p, Evaluator e = Evaluator::Cached) const;
+  Phasor evaluatePhasorFiltered(const SurfacePoint& s, const Footprint& f, float sigma,
+                                Evaluator e = Evaluator::Cached) const;
   // Analytic variance: lambda E[W^2] int g^2 with the exact energy of the truncated (or
   // windowed) 3D kernel: K^2 int_0^r 4 pi rho^2 e^{-2 pi a^2 rho^2} W^2 (1 + sinc(4 pi F0 rho)) / 2.
   double variance() const { return variance_; }
@@ -60,7 +66,8 @@ class GaborNoise3D {
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
   };
   template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
-  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e) const;
+  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e,
+                     float* imag = nullptr) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

@@ -170,10 +170,15 @@ inline void surfaceDirection(const SurfaceFrame& F, float o1, float o2, float o3
   }
 }
 
+// What a term loop writes per kernel: its value; value and gradient; or the phasor, the
+// complex kernel's real part (the value) and imaginary part (Tricard et al. 2019, Eq. 2:
+// the same envelope times sin of the same phase), for the phase and intensity outputs.
+enum TermOut : int { kTermValue = 0, kTermGrad = 1, kTermPhasor = 2 };
+
 // One kernel of Eq. 6 at p - q (tangent coordinates (-u, -v)), weighted by w K (wK) and
 // by 1 - |h| / r; filtered by Eq. 22-23 when kFiltered; the C1 window in the fast mode.
-// Gradient (when kGrad) along (t, b), world units.
-template <int kOrient, bool kFiltered, bool kGrad>
+// kTermGrad: gradient (gt, gb) along (t, b), world units. kTermPhasor: gt = imaginary part.
+template <int kOrient, bool kFiltered, int kOut>
 inline void surfaceTerm(const SurfaceFrame& F, float h, float u, float v, float d2, float wK, float F0, float o1,
                         float o2, float o3, float& val, float& gt, float& gb) {
   float cw, sw;
@@ -200,10 +205,15 @@ inline void surfaceTerm(const SurfaceFrame& F, float h, float u, float v, float 
   const float win = F.window != 0.0f ? tt * tt : 1.0f;
   const float dwin = F.window != 0.0f ? -2.0f * tt * F.invR2 : 0.0f;
   val = e * cs * win;
-  if constexpr (kGrad) {
+  if constexpr (kOut == kTermGrad) {
     const float radial = -2.0f * piA2 * cs * win + 2.0f * cs * dwin;
     gt = e * (radial * dx - sn * fx * win);
     gb = e * (radial * dy - sn * fy * win);
+  } else if constexpr (kOut == kTermPhasor) {
+    (void)dwin;
+    gt = e * sn * win;
+  } else {
+    (void)dwin;
   }
 }
 
@@ -227,7 +237,8 @@ inline bool solidOffsets(const SolidFrame& F, float ci, float cj, float ck, floa
   return d2 < F.r2;
 }
 
-enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2 };
+// kSolidPhasor and kSolidSlicePhasor also write the imaginary part (gx), as kTermPhasor.
+enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2, kSolidPhasor = 3, kSolidSlicePhasor = 4 };
 
 // Value (and 3D gradient) of one 3D kernel with direction (Dx, Dy, Dz), or, in slice
 // mode, the filtered restriction of the kernel to the tangent plane through p: amplitude
@@ -238,7 +249,7 @@ inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d
                       float Dy, float Dz, float& val, float& gx, float& gy, float& gz) {
   const float tt = 1.0f - d2 * F.invR2;
   const float win = F.window != 0.0f ? tt * tt : 1.0f;
-  if constexpr (kMode == kSolidSlice) {
+  if constexpr (kMode == kSolidSlice || kMode == kSolidSlicePhasor) {
     const float h = dx * F.n[0] + dy * F.n[1] + dz * F.n[2];
     const float ex = dx * F.t[0] + dy * F.t[1] + dz * F.t[2];
     const float ey = dx * F.b[0] + dy * F.b[1] + dz * F.b[2];
@@ -252,7 +263,9 @@ inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d
     const float fx = kTwoPi * ux, fy = kTwoPi * uy;
     float sn, cs;
     fastmath::sinCos(fx * ex + fy * ey + phase0, sn, cs);
-    val = K2 * kScale * fastmath::expNonPositive(-F.filter.piA2 * (ex * ex + ey * ey)) * cs * win;
+    const float e = K2 * kScale * fastmath::expNonPositive(-F.filter.piA2 * (ex * ex + ey * ey));
+    val = e * cs * win;
+    if constexpr (kMode == kSolidSlicePhasor) gx = e * sn * win;
   } else {
     const float w2pi = kTwoPi * F0;
     const float fx = w2pi * Dx, fy = w2pi * Dy, fz = w2pi * Dz;
@@ -260,6 +273,7 @@ inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d
     fastmath::sinCos(fx * dx + fy * dy + fz * dz, sn, cs);
     const float e = wK * fastmath::expNonPositive(-F.piA2 * d2);
     val = e * cs * win;
+    if constexpr (kMode == kSolidPhasor) gx = e * sn * win;
     if constexpr (kMode == kSolidGrad) {
       const float dwin = F.window != 0.0f ? -2.0f * tt * F.invR2 : 0.0f;
       const float radial = -2.0f * F.piA2 * cs * win + 2.0f * cs * dwin;

@@ -125,7 +125,7 @@ void surfaceCullLoop(const SurfaceFrame& frame, std::size_t n, const float* __re
       keep[i] = surfaceOffsets(F, ci[i], cj[i], ck[i], ux[i], uy[i], uz[i], h[i], u[i], v[i], d2[i]) ? -1 : 0;
 }
 
-template <int kOrient, bool kFiltered, bool kGrad>
+template <int kOrient, bool kFiltered, int kOut>
 GT_INLINE void surfaceTermsLoop(const SurfaceFrame& F, std::size_t m, const float* __restrict h,
                                 const float* __restrict u, const float* __restrict v, const float* __restrict d2,
                                 const float* __restrict wK, const float* __restrict F0, const float* __restrict o1,
@@ -134,29 +134,30 @@ GT_INLINE void surfaceTermsLoop(const SurfaceFrame& F, std::size_t m, const floa
   for (std::size_t i0 = 0; i0 < m; i0 += kLanes)
   for (std::size_t i = i0; i < i0 + kLanes; ++i) {
     float a, b = 0.0f, c = 0.0f;
-    surfaceTerm<kOrient, kFiltered, kGrad>(F, h[i], u[i], v[i], d2[i], wK[i], F0[i], o1[i], o2[i], o3[i], a, b, c);
+    surfaceTerm<kOrient, kFiltered, kOut>(F, h[i], u[i], v[i], d2[i], wK[i], F0[i], o1[i], o2[i], o3[i], a, b, c);
     val[i] = a;
-    if constexpr (kGrad) {
+    if constexpr (kOut == kTermGrad) {
       gt[i] = b;
       gb[i] = c;
+    } else if constexpr (kOut == kTermPhasor) {
+      gt[i] = b;
     }
   }
 }
 
 GT_CLONES
-void surfaceTermsDispatch(const SurfaceFrame& frame, int orient, bool filtered, bool grad, std::size_t m,
+void surfaceTermsDispatch(const SurfaceFrame& frame, int orient, bool filtered, int out, std::size_t m,
                           float* const* in, float* val, float* gt, float* gb) {
   const SurfaceFrame F = frame;
 #define GT_SURFACE(O, FI, G)                                                                                \
-  if (orient == O && filtered == FI && grad == G)                                                           \
+  if (orient == O && filtered == FI && out == G)                                                            \
     return surfaceTermsLoop<O, FI, G>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, \
                                       gt, gb);
-  GT_SURFACE(kFixedW0, false, false) GT_SURFACE(kFixedW0, true, false)
-  GT_SURFACE(kFixedW0, false, true) GT_SURFACE(kFixedW0, true, true)
-  GT_SURFACE(kRandomW0, false, false) GT_SURFACE(kRandomW0, true, false)
-  GT_SURFACE(kRandomW0, false, true) GT_SURFACE(kRandomW0, true, true)
-  GT_SURFACE(kDir3, false, false) GT_SURFACE(kDir3, true, false)
-  GT_SURFACE(kDir3, false, true) GT_SURFACE(kDir3, true, true)
+#define GT_SURFACE_OUTS(O, FI) GT_SURFACE(O, FI, kTermValue) GT_SURFACE(O, FI, kTermGrad) GT_SURFACE(O, FI, kTermPhasor)
+  GT_SURFACE_OUTS(kFixedW0, false) GT_SURFACE_OUTS(kFixedW0, true)
+  GT_SURFACE_OUTS(kRandomW0, false) GT_SURFACE_OUTS(kRandomW0, true)
+  GT_SURFACE_OUTS(kDir3, false) GT_SURFACE_OUTS(kDir3, true)
+#undef GT_SURFACE_OUTS
 #undef GT_SURFACE
 }
 
@@ -183,6 +184,7 @@ GT_INLINE void solidTermsLoop(const SolidFrame& F, std::size_t m, const float* _
     float a, b = 0.0f, c = 0.0f, d = 0.0f;
     solidTerm<kMode>(F, dx[i], dy[i], dz[i], d2[i], wK[i], F0[i], Dx[i], Dy[i], Dz[i], a, b, c, d);
     val[i] = a;
+    if constexpr (kMode == kSolidPhasor || kMode == kSolidSlicePhasor) gx[i] = b;
     if constexpr (kMode == kSolidGrad) {
       gx[i] = b;
       gy[i] = c;
@@ -199,8 +201,13 @@ void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float*
     solidTermsLoop<kSolidValue>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
   else if (mode == kSolidGrad)
     solidTermsLoop<kSolidGrad>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
-  else
+  else if (mode == kSolidSlice)
     solidTermsLoop<kSolidSlice>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
+  else if (mode == kSolidPhasor)
+    solidTermsLoop<kSolidPhasor>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
+  else
+    solidTermsLoop<kSolidSlicePhasor>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy,
+                                      gz);
 }
 
 }  // namespace
@@ -243,7 +250,7 @@ void generateImpulses(const ImpulseGen& G, uint32_t x0, std::size_t count, float
                data + 5 * stride, data + 6 * stride, data + 7 * stride);
 }
 
-std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, bool grad, const Neighbourhood& nb,
+std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int out, const Neighbourhood& nb,
                          LaneScratch& s) {
   const std::size_t n = nb.n;
   s.reserve(n);
@@ -257,7 +264,7 @@ std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, bool 
   float* dst[LaneScratch::kArrays];
   for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
   const std::size_t m = compact(n, s.keep.data(), arrays, src, dst);
-  surfaceTermsDispatch(F, orient, filtered, grad, m, dst, s.val.data(), s.g0.data(), s.g1.data());
+  surfaceTermsDispatch(F, orient, filtered, out, m, dst, s.val.data(), s.g0.data(), s.g1.data());
   return m;
 }
 

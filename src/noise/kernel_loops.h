@@ -43,13 +43,15 @@ const char* simdTarget();
 // (stride >= count rounded up to 16): field f of impulse m at data[f * stride + m].
 void generateImpulses(const lanes::ImpulseGen& G, uint32_t x0, std::size_t count, float* data, std::size_t stride);
 
-// Surface noise: passes 1-3 for one layer at one point; leaves the terms (and, with
-// grad, their tangent-frame gradients) in s.val / s.g0 / s.g1 and returns their count.
-std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered, bool grad,
+// Surface noise: passes 1-3 for one layer at one point; leaves the terms in s.val (with
+// out = lanes::kTermGrad their tangent-frame gradients in s.g0 / s.g1; with kTermPhasor
+// their imaginary parts in s.g0) and returns their count.
+std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered, int out,
                          const Neighbourhood& nb, LaneScratch& s);
 
-// Solid noise: the same for mode kSolidValue, kSolidGrad (s.g0..g2 = 3D gradient) or
-// kSolidSlice (the filtered slice).
+// Solid noise: the same for mode kSolidValue, kSolidGrad (s.g0..g2 = 3D gradient),
+// kSolidSlice (the filtered slice), or kSolidPhasor / kSolidSlicePhasor (s.g0 =
+// imaginary parts).
 std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s);
 
 }  // namespace gabor::detail

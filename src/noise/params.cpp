@@ -71,6 +71,9 @@ void validate(const NoiseParams& p) {
   if (p.tileSize > 0.0f && p.period > 0) throw ParamError("/tile_size", "give either period or tile_size, not both");
   if (p.mode == EvalMode::Classic && (p.window || p.stratified))
     throw ParamError(p.window ? "/window" : "/stratified", "only available in fast mode");
+  if (p.output != NoiseOutput::Phasor && p.profile != PhasorProfile::Sine)
+    throw ParamError("/profile", "only for output \"phasor\" (this spec's output is \"" +
+                                     std::string(toString(p.output)) + "\")");
   // The impulse grid of each layer (cells per tile, impulses per cell): refused here, by
   // the parsers, rather than later by a noise constructor (fuzzing found the gap).
   for (std::size_t i = 0; i < p.layers.size(); ++i) layerGrid(p.layers[i], p, i);
@@ -86,5 +89,24 @@ const char* toString(BandType t) {
 }
 
 const char* toString(EvalMode m) { return m == EvalMode::Classic ? "classic" : "fast"; }
+
+const char* toString(NoiseOutput o) {
+  switch (o) {
+    case NoiseOutput::Value: return "value";
+    case NoiseOutput::Phase: return "phase";
+    case NoiseOutput::Intensity: return "intensity";
+    case NoiseOutput::Phasor: return "phasor";
+  }
+  return "?";
+}
+
+const char* toString(PhasorProfile p) {
+  switch (p) {
+    case PhasorProfile::Sine: return "sine";
+    case PhasorProfile::Square: return "square";
+    case PhasorProfile::Saw: return "saw";
+  }
+  return "?";
+}
 
 }  // namespace gabor

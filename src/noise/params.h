@@ -20,6 +20,15 @@ enum class EvalMode : uint8_t {
   Fast,     // Tavernier et al. 2019: fixed count per cell, weights +-1, optional C1 window
 };
 
+// What a Gabor noise outputs (Tricard et al. 2019, Sec. 3): the sum of complex kernels
+// z = sum w K e^{-pi a^2 |x - x_i|^2} e^{i 2 pi F_i.(x - x_i)} (noise/phasor.h) gives
+// the paper's noise as its real part (Eq. 8), the phase arg z and the intensity |z|;
+// "phasor" is a periodic profile of the phase, a pattern of constant contrast.
+enum class NoiseOutput : uint8_t { Value, Phase, Intensity, Phasor };
+// The phasor output's profile of the phase phi in (-pi, pi]: sin(phi); the square wave
+// sign(sin phi); the saw phi / pi. All three lie in [-1, 1] with mean 0.
+enum class PhasorProfile : uint8_t { Sine, Square, Saw };
+
 struct Band {
   BandType type = BandType::Anisotropic;
   float F0min = 0.0625f, F0max = 0.0625f;  // cycles per unit length
@@ -55,6 +64,8 @@ struct NoiseParams {
   float cutoff = 0.05f;    // envelope value (relative to K) at the truncation radius
   bool window = false;     // fast mode: C1 window (1 - d^2/r^2)^2 on the envelope
   bool stratified = false; // fast mode: impulses jittered on an m x m grid in each cell
+  NoiseOutput output = NoiseOutput::Value;
+  PhasorProfile profile = PhasorProfile::Sine;  // output Phasor only
 };
 
 // Thrown for invalid parameters; `field` is a JSON pointer such as "/layers/0/a".
@@ -73,5 +84,7 @@ void validate(const NoiseParams& params);
 
 const char* toString(BandType t);
 const char* toString(EvalMode m);
+const char* toString(NoiseOutput o);
+const char* toString(PhasorProfile p);
 
 }  // namespace gabor

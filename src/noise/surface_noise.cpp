@@ -91,17 +91,18 @@ Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f)
 
 namespace {
 
-// Calls f with the orientation, filtering and gradient as compile-time constants.
+// Calls f with the orientation, filtering and output (lanes::TermOut) as compile-time
+// constants.
 template <class F>
-void withVariant(int orient, bool filtered, bool grad, F&& f) {
+void withVariant(int orient, bool filtered, int out, F&& f) {
+  auto outs = [&](auto o, auto fi) {
+    if (out == lanes::kTermGrad) f(o, fi, std::integral_constant<int, lanes::kTermGrad>{});
+    else if (out == lanes::kTermPhasor) f(o, fi, std::integral_constant<int, lanes::kTermPhasor>{});
+    else f(o, fi, std::integral_constant<int, lanes::kTermValue>{});
+  };
   auto go = [&](auto o) {
-    if (filtered) {
-      if (grad) f(o, std::true_type{}, std::true_type{});
-      else f(o, std::true_type{}, std::false_type{});
-    } else {
-      if (grad) f(o, std::false_type{}, std::true_type{});
-      else f(o, std::false_type{}, std::false_type{});
-    }
+    if (filtered) outs(o, std::true_type{});
+    else outs(o, std::false_type{});
   };
   if (orient == lanes::kFixedW0) go(std::integral_constant<int, lanes::kFixedW0>{});
   else if (orient == lanes::kRandomW0) go(std::integral_constant<int, lanes::kRandomW0>{});
@@ -110,9 +111,11 @@ void withVariant(int orient, bool filtered, bool grad, F&& f) {
 
 }  // namespace
 
-SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, bool grad,
-                                                 Evaluator evaluator) const {
+SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut,
+                                                 Evaluator evaluator, float* imag) const {
   SurfaceValueGrad out;
+  const bool grad = termOut == lanes::kTermGrad, phasor = termOut == lanes::kTermPhasor;
+  if (imag) *imag = 0.0f;
   if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return out;
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);
@@ -148,8 +151,9 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       const detail::Neighbourhood& nb = detail::neighbourhood(
           L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) { detail::generateCell(L, i, j, k, reserve); });
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, grad, nb, ls);
+      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls);
       sv.addAll(ls.val.data(), m);
+      if (phasor) sx.addAll(ls.g0.data(), m);
       if (grad) {
         sx.addAll(ls.g0.data(), m);
         sy.addAll(ls.g1.data(), m);
@@ -158,7 +162,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
       // rest of their draws.
       const uint32_t skipMul = Prng::multiplierPower(L.gen.draws - 3u);
-      withVariant(L.orient, filtered, grad, [&](auto o, auto fi, auto g) {
+      withVariant(L.orient, filtered, termOut, [&](auto o, auto fi, auto g) {
         unsigned index = 0;
         for (int32_t k = lo[2]; k <= hi[2]; ++k)
           for (int32_t j = lo[1]; j <= hi[1]; ++j)
@@ -189,13 +193,15 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       gt += L.weight * sx.total();
       gb += L.weight * sy.total();
     }
+    if (phasor) gt += L.weight * sx.total();
   }
   if (grad) out.gradient = gt * t + gb * b;
+  if (phasor && imag) *imag = gt;
   return out;
 }
 
 float SurfaceGaborNoise::evaluate(const SurfacePoint& s, Evaluator e) const {
-  return evaluateImpl(s, nullptr, 0.0f, false, e).value;
+  return evaluateImpl(s, nullptr, 0.0f, lanes::kTermValue, e).value;
 }
 
 namespace {
@@ -207,14 +213,25 @@ bool noFiltering(const Jacobian2& J, float sigma) {
 
 float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   const Jacobian2 J = jacobian(s, f);
-  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, false, e).value;
+  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermValue, e).value;
 }
 
 SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma,
                                                  Evaluator e) const {
-  if (!f) return evaluateImpl(s, nullptr, 0.0f, true, e);
+  if (!f) return evaluateImpl(s, nullptr, 0.0f, lanes::kTermGrad, e);
   const Jacobian2 J = jacobian(s, *f);
-  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, true, e);
+  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermGrad, e);
+}
+
+Phasor SurfaceGaborNoise::evaluatePhasor(const SurfacePoint& s, const Footprint* f, float sigma, Evaluator e) const {
+  Phasor z;
+  if (!f) {
+    z.re = evaluateImpl(s, nullptr, 0.0f, lanes::kTermPhasor, e, &z.im).value;
+    return z;
+  }
+  const Jacobian2 J = jacobian(s, *f);
+  z.re = evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermPhasor, e, &z.im).value;
+  return z;
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include "noise/filter.h"
 #include "noise/kernel_lanes.h"
 #include "noise/params.h"
+#include "noise/phasor.h"
 #include "noise/vec3.h"
 
 namespace gabor {
@@ -52,6 +53,11 @@ class SurfaceGaborNoise {
   SurfaceValueGrad evaluateGrad(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f,
                                 Evaluator e = Evaluator::Cached) const;
 
+  // The sum of complex kernels (noise/phasor.h): re is the value (evaluate, or with a
+  // footprint evaluateFiltered, bit for bit), im the same kernels with sin for cos.
+  Phasor evaluatePhasor(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f,
+                        Evaluator e = Evaluator::Cached) const;
+
   // Analytic variance (Eq. 9 with the projected density lambda, E[W^2] and
   // E[(1 - |h|/r)^2] = 1/3), of the unfiltered and of the filtered noise at a footprint.
   double variance() const { return variance_; }
@@ -80,7 +86,9 @@ class SurfaceGaborNoise {
     float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
   };
-  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, bool grad, Evaluator e) const;
+  // termOut: lanes::TermOut; with kTermPhasor the imaginary part goes to *imag.
+  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut, Evaluator e,
+                                float* imag = nullptr) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

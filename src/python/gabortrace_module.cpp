@@ -18,6 +18,7 @@
 #include "config/comparison_noise_json.h"
 #include "config/noise_json.h"
 #include "config/texture_json.h"
+#include "noise/phasor.h"
 #include "noise/gabor_noise2d.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/wavelet_noise.h"
@@ -74,6 +75,8 @@ class Noise {
     } else {
       desc_.noise.noise = config::parseNoiseSpec(j);  // the noise command's default mode
     }
+    // A bare phase spec is evaluated unfiltered (footprints are refused in evaluate).
+    if (!gabor::filterable(desc_.noise.noise.output)) desc_.noise.filter = false;
     texture_ = std::make_unique<tex::NoiseTexture>(desc_.noise);
     if (desc_.noise.kind == tex::NoiseKind::Gabor) {
       gabor2_ = std::make_unique<gabor::GaborNoise2D>(desc_.noise.noise);
@@ -100,6 +103,13 @@ class Noise {
     py::array_t<float> grads(std::vector<py::ssize_t>{n, d});
     float* v = values.mutable_data();
     float* g = grads.mutable_data();
+    const gabor::NoiseOutput output = desc_.noise.noise.output;
+    const gabor::PhasorProfile profile = desc_.noise.noise.profile;
+    const bool phasor = output != gabor::NoiseOutput::Value;
+    if (phasor && gradient)
+      throw py::value_error(std::string("gradient is computed for the value output only, not \"") +
+                            gabor::toString(output) + "\"");
+    if (!gabor::filterable(output) && !dpdx.is_none()) throw py::value_error(gabor::phaseFilterRefusal());
     if (d == 2) {
       if (!normals.is_none() || !dpdx.is_none() || !dpdy.is_none())
         throw py::value_error("normals and footprints need 3D points (N, 3)");
@@ -107,7 +117,11 @@ class Noise {
       if (gabor2_) {  // the batch path `gabortrace noise` takes for its rows
         std::vector<float> xs(n), ys(n);
         for (py::ssize_t i = 0; i < n; ++i) xs[i] = float(p[2 * i]), ys[i] = float(p[2 * i + 1]);
-        if (!gradient) {
+        if (phasor) {
+          std::vector<gabor::Phasor> z(n);
+          gabor2_->evaluatePhasor(xs.data(), ys.data(), z.data(), std::size_t(n));
+          for (py::ssize_t i = 0; i < n; ++i) v[i] = gabor::outputOf(z[i], output, profile);
+        } else if (!gradient) {
           gabor2_->evaluate(xs.data(), ys.data(), v, std::size_t(n));
         } else {
           std::vector<gabor::ValueGrad2> r(n);
@@ -134,8 +148,15 @@ class Noise {
           g[3 * i] = grad.x, g[3 * i + 1] = grad.y, g[3 * i + 2] = grad.z;
         }
       };
-      if (gabor3_) solid(*gabor3_);
-      else withComparison(solid);
+      if (gabor3_ && phasor) {
+        for (py::ssize_t i = 0; i < n; ++i)
+          v[i] = gabor::outputOf(gabor3_->evaluatePhasor({float(p[3 * i]), float(p[3 * i + 1]), float(p[3 * i + 2])}),
+                                 output, profile);
+      } else if (gabor3_) {
+        solid(*gabor3_);
+      } else {
+        withComparison(solid);
+      }
     } else {
       const Array na = normals.cast<Array>();
       const py::buffer_info nb = points(na, "normals", {3});
@@ -168,6 +189,10 @@ class Noise {
         sp.nObject = sp.nRest = sp.n;
         sp.dpdxObject = sp.dpdxRest = sp.dpdx;
         sp.dpdyObject = sp.dpdyRest = sp.dpdy;
+        if (phasor) {
+          v[i] = texture.output(sp);
+          continue;
+        }
         const tex::NoiseSample s = texture.sample(sp, false, gradient);
         v[i] = s.value;
         g[3 * i] = s.gradient.x, g[3 * i + 1] = s.gradient.y, g[3 * i + 2] = s.gradient.z;

@@ -31,6 +31,9 @@ NoiseTexture::NoiseTexture(const NoiseTextureDesc& desc) : desc_(desc) {
   if (!gabor::isFinite(desc_.direction) || gabor::length(desc_.direction) == 0.0f)
     throw gabor::ParamError("/direction", "must be a non-zero finite vector");
   desc_.direction = gabor::normalize(desc_.direction);
+  if (desc_.kind != NoiseKind::Gabor && desc_.noise.output != gabor::NoiseOutput::Value)
+    throw gabor::ParamError("/output", "only Gabor noise has phasor outputs (a sum of complex kernels)");
+  if (desc_.filter && !gabor::filterable(desc_.noise.output)) throw gabor::ParamError("/output", gabor::phaseFilterRefusal());
   if (desc_.kind == NoiseKind::Perlin) {
     perlin_ = std::make_unique<gabor::PerlinNoise>(desc_.perlin);  // solid in either domain
     referenceVariance_ = perlin_->variance();
@@ -71,18 +74,54 @@ double NoiseTexture::variance() const {
 
 double NoiseTexture::sigma() const { return std::sqrt(variance()); }
 
-NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const {
-  NoiseSample out;
+NoiseTexture::Where NoiseTexture::where(const ShadingPoint& sp) const {
   // The fields of the texture's space (world, object or rest).
   const bool object = desc_.space == NoiseSpace::Object, rest = desc_.space == NoiseSpace::Rest;
   auto pick = [&](const Vec3& w, const Vec3& o, const Vec3& r) { return rest ? r : object ? o : w; };
   const float s = desc_.scale;
   const Vec3 p = s * pick(sp.p, sp.pObject, sp.pRest);
   const Vec3 n = gabor::normalize(pick(sp.n, sp.nObject, sp.nRest));
-  const gabor::Footprint fp{s * pick(sp.dpdx, sp.dpdxObject, sp.dpdxRest), s * pick(sp.dpdy, sp.dpdyObject, sp.dpdyRest)};
-  const float sigma = desc_.filter ? desc_.filterWidth : 0.0f;
+  Where w;
+  w.fp = {s * pick(sp.dpdx, sp.dpdxObject, sp.dpdxRest), s * pick(sp.dpdy, sp.dpdyObject, sp.dpdyRest)};
+  w.sigma = desc_.filter ? desc_.filterWidth : 0.0f;
+  w.q = {p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
+  return w;
+}
 
-  const gabor::SurfacePoint q{p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
+float NoiseTexture::output(const ShadingPoint& sp) const {
+  const gabor::NoiseOutput o = desc_.noise.output;
+  const gabor::PhasorProfile prof = desc_.noise.profile;
+  if (o == gabor::NoiseOutput::Value || !(surface_ || solid_)) return sample(sp, false, false).value;
+  const Where w = where(sp);
+  const bool filter = w.sigma > 0.0f && gabor::filterable(o);
+  const gabor::Phasor z = surface_ ? surface_->evaluatePhasor(w.q) : solid_->evaluatePhasor(w.q.p);
+  if (!filter) return gabor::outputOf(z, o, prof);
+  const gabor::Phasor zf = surface_ ? surface_->evaluatePhasor(w.q, &w.fp, w.sigma)
+                                    : solid_->evaluatePhasorFiltered(w.q, w.fp, w.sigma);
+  float removed = 0.0f;
+  if (o == gabor::NoiseOutput::Intensity) {
+    // Removed from the real part, analytic; the imaginary part loses the same (phasor.h).
+    double filtered, unfiltered = referenceVariance_;
+    if (surface_) {
+      filtered = surface_->filteredVariance(w.q, w.fp, w.sigma);
+    } else {
+      if (!solidIsotropic_) unfiltered = solid_->sliceVariance(w.q, {}, 0.0f);
+      filtered = solid_->sliceVariance(w.q, w.fp, w.sigma);
+    }
+    removed = float(2.0 * std::max(0.0, unfiltered - filtered));
+  }
+  return gabor::filteredOutputOf(z, zf, removed, o, prof);
+}
+
+NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const {
+  NoiseSample out;
+  const bool object = desc_.space == NoiseSpace::Object, rest = desc_.space == NoiseSpace::Rest;
+  const float s = desc_.scale;
+  const Where w = where(sp);
+  const Vec3 p = w.q.p, n = w.q.n;
+  const gabor::Footprint& fp = w.fp;
+  const float sigma = w.sigma;
+  const gabor::SurfacePoint& q = w.q;
   if (perlin_) {
     // pbrt-v4's clamping: fewer octaves for larger footprints; no footprint, all of them.
     const double octaves = perlin_->octaveCount(fp, sigma);

@@ -89,7 +89,8 @@ struct NoiseSample {
 
 class NoiseTexture {
  public:
-  // Throws gabor::ParamError for invalid noise parameters.
+  // Throws gabor::ParamError for invalid noise parameters, a phasor output of a
+  // comparison noise, or a filtered phase output.
   explicit NoiseTexture(const NoiseTextureDesc& desc);
 
   // `wantRemoved`: also compute the removed variance (costs a few filtered-energy
@@ -104,11 +105,25 @@ class NoiseTexture {
   // shading normal when the spec says so; removed variance 1 - the kept bands' share.
   NoiseSample sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const;
 
-  double variance() const;  // unfiltered, analytic
+  // The spec's output (gabor::NoiseOutput, noise/phasor.h) at the hit: the value (as
+  // sample()), or for Gabor noise the phase, intensity or phasor profile of the sum of
+  // complex kernels, filtered as phasor.h defines (the phase is never filtered: the
+  // constructor refuses a filtered phase). Costs two phasor evaluations when filtering
+  // (unfiltered and filtered: the phasor's attenuation is their ratio).
+  float output(const ShadingPoint& sp) const;
+
+  double variance() const;  // unfiltered, analytic (of the value)
   double sigma() const;
   const NoiseTextureDesc& desc() const { return desc_; }
 
  private:
+  struct Where {  // the hit in noise coordinates, with footprint and filter width (0: none)
+    gabor::SurfacePoint q;
+    gabor::Footprint fp;
+    float sigma = 0.0f;
+  };
+  Where where(const ShadingPoint& sp) const;
+
   NoiseTextureDesc desc_;
   std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
   std::unique_ptr<gabor::GaborNoise3D> solid_;

@@ -15,7 +15,8 @@ namespace gt::tex {
 struct ProceduralTextureDesc {
   NoiseTextureDesc noise;
   std::vector<ColorStop> stops;  // the colour map (linear RGB); scalars: grey stops
-  float range = 3.0f;            // noise sigmas that reach the ends of the map
+  float range = 3.0f;            // noise sigmas that reach the ends of the map (value and
+                                 // intensity outputs; phase and phasor fill [0, 1] exactly)
   bool prefilter = true;         // average the map over the removed variance
   float bump = 0.0f;             // bump height per noise sigma (world units); 0 = none
 };
@@ -41,6 +42,7 @@ class ProceduralTexture {
   ColorMap map_;
   PrefilteredColorMap prefiltered_;
   NoiseToT mapping_;
+  NoiseToT outputToT_;  // phase, intensity and phasor outputs -> t
 };
 
 }  // namespace gt::tex
