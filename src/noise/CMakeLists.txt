@@ -2,6 +2,7 @@
 add_library(gt_noise STATIC
   params.cpp
   phasor.cpp
+  intensity_filter.cpp
   gabor_noise2d.cpp
   spectrum.cpp
   filter.cpp

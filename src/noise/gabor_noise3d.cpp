@@ -8,6 +8,7 @@
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/impulse_cache.h"
+#include "noise/intensity_filter.h"
 #include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
@@ -129,6 +130,67 @@ namespace {
 
 }  // namespace
 
+lanes::SolidFrame GaborNoise3D::layerFrame(const Layer& L, Vec3 p) const {
+  lanes::SolidFrame F{};
+  F.pc[0] = p.x * L.invCell, F.pc[1] = p.y * L.invCell, F.pc[2] = p.z * L.invCell;
+  F.cell = L.cell, F.r2 = L.radius * L.radius, F.invR2 = 1.0f / F.r2;
+  F.piA2 = float(M_PI) * L.a * L.a;
+  F.window = L.window ? 1.0f : 0.0f;
+  return F;
+}
+
+void GaborNoise3D::setPlane(lanes::SolidFrame& F, Vec3 n, Vec3 t, Vec3 b) {
+  const Vec3 frame[3] = {n, t, b};
+  for (int a = 0; a < 3; ++a) {
+    float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
+    dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
+  }
+}
+
+const detail::Neighbourhood& GaborNoise3D::layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const {
+  const int32_t lo[3] = {ci - 1, cj - 1, ck - 1}, hi[3] = {ci + 1, cj + 1, ck + 1};
+  return detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
+    detail::generateCell(L, i, j, k, reserve);
+  });
+}
+
+double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f, float sigma) const {
+  if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
+  Vec3 n, t, b;
+  detail::tangentFrame(s, n, t, b);
+  std::vector<PlaneKernels> groups;
+  for (const Layer& L : layers_) {
+    lanes::SolidFrame F = layerFrame(L, s.p);
+    setPlane(F, n, t, b);
+    const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
+    detail::LaneScratch& ls = detail::threadLaneScratch();
+    // The value path's cull; its accepted impulses stay in ls.dense.
+    const std::size_t m = detail::solidTerms(F, lanes::kSolidValue, layerNeighbourhood(L, ci, cj, ck), ls);
+    PlaneKernels g;
+    g.a = L.a;
+    using LS = detail::LaneScratch;
+    for (std::size_t i = 0; i < m; ++i) {
+      const float dx = ls.dense[LS::kA][i], dy = ls.dense[LS::kB][i], dz = ls.dense[LS::kC][i], d2 = ls.dense[LS::kD][i];
+      const float Dx = ls.dense[LS::kO1][i], Dy = ls.dense[LS::kO2][i], Dz = ls.dense[LS::kO3][i];
+      const double F0 = ls.dense[LS::kF0][i];
+      // The kernel's slice (as lanes::solidTerm's slice mode): in-plane offset p - q =
+      // (ex, ey), amplitude w K e^{-pi a^2 h^2}, in-plane frequency F0 (d.t, d.b), phase
+      // 2 pi F0 (d.n) h at its centre; the fast mode's window taken at the point.
+      const double h = dx * n.x + dy * n.y + dz * n.z;
+      const double ex = dx * t.x + dy * t.y + dz * t.z, ey = dx * b.x + dy * b.y + dz * b.z;
+      const double mt = Dx * t.x + Dy * t.y + Dz * t.z, mb = Dx * b.x + Dy * b.y + Dz * b.z;
+      const double mn = Dx * n.x + Dy * n.y + Dz * n.z;
+      const double tt = 1.0 - d2 * F.invR2;
+      const double win = L.window ? tt * tt : 1.0;
+      g.add(-ex, -ey, double(L.weight) * ls.dense[LS::kWK][i] * std::exp(-M_PI * L.a * L.a * h * h) * win, F0 * mt,
+            F0 * mb, 2.0 * M_PI * F0 * mn * h);
+    }
+    groups.push_back(std::move(g));
+  }
+  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma)));
+}
+
 template <int kMode>
 float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma,
                                  Evaluator evaluator, float* imag) const {
@@ -144,32 +206,19 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
   float total = 0.0f, totalIm = 0.0f;
   Vec3 g{};
   for (const Layer& L : layers_) {
-    lanes::SolidFrame F{};
-    F.pc[0] = p.x * L.invCell, F.pc[1] = p.y * L.invCell, F.pc[2] = p.z * L.invCell;
-    F.cell = L.cell, F.r2 = L.radius * L.radius, F.invR2 = 1.0f / F.r2;
-    F.piA2 = float(M_PI) * L.a * L.a;
-    F.window = L.window ? 1.0f : 0.0f;
+    lanes::SolidFrame F = layerFrame(L, p);
     if constexpr (kSlice) {
       // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
       const PixelFilter filter(L.a, *J, sigma);
       if (filter.killsAll()) continue;
       F.filter = lanes::FloatFilter::from(filter);
-      const Vec3 frame[3] = {n, t, b};
-      for (int a = 0; a < 3; ++a) {
-        float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
-        dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
-      }
+      setPlane(F, n, t, b);
     }
     const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
     Sum8 sv, sx, sy, sz;
     if (evaluator == Evaluator::Cached) {
-      const int32_t lo[3] = {ci - 1, cj - 1, ck - 1}, hi[3] = {ci + 1, cj + 1, ck + 1};
-      const detail::Neighbourhood& nb =
-          detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
-            detail::generateCell(L, i, j, k, reserve);
-          });
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const std::size_t m = detail::solidTerms(F, kMode, nb, ls);
+      const std::size_t m = detail::solidTerms(F, kMode, layerNeighbourhood(L, ci, cj, ck), ls);
       sv.addAll(ls.val.data(), m);
       if constexpr (kPhasor) sx.addAll(ls.g0.data(), m);
       if constexpr (kMode == lanes::kSolidGrad) {

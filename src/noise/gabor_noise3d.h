@@ -35,6 +35,9 @@ class GaborNoise3D {
   Phasor evaluatePhasor(Vec3 p, Evaluator e = Evaluator::Cached) const;
   Phasor evaluatePhasorFiltered(const SurfacePoint& s, const Footprint& f, float sigma,
                                 Evaluator e = Evaluator::Cached) const;
+  // The intensity output on the surface, filtered: sqrt of the footprint average of |z|^2
+  // over the slice's complex kernels, exact (noise/intensity_filter.h).
+  double filteredIntensity(const SurfacePoint& s, const Footprint& f, float sigma) const;
   // Analytic variance: lambda E[W^2] int g^2 with the exact energy of the truncated (or
   // windowed) 3D kernel: K^2 int_0^r 4 pi rho^2 e^{-2 pi a^2 rho^2} W^2 (1 + sinc(4 pi F0 rho)) / 2.
   double variance() const { return variance_; }
@@ -68,6 +71,10 @@ class GaborNoise3D {
   template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
   float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e,
                      float* imag = nullptr) const;
+
+  lanes::SolidFrame layerFrame(const Layer& L, Vec3 p) const;
+  static void setPlane(lanes::SolidFrame& F, Vec3 n, Vec3 t, Vec3 b);
+  const detail::Neighbourhood& layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

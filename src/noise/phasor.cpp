@@ -71,18 +71,6 @@ double blurredProfile(double phi, double s, PhasorProfile p) {
   return phi / kPi - 2.0 * f;
 }
 
-double riceMean(double nu, double v) {
-  nu = std::max(0.0, nu);
-  if (!(v > 0.0)) return nu;
-  const double sigma2 = 0.5 * v;  // per component
-  const double x = nu * nu / (2.0 * sigma2);
-  if (x > 200.0) return nu + sigma2 / (2.0 * nu);  // asymptotic; next term O(sigma^4 / nu^3)
-  // sigma sqrt(pi/2) L_{1/2}(-x), L_{1/2}(-x) = e^{-x/2} ((1 + x) I0(x/2) + x I1(x/2)).
-  const double h = 0.5 * x;
-  const double l = std::exp(-h) * ((1.0 + x) * std::cyl_bessel_i(0.0, h) + x * std::cyl_bessel_i(1.0, h));
-  return std::sqrt(sigma2) * std::sqrt(kPi / 2.0) * l;
-}
-
 float outputOf(Phasor z, NoiseOutput o, PhasorProfile p) {
   switch (o) {
     case NoiseOutput::Value: return z.re;
@@ -93,20 +81,17 @@ float outputOf(Phasor z, NoiseOutput o, PhasorProfile p) {
   return z.re;
 }
 
-float filteredOutputOf(Phasor z, Phasor zf, float removed, NoiseOutput o, PhasorProfile p) {
+float filteredOutputOf(Phasor z, Phasor zf, NoiseOutput o, PhasorProfile p) {
   switch (o) {
     case NoiseOutput::Value: return zf.re;
     case NoiseOutput::Phase: return phaseOf(z);
-    case NoiseOutput::Intensity:
-      return float(riceMean(std::hypot(double(zf.re), double(zf.im)), std::max(0.0, double(removed))));
+    case NoiseOutput::Intensity: return std::hypot(zf.re, zf.im);  // callers use filteredIntensity
     case NoiseOutput::Phasor: {
-      const double a = std::hypot(double(z.re), double(z.im));
-      if (!(a > 0.0)) return 0.0f;  // no phase here: the profiles' mean
-      const double att = std::hypot(double(zf.re), double(zf.im)) / a;
-      if (att >= 1.0) return profileOf(phaseOf(z), p);
-      if (!(att > 1e-30)) return 0.0f;
-      const double s = std::sqrt(-2.0 * std::log(att));
-      return float(blurredProfile(phaseOf(z), s, p));
+      const double a = std::hypot(double(z.re), double(z.im)), af = std::hypot(double(zf.re), double(zf.im));
+      if (!(a > 0.0) || !(af > 0.0)) return 0.0f;  // no phase here: the profiles' mean
+      const double att = af / a;
+      const double s = att >= 1.0 ? 0.0 : std::sqrt(-2.0 * std::log(att));
+      return float(blurredProfile(phaseOf(zf), s, p));
     }
   }
   return zf.re;

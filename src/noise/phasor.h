@@ -9,14 +9,15 @@
 // the kernels convolved with the footprint's Gaussian, and convolution is linear, so the
 // filtered phasor z_f is the footprint average of z; its real part is the filtered value.
 // The other outputs are nonlinear in z and are defined as follows:
-// - intensity: the footprint mean of |z| under the model that, inside the footprint, z is
-//   z_f plus circular complex Gaussian detail of variance equal to the variance the
-//   filter removed: the mean of a Rice distribution (riceMean). It tends to |z| for small
-//   footprints and to the Rayleigh mean sqrt(pi v) / 2 as z_f fades.
+// - intensity: the root of the footprint average of |z|^2, computed exactly
+//   (intensity_filter.h: pairs of kernels are kernels). Exact where the intensity is
+//   constant over the footprint; as the footprint grows it tends to the RMS intensity
+//   sqrt(E|z|^2), 1 / 0.886 of the mean intensity (Rayleigh).
 // - phasor: a locally plane wave z = A e^{i phi} is attenuated by the footprint's Gaussian
 //   by exactly exp(-s^2 / 2), s^2 the variance of the phase over the footprint. We measure
-//   that attenuation at the point, |z_f| / |z|, and return the profile averaged over
-//   phi + s Z, Z ~ N(0, 1) (blurredProfile: each harmonic k attenuated by exp(-k^2 s^2 / 2)).
+//   that attenuation at the point, |z_f| / |z|, and return the profile of the filtered
+//   phase arg z_f averaged over phi + s Z, Z ~ N(0, 1) (blurredProfile: harmonic k
+//   attenuated by exp(-k^2 s^2 / 2)). docs/NOISE.md measures it against footprint averages.
 // - phase: not filtered. A wrapped angle has no footprint average (averaging across the
 //   jump from pi to -pi gives angles that occur nowhere); filtering it is refused, and
 //   the phasor output with the saw profile (phi / pi, the same field) is its filtered twin.
@@ -43,16 +44,13 @@ float profileOf(float phi, PhasorProfile p);
 // E[profile(phi + s Z)], Z ~ N(0, 1): closed form by erf over the profile's jumps for
 // s <= 1, its Fourier series (harmonic k times exp(-k^2 s^2 / 2)) above. s = 0: profileOf.
 double blurredProfile(double phi, double s, PhasorProfile p);
-// E|nu + n| for n circular complex Gaussian with E|n|^2 = v (Rice distribution with
-// sigma^2 = v / 2 per component); nu >= 0, v >= 0.
-double riceMean(double nu, double v);
-
 // The unfiltered output of z.
 float outputOf(Phasor z, NoiseOutput o, PhasorProfile p);
-// The filtered output: z the unfiltered phasor at the point, zf the filtered one, removed
-// the variance the filter removed from z (real plus imaginary part). Phase is refused by
-// the parsers (filterable); given here it returns the unfiltered phase.
-float filteredOutputOf(Phasor z, Phasor zf, float removed, NoiseOutput o, PhasorProfile p);
+// The filtered value or phasor profile: z the unfiltered phasor at the point, zf the
+// filtered one. Phase is refused by the parsers (filterable); given here it returns the
+// unfiltered phase. Intensity needs more than z and zf: SurfaceGaborNoise and
+// GaborNoise3D::filteredIntensity; given here it returns |zf|.
+float filteredOutputOf(Phasor z, Phasor zf, NoiseOutput o, PhasorProfile p);
 
 // Mean and variance of each output of an unfiltered noise whose real and imaginary parts
 // each have variance sigma2 and are uncorrelated (E[Re Im] = 0 by the odd symmetry of the

@@ -7,6 +7,7 @@
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
 #include "noise/impulse_cache.h"
+#include "noise/intensity_filter.h"
 #include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
@@ -89,6 +90,38 @@ Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f)
   return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
 }
 
+void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b,
+                                   const PixelFilter& filter, lanes::SurfaceFrame& F, int32_t lo[3],
+                                   int32_t hi[3]) const {
+  F.pc[0] = s.p.x * L.invCell, F.pc[1] = s.p.y * L.invCell, F.pc[2] = s.p.z * L.invCell;
+  F.cell = L.cell, F.r = L.radius, F.r2 = L.radius * L.radius, F.invR = 1.0f / L.radius;
+  F.invR2 = 1.0f / F.r2;
+  const Vec3 frame[3] = {n, t, b};
+  for (int a = 0; a < 3; ++a) {
+    float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
+    dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
+  }
+  F.fixedCos = L.cosW0, F.fixedSin = L.sinW0;
+  F.piA2 = float(M_PI) * L.a * L.a;
+  F.window = L.window ? 1.0f : 0.0f;
+  F.filter = lanes::FloatFilter::from(filter);
+  // The cells the cylinder reaches: its extent along each axis is r (|n_i| + sqrt(1 - n_i^2)).
+  for (int axis = 0; axis < 3; ++axis) {
+    const float na = F.n[axis];
+    const float ext = (std::abs(na) + std::sqrt(std::max(0.0f, 1.0f - na * na))) * L.radius * L.invCell;
+    lo[axis] = int32_t(std::floor(F.pc[axis] - ext));
+    hi[axis] = int32_t(std::floor(F.pc[axis] + ext));
+  }
+}
+
+const detail::Neighbourhood& SurfaceGaborNoise::layerNeighbourhood(const Layer& L, const int32_t lo[3],
+                                                                   const int32_t hi[3]) const {
+  return detail::neighbourhood(L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u,
+                               [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
+                                 detail::generateCell(L, i, j, k, reserve);
+                               });
+}
+
 namespace {
 
 // Calls f with the orientation, filtering and output (lanes::TermOut) as compile-time
@@ -126,30 +159,11 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
     if (filter.killsAll()) continue;  // the layer averages to its mean, 0
     const bool filtered = !filter.nothing();
     lanes::SurfaceFrame F{};
-    F.pc[0] = s.p.x * L.invCell, F.pc[1] = s.p.y * L.invCell, F.pc[2] = s.p.z * L.invCell;
-    F.cell = L.cell, F.r = L.radius, F.r2 = L.radius * L.radius, F.invR = 1.0f / L.radius;
-    F.invR2 = 1.0f / F.r2;
-    const Vec3 frame[3] = {n, t, b};
-    for (int a = 0; a < 3; ++a) {
-      float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
-      dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
-    }
-    F.fixedCos = L.cosW0, F.fixedSin = L.sinW0;
-    F.piA2 = float(M_PI) * L.a * L.a;
-    F.window = L.window ? 1.0f : 0.0f;
-    F.filter = lanes::FloatFilter::from(filter);
-    // The cells the cylinder reaches: its extent along each axis is r (|n_i| + sqrt(1 - n_i^2)).
     int32_t lo[3], hi[3];
-    for (int axis = 0; axis < 3; ++axis) {
-      const float na = F.n[axis];
-      const float ext = (std::abs(na) + std::sqrt(std::max(0.0f, 1.0f - na * na))) * L.radius * L.invCell;
-      lo[axis] = int32_t(std::floor(F.pc[axis] - ext));
-      hi[axis] = int32_t(std::floor(F.pc[axis] + ext));
-    }
+    layerFrame(L, s, n, t, b, filter, F, lo, hi);
     Sum8 sv, sx, sy;
     if (evaluator == Evaluator::Cached) {
-      const detail::Neighbourhood& nb = detail::neighbourhood(
-          L.id, lo, hi, L.orient == lanes::kDir3 ? 8u : L.orient == lanes::kRandomW0 ? 7u : 5u, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) { detail::generateCell(L, i, j, k, reserve); });
+      const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls);
       sv.addAll(ls.val.data(), m);
@@ -232,6 +246,41 @@ Phasor SurfaceGaborNoise::evaluatePhasor(const SurfacePoint& s, const Footprint*
   const Jacobian2 J = jacobian(s, *f);
   z.re = evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermPhasor, e, &z.im).value;
   return z;
+}
+
+double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footprint& f, float sigma) const {
+  if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
+  Vec3 n, t, b;
+  tangentFrame(s, n, t, b);
+  std::vector<PlaneKernels> groups;
+  for (const Layer& L : layers_) {
+    lanes::SurfaceFrame F{};
+    int32_t lo[3], hi[3];
+    layerFrame(L, s, n, t, b, PixelFilter::identity(L.a), F, lo, hi);
+    detail::LaneScratch& ls = detail::threadLaneScratch();
+    // The cull and compaction of the value path; its accepted impulses stay in ls.dense.
+    const std::size_t m = detail::surfaceTerms(F, L.orient, false, lanes::kTermValue, layerNeighbourhood(L, lo, hi), ls);
+    PlaneKernels g;
+    g.a = L.a;
+    for (std::size_t i = 0; i < m; ++i) {
+      using LS = detail::LaneScratch;
+      const float h = ls.dense[LS::kA][i], u = ls.dense[LS::kB][i], v = ls.dense[LS::kC][i], d2 = ls.dense[LS::kD][i];
+      float cw, sw;
+      const float o1 = ls.dense[LS::kO1][i], o2 = ls.dense[LS::kO2][i], o3 = ls.dense[LS::kO3][i];
+      if (L.orient == lanes::kFixedW0) lanes::surfaceDirection<lanes::kFixedW0>(F, o1, o2, o3, cw, sw);
+      else if (L.orient == lanes::kRandomW0) lanes::surfaceDirection<lanes::kRandomW0>(F, o1, o2, o3, cw, sw);
+      else lanes::surfaceDirection<lanes::kDir3>(F, o1, o2, o3, cw, sw);
+      // The fast mode's window taken at the point (a product of windows is no Gaussian).
+      const float tt = 1.0f - d2 * F.invR2;
+      const float win = L.window ? tt * tt : 1.0f;
+      const double F0 = ls.dense[LS::kF0][i];
+      // Kernel of Eq. 6 centred at q: tangent offset q - p = (u, v), phase 0 there.
+      g.add(u, v, double(L.weight) * ls.dense[LS::kWK][i] * (1.0 - std::abs(h) * F.invR) * win, F0 * cw, F0 * sw, 0.0);
+    }
+    groups.push_back(std::move(g));
+  }
+  const Jacobian2 J = jacobian(s, f);
+  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma)));
 }
 
 namespace {

@@ -14,6 +14,9 @@
 #include "noise/vec3.h"
 
 namespace gabor {
+namespace detail {
+struct Neighbourhood;
+}
 
 // Where and how to evaluate: position, unit smooth normal, and the unit tangent t that
 // anisotropic kernels measure w0 from (towards b = n x t). For isotropic bands t only
@@ -58,6 +61,11 @@ class SurfaceGaborNoise {
   Phasor evaluatePhasor(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f,
                         Evaluator e = Evaluator::Cached) const;
 
+  // The intensity output filtered: sqrt of the footprint average of |z|^2, exact
+  // (noise/intensity_filter.h; quadratic in the kernels reaching the point). With a zero
+  // footprint, |z| (up to rounding).
+  double filteredIntensity(const SurfacePoint& s, const Footprint& f, float sigma) const;
+
   // Analytic variance (Eq. 9 with the projected density lambda, E[W^2] and
   // E[(1 - |h|/r)^2] = 1/3), of the unfiltered and of the filtered noise at a footprint.
   double variance() const { return variance_; }
@@ -89,6 +97,10 @@ class SurfaceGaborNoise {
   // termOut: lanes::TermOut; with kTermPhasor the imaginary part goes to *imag.
   SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut, Evaluator e,
                                 float* imag = nullptr) const;
+
+  void layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b, const PixelFilter& filter,
+                  lanes::SurfaceFrame& F, int32_t lo[3], int32_t hi[3]) const;
+  const detail::Neighbourhood& layerNeighbourhood(const Layer& L, const int32_t lo[3], const int32_t hi[3]) const;
 
   NoiseParams params_;
   std::vector<Layer> layers_;

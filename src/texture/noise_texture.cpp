@@ -94,23 +94,13 @@ float NoiseTexture::output(const ShadingPoint& sp) const {
   if (o == gabor::NoiseOutput::Value || !(surface_ || solid_)) return sample(sp, false, false).value;
   const Where w = where(sp);
   const bool filter = w.sigma > 0.0f && gabor::filterable(o);
+  if (filter && o == gabor::NoiseOutput::Intensity)
+    return float(surface_ ? surface_->filteredIntensity(w.q, w.fp, w.sigma) : solid_->filteredIntensity(w.q, w.fp, w.sigma));
   const gabor::Phasor z = surface_ ? surface_->evaluatePhasor(w.q) : solid_->evaluatePhasor(w.q.p);
   if (!filter) return gabor::outputOf(z, o, prof);
   const gabor::Phasor zf = surface_ ? surface_->evaluatePhasor(w.q, &w.fp, w.sigma)
                                     : solid_->evaluatePhasorFiltered(w.q, w.fp, w.sigma);
-  float removed = 0.0f;
-  if (o == gabor::NoiseOutput::Intensity) {
-    // Removed from the real part, analytic; the imaginary part loses the same (phasor.h).
-    double filtered, unfiltered = referenceVariance_;
-    if (surface_) {
-      filtered = surface_->filteredVariance(w.q, w.fp, w.sigma);
-    } else {
-      if (!solidIsotropic_) unfiltered = solid_->sliceVariance(w.q, {}, 0.0f);
-      filtered = solid_->sliceVariance(w.q, w.fp, w.sigma);
-    }
-    removed = float(2.0 * std::max(0.0, unfiltered - filtered));
-  }
-  return gabor::filteredOutputOf(z, zf, removed, o, prof);
+  return gabor::filteredOutputOf(z, zf, o, prof);
 }
 
 NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool wantGradient) const {

@@ -108,8 +108,9 @@ class NoiseTexture {
   // The spec's output (gabor::NoiseOutput, noise/phasor.h) at the hit: the value (as
   // sample()), or for Gabor noise the phase, intensity or phasor profile of the sum of
   // complex kernels, filtered as phasor.h defines (the phase is never filtered: the
-  // constructor refuses a filtered phase). Costs two phasor evaluations when filtering
-  // (unfiltered and filtered: the phasor's attenuation is their ratio).
+  // constructor refuses a filtered phase). A filtered phasor profile costs two phasor
+  // evaluations (unfiltered and filtered: the attenuation is their ratio); a filtered
+  // intensity a sum over pairs of the kernels reaching the point (intensity_filter.h).
   float output(const ShadingPoint& sp) const;
 
   double variance() const;  // unfiltered, analytic (of the value)

@@ -10,6 +10,7 @@ gt_add_test_suite(gt_noise_tests
   perlin_noise_test.cpp
   sparse_convolution_noise_test.cpp
   wavelet_noise_test.cpp
+  phasor_test.cpp
 )
 target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 
