@@ -13,6 +13,7 @@
 #include "config/noise_json.h"
 #include "imageio/image.h"
 #include "noise/gabor_noise2d.h"
+#include "noise/phasor.h"
 #include "noise/spectrum.h"
 
 namespace {
@@ -268,4 +269,46 @@ TEST(NoiseCommand, PngOutputWritesOnlyThePng) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"p.png"});
   EXPECT_EQ(gt::io::readImage(dir.file("p.png")).width, 32);
+}
+
+// --signal / --profile (or "output" / "profile" in the spec): the EXR holds the output
+// itself, computed from the same complex sum as GaborNoise2D::evaluatePhasor; the PNG
+// maps phase (-pi, pi] and phasor profiles [-1, 1] onto [0, 1].
+TEST(NoiseCommand, PhasorOutputsWriteTheOutputItself) {
+  gt::test::ScratchDir dir;
+  gabor::NoiseParams params;
+  const gabor::GaborNoise2D noise(params);
+  struct Case {
+    const char* flags;
+    gabor::NoiseOutput out;
+    gabor::PhasorProfile prof;
+  };
+  for (const Case& c : {Case{"--signal phase", gabor::NoiseOutput::Phase, gabor::PhasorProfile::Sine},
+                        Case{"--signal intensity", gabor::NoiseOutput::Intensity, gabor::PhasorProfile::Sine},
+                        Case{"--signal phasor --profile square", gabor::NoiseOutput::Phasor, gabor::PhasorProfile::Square}}) {
+    SCOPED_TRACE(c.flags);
+    const Result r = gabortrace(dir, std::string(c.flags) + " --size 64 --origin 10,20 -o '" + dir.file("o.exr") + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find(std::string("(") + gabor::toString(c.out) + ")"), std::string::npos) << r.out;
+    const gt::io::Image exr = gt::io::readImage(dir.file("o.exr")), png = gt::io::readImage(dir.file("o.png"));
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const float v = exr.pixels[j * 64 + i];
+        const float expect = gabor::outputOf(noise.evaluatePhasor(float(10 + i + 0.5), float(20 + j + 0.5)), c.out, c.prof);
+        ASSERT_NEAR(v, expect, 1e-5f * (1.0f + std::abs(expect))) << i << "," << j;
+        if (c.out == gabor::NoiseOutput::Phase) {
+          ASSERT_NEAR(png.pixels[j * 64 + i], v / (2 * M_PI) + 0.5, 0.5 / 255 + 1e-4);
+        } else if (c.out == gabor::NoiseOutput::Phasor) {
+          ASSERT_TRUE(v == -1.0f || v == 1.0f || v == 0.0f) << v;
+          ASSERT_NEAR(png.pixels[j * 64 + i], 0.5 + 0.5 * v, 0.5 / 255 + 1e-4);
+        }
+      }
+  }
+  const Result bad = gabortrace(dir, "--profile saw -o '" + dir.file("bad.exr") + "'");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("--profile"), std::string::npos) << bad.err;
+  const Result unknown = gabortrace(dir, "--signal imaginary -o '" + dir.file("bad.exr") + "'");
+  EXPECT_NE(unknown.code, 0);
+  EXPECT_NE(unknown.err.find("--signal"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(std::ifstream(dir.file("bad.exr")).good());
 }

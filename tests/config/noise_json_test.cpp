@@ -38,7 +38,8 @@ bool same(const gabor::NoiseParams& a, const gabor::NoiseParams& b) {
   for (std::size_t i = 0; i < a.layers.size(); ++i)
     if (!sameLayer(a.layers[i], b.layers[i])) return false;
   return a.mode == b.mode && a.seed == b.seed && a.period == b.period && a.tileSize == b.tileSize &&
-         a.cutoff == b.cutoff && a.window == b.window && a.stratified == b.stratified;
+         a.cutoff == b.cutoff && a.window == b.window && a.stratified == b.stratified && a.output == b.output &&
+         a.profile == b.profile;
 }
 
 class TempFile {
@@ -249,4 +250,23 @@ TEST(NoiseJsonFile, GoodFileLoads) {
   EXPECT_EQ(p.mode, gabor::EvalMode::Fast);
   EXPECT_EQ(p.seed, 7u);
   EXPECT_EQ(p.layers[0].a, 0.02f);
+}
+
+// Phasor outputs (noise/phasor.h): parsed, round-tripped, and refused where meaningless.
+TEST(NoiseJson, OutputsAndProfiles) {
+  const gabor::NoiseParams p = gt::config::parseNoiseSpec(json::parse(R"({"output": "phasor", "profile": "saw"})"));
+  EXPECT_EQ(p.output, gabor::NoiseOutput::Phasor);
+  EXPECT_EQ(p.profile, gabor::PhasorProfile::Saw);
+  EXPECT_TRUE(same(gt::config::parseNoiseSpec(gt::config::toJson(p)), p));
+  for (const char* o : {"value", "phase", "intensity"}) {
+    const gabor::NoiseParams q = gt::config::parseNoiseSpec(json{{"output", o}});
+    EXPECT_EQ(gabor::toString(q.output), std::string(o));
+    EXPECT_TRUE(same(gt::config::parseNoiseSpec(gt::config::toJson(q)), q));
+  }
+  EXPECT_FALSE(gt::config::toJson(gabor::NoiseParams{}).contains("output"));  // the default stays implicit
+  expectError(R"({"output": "real"})", "/output", "must be \"value\", \"phase\", \"intensity\" or \"phasor\"");
+  expectError(R"({"output": 1})", "/output", "must be");
+  expectError(R"({"output": "phasor", "profile": "triangle"})", "/profile", "\"sine\", \"square\" or \"saw\"");
+  expectError(R"({"profile": "square"})", "/profile", "only for \"output\": \"phasor\"");
+  expectError(R"({"output": "phase", "profile": "square"})", "/profile", "only for");
 }

@@ -144,3 +144,57 @@ def test_bad_input_is_a_value_error_with_the_cli_message(tmp_path):
         gabortrace.render(str(tmp_path / "missing.json"))
     with pytest.raises(ValueError):
         gabortrace.render(os.path.join(SRC, "scenes", "granite.json"), spp=0)
+
+
+def test_phasor_outputs_equal_the_cli_images(tmp_path):
+    # The phase and a phasor profile over 2D points are the CLI's `--signal` images: both
+    # take the same batch path (GaborNoise2D::evaluatePhasor). The phase is an angle in
+    # (-pi, pi], so the tolerance (float summation order, 1e-5 sigma on each part) is
+    # stated in radians where |z| is not tiny; near z = 0 the angle is ill-conditioned.
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps(ANISO))
+    j, i = np.mgrid[0:32, 0:48]
+    pts = np.stack([10 + (i + 0.5) * 2, -5 + (j + 0.5) * 2], axis=-1).reshape(-1, 2)
+    sigma = np.sqrt(gabortrace.Noise(ANISO).variance("2d"))
+    intensity = gabortrace.Noise(dict(ANISO, output="intensity")).evaluate(pts).reshape(32, 48)
+    for output, profile in [("phase", None), ("phasor", "square"), ("intensity", None)]:
+        args = ["--signal", output] + (["--profile", profile] if profile else [])
+        out = tmp_path / f"{output}.exr"
+        subprocess.run([BIN, "noise", "--spec", str(spec), "--size", "48x32", "--scale", "2",
+                        "--origin", "10,-5", "-o", str(out), "--quiet"] + args, check=True)
+        img = read_exr(str(out))[..., 0]
+        spec_json = dict(ANISO, output=output, **({"profile": profile} if profile else {}))
+        values = gabortrace.Noise(spec_json).evaluate(pts).reshape(32, 48)
+        strong = intensity > 0.05 * sigma  # the angle is well defined there
+        if output == "phase":
+            diff = np.angle(np.exp(1j * (values - img)))  # wrapped difference
+            assert np.all(np.abs(values) <= np.pi + 1e-6)
+            assert np.max(np.abs(diff[strong])) <= 1e-5 / 0.05
+        elif output == "phasor":  # a square wave: +-1, equal away from its jumps
+            assert set(np.unique(values)) <= {-1.0, 0.0, 1.0}
+            assert np.mean(values[strong] == img[strong]) > 0.999
+        else:
+            assert np.max(np.abs(values - img)) <= 1e-5 * sigma
+            assert np.all(values >= 0)
+
+
+def test_phasor_outputs_refuse_what_is_not_defined():
+    # Gradients exist for the value only; the phase cannot be filtered (a wrapped angle has
+    # no footprint average): both are ValueErrors naming why, never a crash.
+    pts = np.zeros((4, 3))
+    normals = np.tile([0.0, 0.0, 1.0], (4, 1))
+    with pytest.raises(ValueError, match="value output only"):
+        gabortrace.Noise(dict(ANISO, output="phasor")).evaluate(np.zeros((4, 2)), gradient=True)
+    phase = gabortrace.Noise({"noise": dict(ANISO, output="phase"), "domain": "surface", "filter": False})
+    with pytest.raises(ValueError, match="phase"):
+        phase.evaluate(pts, normals=normals, dpdx=np.ones((4, 3)), dpdy=np.ones((4, 3)))
+    with pytest.raises(ValueError, match="/profile"):
+        gabortrace.Noise(dict(ANISO, output="value", profile="saw"))
+    # A filtered intensity on a surface is defined: it shrinks towards the RMS intensity.
+    inten = gabortrace.Noise({"noise": dict(ANISO, output="intensity"), "domain": "surface"})
+    rng = np.random.default_rng(5)
+    p = np.column_stack([rng.uniform(0, 3000, 2000), rng.uniform(0, 3000, 2000), np.zeros(2000)])
+    n = np.tile([0.0, 0.0, 1.0], (2000, 1))
+    raw = inten.evaluate(p, normals=n)
+    wide = inten.evaluate(p, normals=n, dpdx=np.tile([40.0, 0, 0], (2000, 1)), dpdy=np.tile([0, 40.0, 0], (2000, 1)))
+    assert np.all(np.isfinite(wide)) and wide.var() < 0.5 * raw.var()

@@ -200,6 +200,80 @@ TEST(TextureJson, ParsesAndNamesBadFields) {
   EXPECT_EQ(pointerOf(R"({"noise": {}, "filter_width": -1})"), "/textures/t/filter_width");
 }
 
+// Phasor outputs in slots: a filtered phase is refused (pointer and the way out), as are
+// bumps of non-value outputs and a range where the output fills the map exactly.
+TEST(TextureJson, PhasorOutputsAndWhatTheyRefuse) {
+  using gt::config::ConfigError;
+  using gt::config::parseTextureSlot;
+  auto error = [](const char* text) {
+    try {
+      parseTextureSlot(nlohmann::json::parse(text), "/textures/t");
+    } catch (const ConfigError& e) {
+      return std::make_pair(e.pointer(), std::string(e.what()));
+    }
+    return std::make_pair(std::string("no error"), std::string());
+  };
+  const auto phase = error(R"({"noise": {"output": "phase"}})");
+  EXPECT_EQ(phase.first, "/textures/t/noise/output");
+  EXPECT_NE(phase.second.find("\"filter\": false"), std::string::npos) << phase.second;
+  EXPECT_NE(phase.second.find("\"profile\": \"saw\""), std::string::npos) << phase.second;
+  EXPECT_EQ(error(R"({"noise": {"output": "phase"}, "filter": false})").first, "no error");
+  EXPECT_EQ(error(R"({"noise": {"output": "phasor"}, "bump": 0.1})").first, "/textures/t/bump");
+  EXPECT_EQ(error(R"({"noise": {"output": "phasor"}, "range": 2})").first, "/textures/t/range");
+  EXPECT_EQ(error(R"({"noise": {"output": "intensity"}, "range": 2})").first, "no error");
+  EXPECT_EQ(error(R"({"noise": {"type": "perlin", "output": "phase"}})").first, "/textures/t/noise/output");
+  // The library refuses the same without the parser.
+  NoiseTextureDesc d;
+  d.noise.output = gabor::NoiseOutput::Phase;
+  EXPECT_THROW(NoiseTexture{d}, gabor::ParamError);
+  d.filter = false;
+  EXPECT_NO_THROW(NoiseTexture{d});
+}
+
+// The slot maps each output onto the colour map: phase (-pi, pi] -> [0, 1), a phasor
+// profile [-1, 1] -> [0, 1], intensity [0, range sigma] -> [0, 1]. A black-to-white map
+// therefore shows the outputs themselves; the square profile gives only black and white
+// (and the 0 of sign(0)), unfiltered.
+TEST(ProceduralTexture, OutputsLandOnTheMap) {
+  TiltedPlane cam;
+  auto texture = [](gabor::NoiseOutput o, gabor::PhasorProfile p, bool filter) {
+    ProceduralTextureDesc d;
+    d.noise.noise.layers[0].band = gabor::Band::isotropic(60.0f);
+    d.noise.noise.layers[0].a = 45.0f;
+    d.noise.noise.output = o;
+    d.noise.noise.profile = p;
+    d.noise.filter = filter;
+    d.stops = {{0.0f, {0, 0, 0}}, {1.0f, {1, 1, 1}}};
+    return ProceduralTexture(d);
+  };
+  const ProceduralTexture square = texture(gabor::NoiseOutput::Phasor, gabor::PhasorProfile::Square, false);
+  const ProceduralTexture phase = texture(gabor::NoiseOutput::Phase, gabor::PhasorProfile::Sine, false);
+  const ProceduralTexture squareF = texture(gabor::NoiseOutput::Phasor, gabor::PhasorProfile::Square, true);
+  int extreme = 0, total = 0, greyFar = 0, far = 0;
+  for (int j = 0; j < cam.size; ++j)
+    for (int i = 0; i < cam.size; ++i) {
+      Vec3 p;
+      if (!cam.hit(i + 0.5f, j + 0.5f, p)) continue;
+      const ShadingPoint s = cam.point(i + 0.5f, j + 0.5f);
+      const float v = square.color(s).r;
+      extreme += v == 0.0f || v == 1.0f || v == 0.5f;
+      ++total;
+      // Phase: t = phi / (2 pi) + 0.5 with the unfiltered phasor's phase.
+      const float t = phase.color(s).r;
+      EXPECT_GE(t, 0.0f);
+      EXPECT_LE(t, 1.0f);
+      // Where the footprint's std (0.5 px) spans half a period or more (F0 = 60), a plane
+      // wave is damped by exp(-2 pi^2 / 4) < 1e-2: the filtered square fades to the middle.
+      if (0.5f * std::max(gabor::length(s.dpdx), gabor::length(s.dpdy)) > 0.5f / 60.0f) {
+        ++far;
+        greyFar += std::abs(squareF.color(s).r - 0.5f) < 0.25f;
+      }
+    }
+  EXPECT_EQ(extreme, total);
+  ASSERT_GT(far, 0);
+  EXPECT_GT(greyFar, 0.8 * far) << greyFar << " of " << far;
+}
+
 // Rest space reads the undeformed surface only: moving the world and object fields (the
 // surface deforming) leaves the value unchanged, and a rest-space texture given rest
 // fields equal to another point's object fields matches the object-space texture there.
