@@ -24,6 +24,7 @@ render default --res 256x192
 render marble scenes/marble.json --res 256x192
 render granite scenes/granite.json --res 256x192
 render wood scenes/wood.json --res 256x192
+render phasor scenes/phasor.json --res 256x192
 
 # The design page with a two-layer noise (docs/images/design_spec.json).
 /usr/bin/python3 scripts/design_screenshot.py "$bin" docs/images/design_spec.json "$tmp/design_full.png"
