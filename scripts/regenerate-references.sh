@@ -17,7 +17,7 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 only="${1:-all}"
-build="${2:-$root/build}"
+build="$(cd "${2:-$root/build}" && pwd)"  # absolute: the test runs from inside it
 tests="$build/tests/render/gt_render_tests"
 if [[ ! -x "$tests" || ! -x "$build/src/app/gabortrace" ]]; then
   echo "error: $tests or $build/src/app/gabortrace not found (build first: scripts/build.sh)" >&2

@@ -320,8 +320,12 @@ TEST(GltfMaterials, MaterialTilesFileShowsEachFeature) {
   // COLOR_0: the albedo AOV near the bottom-left corner (red) is red, near the
   // bottom-right (green) green.
   for (const Sample& p : tile[4]) {
-    if (p.u < 0.12f && p.v > 0.88f) EXPECT_GT(p.albedoR, 3.0f * p.albedoG) << p.u << "," << p.v;
-    if (p.u > 0.88f && p.v > 0.88f) EXPECT_GT(p.albedoG, 3.0f * p.albedoR) << p.u << "," << p.v;
+    if (p.u < 0.12f && p.v > 0.88f) {
+      EXPECT_GT(p.albedoR, 3.0f * p.albedoG) << p.u << "," << p.v;
+    }
+    if (p.u > 0.88f && p.v > 0.88f) {
+      EXPECT_GT(p.albedoG, 3.0f * p.albedoR) << p.u << "," << p.v;
+    }
   }
 }
 
