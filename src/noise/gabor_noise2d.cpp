@@ -454,37 +454,11 @@ Phasor GaborNoise2D::evaluatePhasor(float x, float y) const {
 
 namespace {
 
-// Batch phasors: the value path's cull, then complex terms.
-void evaluatePhasorBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n,
-                         Phasor* out) {
-  std::vector<Neighbourhood> hoods(layers.size());
-  std::vector<LayerFrame> frames;
-  frames.reserve(layers.size());
-  for (const Layer2D& L : layers) frames.emplace_back(L);
-  Compact c;
-  for (std::size_t p = 0; p < n; ++p) {
-    Phasor z;
-    for (std::size_t k = 0; k < layers.size(); ++k) {
-      const Layer2D& L = layers[k];
-      const LayerFrame& F = frames[k];
-      int32_t ci, cj;
-      float lx, ly;
-      cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
-      Neighbourhood& h = hoods[k];
-      if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
-      const std::size_t m = cull(h, F, lx, ly, c);
-      kernelTermsPhasor(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data(), c.gx.data());
-      Sum8 sre, sim;
-      sre.addAll(c.term.data(), m);
-      sim.addAll(c.gx.data(), m);
-      z.re += L.weight * sre.total();
-      z.im += L.weight * sim.total();
-    }
-    out[p] = z;
-  }
-}
+// What a batch computes: the value, the value and gradient, or the phasor (its imaginary
+// part carried in ValueGrad2::dx).
+enum class Batch { Value, Grad, Phasor };
 
-template <bool kGrad, class Out>
+template <Batch kWhat, class Out>
 void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, Out&& out) {
   std::vector<Neighbourhood> hoods(layers.size());
   std::vector<LayerFrame> frames;
@@ -502,7 +476,13 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
       Neighbourhood& h = hoods[k];
       if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
       Sum8 sv, sx, sy;
-      if constexpr (kGrad) {
+      if constexpr (kWhat == Batch::Phasor) {  // the value path's cull, then complex terms
+        const std::size_t m = cull(h, F, lx, ly, c);
+        kernelTermsPhasor(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data(), c.gx.data());
+        sv.addAll(c.term.data(), m);
+        sx.addAll(c.gx.data(), m);
+        r.dx += L.weight * sx.total();
+      } else if constexpr (kWhat == Batch::Grad) {
         const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
         kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
                         c.term.data(), c.gx.data(), c.gy.data());
@@ -639,15 +619,16 @@ void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, f
 }
 
 void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::size_t n) const {
-  evaluateBatch<false>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
+  evaluateBatch<Batch::Value>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
 }
 
 void GaborNoise2D::evaluatePhasor(const float* xs, const float* ys, Phasor* out, std::size_t n) const {
-  evaluatePhasorBatch(layers_, xs, ys, n, out);
+  evaluateBatch<Batch::Phasor>(layers_, xs, ys, n,
+                               [out](std::size_t p, const ValueGrad2& r) { out[p] = Phasor{r.value, r.dx}; });
 }
 
 void GaborNoise2D::evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const {
-  evaluateBatch<true>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r; });
+  evaluateBatch<Batch::Grad>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r; });
 }
 
 }  // namespace gabor
