@@ -6,16 +6,25 @@
 #include <cstdint>
 #include <cstring>
 
+// Always inlined: the vector loops (kernel_loops.cpp) only vectorise when these are, and
+// GCC stops inlining them on its own once a dispatcher holds many loop instantiations
+// (the phasor outputs' 18 surface loops per ISA clone did: the calls went scalar).
+#if defined(__GNUC__)
+#define GT_FASTMATH_INLINE inline __attribute__((always_inline))
+#else
+#define GT_FASTMATH_INLINE inline
+#endif
+
 namespace gabor::fastmath {
 
 // Rounds to the nearest integer for |x| < 2^22 by the 1.5 * 2^23 trick.
-inline float roundNearest(float x) {
+GT_FASTMATH_INLINE float roundNearest(float x) {
   constexpr float kMagic = 12582912.0f;  // 1.5 * 2^23
   return (x + kMagic) - kMagic;
 }
 
 // exp(x) for x <= 0; relative error ~2e-7, flushes to 0 below -87.
-inline float expNonPositive(float x) {
+GT_FASTMATH_INLINE float expNonPositive(float x) {
   x = x < -87.0f ? -87.0f : x;
   const float n = roundNearest(x * 1.44269504088896341f);  // x / ln 2
   // Cody-Waite reduction: ln 2 split so n * hi is exact and f keeps full precision.
@@ -37,7 +46,7 @@ inline float expNonPositive(float x) {
 }
 
 // cos and sin of an angle in radians, |angle| < 2^15 * 2 pi; absolute error ~2e-7.
-inline void sinCos(float angle, float& s, float& c) {
+GT_FASTMATH_INLINE void sinCos(float angle, float& s, float& c) {
   constexpr float kInvTwoPi = 0.159154943091895336f;
   constexpr float kPi = 3.14159265358979324f;
   constexpr float kHalfPi = 1.57079632679489662f;
@@ -69,7 +78,7 @@ inline void sinCos(float angle, float& s, float& c) {
   c = pc * cosSign;
 }
 
-inline float cos(float angle) {
+GT_FASTMATH_INLINE float cos(float angle) {
   float s, c;
   sinCos(angle, s, c);
   return c;

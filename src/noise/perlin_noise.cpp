@@ -52,7 +52,7 @@ struct VG {
 };
 template <bool kGrad>
 inline VG lerp(float t, float dt, int axis, const VG& a, const VG& b) {
-  VG r;
+  VG r{};  // g stays 0 without kGrad (copying it uninitialised warned)
   r.v = a.v + t * (b.v - a.v);
   if (kGrad) {
     for (int k = 0; k < 3; ++k) r.g[k] = a.g[k] + t * (b.g[k] - a.g[k]);
