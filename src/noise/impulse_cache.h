@@ -37,8 +37,9 @@ struct CellSink {
 };
 
 // A cell's impulses: field k (from kUx) of impulse m at data[(k - kUx) * stride + m].
-// stride is count rounded up to kChunk, so copies move whole 16-float chunks.
+// stride is count rounded up to kChunk: generation writes whole 16-lane blocks.
 constexpr std::size_t kChunk = 16;
+constexpr std::size_t kCopy = 4;  // neighbourhoods copy cells in groups of this many floats
 struct CellImpulses {
   const float* data;
   std::size_t count, stride;
@@ -140,17 +141,19 @@ const Neighbourhood& neighbourhood(uint64_t id, const int32_t lo[3], const int32
         const std::size_t n0 = h.n, n1 = n0 + c.count;
         if (h.f[0].size() < n1 + Neighbourhood::kPad)
           for (auto& v : h.f) v.resize(2 * (n1 + Neighbourhood::kPad), 0.0f);
-        // Whole chunks: the tail past n1 is overwritten by the next cell or is padding.
+        // Groups of kCopy floats (one SSE move): the tail past n1 is overwritten by the next
+        // cell or is padding. (Whole 16-float chunks stored 4x what fine layers' cells of
+        // ~4 impulses hold: the rebuilds' main cost.)
         const float cell[3] = {float(i), float(j), float(k)};
         for (unsigned a = 0; a < 3; ++a) {
           float* dst = h.f[kCi + a].data() + n0;
-          for (std::size_t m = 0; m < c.count; m += kChunk)
-            for (std::size_t q = 0; q < kChunk; ++q) dst[m + q] = cell[a];
+          for (std::size_t m = 0; m < c.count; m += kCopy)
+            for (std::size_t q = 0; q < kCopy; ++q) dst[m + q] = cell[a];
         }
         for (unsigned fld = 0; fld < fields; ++fld) {
           const float* src = c.data + fld * c.stride;
           float* dst = h.f[kUx + fld].data() + n0;
-          for (std::size_t m = 0; m < c.count; m += kChunk) std::memcpy(dst + m, src + m, kChunk * sizeof(float));
+          for (std::size_t m = 0; m < c.count; m += kCopy) std::memcpy(dst + m, src + m, kCopy * sizeof(float));
         }
         h.n = n1;
       }
