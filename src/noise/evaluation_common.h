@@ -49,6 +49,20 @@ inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
   b = cross(n, t);
 }
 
+// Copies the tangent frame into a lane frame (lanes::SurfaceFrame or SolidFrame).
+template <class Frame>
+inline void setPlane(Frame& F, Vec3 n, Vec3 t, Vec3 b) {
+  const Vec3 frame[3] = {n, t, b};
+  float* dst[3] = {F.n, F.t, F.b};
+  for (int a = 0; a < 3; ++a) dst[a][0] = frame[a].x, dst[a][1] = frame[a].y, dst[a][2] = frame[a].z;
+}
+
+// A footprint that filters nothing: zero Jacobian (a camera ray without differentials)
+// or a zero filter width.
+inline bool noFiltering(const Jacobian2& J, float sigma) {
+  return (J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f);
+}
+
 // The generator of 3D cell (i, j, k) of a layer (surface or solid), positioned after its
 // impulse count: Sec. 4's per-cell seeding, Poisson count (classic) or fixed (fast).
 template <class L>

@@ -139,14 +139,6 @@ lanes::SolidFrame GaborNoise3D::layerFrame(const Layer& L, Vec3 p) const {
   return F;
 }
 
-void GaborNoise3D::setPlane(lanes::SolidFrame& F, Vec3 n, Vec3 t, Vec3 b) {
-  const Vec3 frame[3] = {n, t, b};
-  for (int a = 0; a < 3; ++a) {
-    float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
-    dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
-  }
-}
-
 const detail::Neighbourhood& GaborNoise3D::layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const {
   const int32_t lo[3] = {ci - 1, cj - 1, ck - 1}, hi[3] = {ci + 1, cj + 1, ck + 1};
   return detail::neighbourhood(L.id, lo, hi, detail::kCellFields, [&](int32_t i, int32_t j, int32_t k, auto&& reserve) {
@@ -161,7 +153,7 @@ double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f
   std::vector<PlaneKernels> groups;
   for (const Layer& L : layers_) {
     lanes::SolidFrame F = layerFrame(L, s.p);
-    setPlane(F, n, t, b);
+    detail::setPlane(F, n, t, b);
     const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
     detail::LaneScratch& ls = detail::threadLaneScratch();
     // The value path's cull; its accepted impulses stay in ls.dense.
@@ -212,7 +204,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
       const PixelFilter filter(L.a, *J, sigma);
       if (filter.killsAll()) continue;
       F.filter = lanes::FloatFilter::from(filter);
-      setPlane(F, n, t, b);
+      detail::setPlane(F, n, t, b);
     }
     const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
     Sum8 sv, sx, sy, sz;
@@ -273,7 +265,7 @@ float GaborNoise3D::evaluateGrad(Vec3 p, Vec3& gradient, Evaluator e) const {
 float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluate(s.p, e);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
-  if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluate(s.p, e);
+  if (detail::noFiltering(J, sigma)) return evaluate(s.p, e);
   return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, &s, &J, sigma, e);
 }
 
@@ -286,7 +278,7 @@ Phasor GaborNoise3D::evaluatePhasor(Vec3 p, Evaluator e) const {
 Phasor GaborNoise3D::evaluatePhasorFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluatePhasor(s.p, e);
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
-  if ((J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f)) return evaluatePhasor(s.p, e);
+  if (detail::noFiltering(J, sigma)) return evaluatePhasor(s.p, e);
   Phasor z;
   z.re = evaluateImpl<lanes::kSolidSlicePhasor>(s.p, nullptr, &s, &J, sigma, e, &z.im);
   return z;

@@ -73,7 +73,6 @@ class GaborNoise3D {
                      float* imag = nullptr) const;
 
   lanes::SolidFrame layerFrame(const Layer& L, Vec3 p) const;
-  static void setPlane(lanes::SolidFrame& F, Vec3 n, Vec3 t, Vec3 b);
   const detail::Neighbourhood& layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const;
 
   NoiseParams params_;

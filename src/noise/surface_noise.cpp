@@ -18,6 +18,8 @@ namespace {
 
 using detail::layerOffset;
 using detail::Sum8;
+using detail::noFiltering;
+using detail::setPlane;
 using detail::tangentFrame;
 
 constexpr float kTwoPi = 6.28318530717958648f;
@@ -96,11 +98,7 @@ void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n
   F.pc[0] = s.p.x * L.invCell, F.pc[1] = s.p.y * L.invCell, F.pc[2] = s.p.z * L.invCell;
   F.cell = L.cell, F.r = L.radius, F.r2 = L.radius * L.radius, F.invR = 1.0f / L.radius;
   F.invR2 = 1.0f / F.r2;
-  const Vec3 frame[3] = {n, t, b};
-  for (int a = 0; a < 3; ++a) {
-    float* dst = a == 0 ? F.n : a == 1 ? F.t : F.b;
-    dst[0] = frame[a].x, dst[1] = frame[a].y, dst[2] = frame[a].z;
-  }
+  setPlane(F, n, t, b);
   F.fixedCos = L.cosW0, F.fixedSin = L.sinW0;
   F.piA2 = float(M_PI) * L.a * L.a;
   F.window = L.window ? 1.0f : 0.0f;
@@ -217,13 +215,6 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
 float SurfaceGaborNoise::evaluate(const SurfacePoint& s, Evaluator e) const {
   return evaluateImpl(s, nullptr, 0.0f, lanes::kTermValue, e).value;
 }
-
-namespace {
-// No footprint (or no filter width): nothing to filter, evaluate the kernels as they are.
-bool noFiltering(const Jacobian2& J, float sigma) {
-  return (J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0) || !(sigma > 0.0f);
-}
-}  // namespace
 
 float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   const Jacobian2 J = jacobian(s, f);

@@ -190,7 +190,10 @@ def test_phasor_outputs_refuse_what_is_not_defined():
         phase.evaluate(pts, normals=normals, dpdx=np.ones((4, 3)), dpdy=np.ones((4, 3)))
     with pytest.raises(ValueError, match="/profile"):
         gabortrace.Noise(dict(ANISO, output="value", profile="saw"))
-    # A filtered intensity on a surface is defined: it shrinks towards the RMS intensity.
+    # A filtered intensity on a surface is defined and averages the intensity's variation
+    # away: at 40 units per pixel (footprint sigma 20 units, about the kernel radius) its
+    # variance measured 0.10 of the unfiltered one over 5 seeds (0.098-0.103); unfiltered
+    # it would be 1, so the bound 0.5 only fails if the footprint is not used.
     inten = gabortrace.Noise({"noise": dict(ANISO, output="intensity"), "domain": "surface"})
     rng = np.random.default_rng(5)
     p = np.column_stack([rng.uniform(0, 3000, 2000), rng.uniform(0, 3000, 2000), np.zeros(2000)])
