@@ -1,6 +1,7 @@
 #include "noise/impulse_cache.h"
 
 #include <atomic>
+#include <cstring>
 
 namespace gabor::detail {
 
@@ -11,20 +12,22 @@ uint64_t newLayerId() {
 
 CellCache::CellCache() : table_(kSlots), arena_(kArenaFloats) {}
 
-CellImpulses CellCache::allocate(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n) {
+CellImpulses CellCache::store(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n) {
   const std::size_t stride = strideOf(n), need = stride * kCellFields;
-  if (need > kArenaFloats / 16) {
-    // A cell this dense (thousands of impulses) is not cached: it would crowd out the rest.
-    overflow_.resize(need);
-    return {overflow_.data(), n, stride};
-  }
+  // A cell this dense (thousands of impulses) is not cached, it would crowd out the rest:
+  // its records stay in scratch until the next miss.
+  if (need > kArenaFloats / 16) return {scratch_.data(), n, chunkStride(n)};
   if (used_ + need > kArenaFloats) {  // full: forget everything at once (O(1))
     ++epoch_;
     used_ = 0;
   }
   e = Entry{id, i, j, k, epoch_, uint32_t(used_), uint32_t(n)};
+  float* dst = arena_.data() + used_;
+  const std::size_t from = chunkStride(n);
+  for (unsigned f = 0; f < kCellFields; ++f)
+    std::memcpy(dst + f * stride, scratch_.data() + f * from, stride * sizeof(float));
   used_ += need;
-  return {arena_.data() + e.begin, n, stride};
+  return {dst, n, stride};
 }
 
 CellCache& threadCellCache() {
@@ -32,16 +35,27 @@ CellCache& threadCellCache() {
   return cache;
 }
 
-Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3]) {
-  // 64 layers x 4 ways: a layer's boxes map to 4 slots by a hash of the box, so a tile's
-  // coherent camera hits keep their box while bounce hits take the others, and a layer
-  // rewrites the same few slots (warm in cache) rather than 256 cold ones. Each slot grows
-  // to the largest box it held (a few hundred impulses); a collision costs a rebuild.
-  thread_local Neighbourhood slots[256];
-  uint64_t h = uint64_t(uint32_t(lo[0])) * 0xC2B2AE3D27D4EB4Full;
-  h ^= uint64_t(uint32_t(lo[1])) * 0x165667B19E3779F9ull;
-  h ^= uint64_t(uint32_t(lo[2])) * 0x27D4EB2F165667C5ull;
-  return slots[((id & 63u) << 2) | ((h >> 40) & 3u)];
+Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3]) {
+  // 64 layer groups x kWays: each slot grows to the largest box it held (a few hundred
+  // impulses), so a layer's set stays small and warm in cache.
+  constexpr unsigned kWays = 8;
+  thread_local Neighbourhood slots[64 * kWays];
+  thread_local uint64_t clock = 0;
+  Neighbourhood* set = slots + (id & 63u) * kWays;
+  Neighbourhood* victim = set;
+  ++clock;
+  for (unsigned w = 0; w < kWays; ++w) {
+    Neighbourhood& h = set[w];
+    if (h.valid && h.id == id && h.lo[0] == lo[0] && h.lo[1] == lo[1] && h.lo[2] == lo[2] && h.hi[0] == hi[0] &&
+        h.hi[1] == hi[1] && h.hi[2] == hi[2]) {
+      h.used = clock;
+      return h;
+    }
+    if (!h.valid || h.used < victim->used) victim = &h;
+  }
+  victim->valid = false;
+  victim->used = clock;
+  return *victim;
 }
 
 }  // namespace gabor::detail

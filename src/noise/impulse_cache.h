@@ -37,9 +37,12 @@ struct CellSink {
 };
 
 // A cell's impulses: field k (from kUx) of impulse m at data[(k - kUx) * stride + m].
-// stride is count rounded up to kChunk: generation writes whole 16-lane blocks.
+// Generation writes whole blocks of kChunk lanes (into scratch); the arena keeps each
+// field rounded up to kCopy floats only, the groups neighbourhoods copy in. (At kChunk,
+// a fine layer's cell of ~4 impulses took 512 bytes over 8 cache lines; now 128 over 2:
+// 4x the cells fit in the arena and a rebuild reads a quarter of the lines.)
 constexpr std::size_t kChunk = 16;
-constexpr std::size_t kCopy = 4;  // neighbourhoods copy cells in groups of this many floats
+constexpr std::size_t kCopy = 4;
 struct CellImpulses {
   const float* data;
   std::size_t count, stride;
@@ -66,12 +69,27 @@ class CellCache {
       return {arena_.data() + e.begin, e.count, strideOf(e.count)};
     }
     ++misses_;
-    CellImpulses out{nullptr, 0, 0};
-    gen([&](std::size_t n) {
-      out = allocate(e, id, i, j, k, n);
-      return CellSink{const_cast<float*>(out.data), out.stride};
+    std::size_t n = 0;
+    gen([&](std::size_t count) {
+      n = count;
+      const std::size_t need = chunkStride(count) * kCellFields;
+      if (scratch_.size() < need) scratch_.resize(need);
+      return CellSink{scratch_.data(), chunkStride(count)};
     });
-    return out;
+    return store(e, id, i, j, k, n);
+  }
+  // Starts loading what get() will read: the cell's table entry, and with `records` (once
+  // the entry is likely in) the records of a cached cell. A rebuild's lookups are
+  // independent, so issuing all loads first overlaps their trips to L3.
+  void prefetchEntry(uint64_t id, int32_t i, int32_t j, int32_t k) const {
+    __builtin_prefetch(&table_[slot(id, i, j, k)]);
+  }
+  void prefetchRecords(uint64_t id, int32_t i, int32_t j, int32_t k) const {
+    const Entry& e = table_[slot(id, i, j, k)];
+    if (!(e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k)) return;
+    const char* p = reinterpret_cast<const char*>(arena_.data() + e.begin);
+    const std::size_t bytes = strideOf(e.count) * kCellFields * sizeof(float);
+    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
   }
   uint64_t hits() const { return hits_; }
   uint64_t misses() const { return misses_; }
@@ -83,7 +101,8 @@ class CellCache {
     uint32_t epoch = 0;  // valid only when equal to the cache's epoch
     uint32_t begin = 0, count = 0;
   };
-  static std::size_t strideOf(std::size_t n) { return (n + kChunk - 1) / kChunk * kChunk; }
+  static std::size_t strideOf(std::size_t n) { return (n + kCopy - 1) / kCopy * kCopy; }
+  static std::size_t chunkStride(std::size_t n) { return (n + kChunk - 1) / kChunk * kChunk; }
   // Neighbouring cells get neighbouring entries (8x8x8 blocks of cells in 512 consecutive
   // entries), so a box's lookups touch few cache lines; blocks are spread by a hash.
   static unsigned slot(uint64_t id, int32_t i, int32_t j, int32_t k) {
@@ -94,10 +113,11 @@ class CellCache {
     h ^= uint64_t(uint32_t(k) >> 3) * 0x27D4EB2F165667C5ull;
     return ((unsigned(h >> 40) << 9) | local) & (kSlots - 1);
   }
-  CellImpulses allocate(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n);
+  // Packs the n impulses generated in scratch_ into the arena (or leaves them there).
+  CellImpulses store(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n);
 
   std::vector<Entry> table_;
-  std::vector<float> arena_, overflow_;
+  std::vector<float> arena_, scratch_;
   std::size_t used_ = 0;
   uint32_t epoch_ = 1;
   uint64_t hits_ = 0, misses_ = 0;
@@ -112,28 +132,34 @@ struct Neighbourhood {
   uint64_t id = 0;
   int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   bool valid = false;
+  uint64_t used = 0;  // last use, for LRU replacement
   std::size_t n = 0;
   std::vector<float> f[kFieldCount];
   const float* field(unsigned k) const { return f[k].data(); }
 };
 
-// The thread's neighbourhood slot for box `lo` of layer `id` (it may hold another box):
-// four per layer, picked by the box, so the coherent camera hits of a tile keep their box
-// while incoherent bounce hits of the same layer land in other slots.
-Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3]);
+// The thread's neighbourhood for box [lo, hi] of layer `id`: the slot that holds it, or
+// else the least recently used of the layer's kWays slots (to be rebuilt). A layer keeps
+// its last few boxes: a pixel's jittered samples straddle cell boundaries of fine layers
+// and bounce hits interleave with camera hits, so the same handful of boxes recur.
+Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3]);
 
 // The neighbourhood of box [lo, hi] of layer `id`, rebuilt when the slot holds another
 // box; `gen(i, j, k, reserve)` generates a cell (see CellCache::get). Only the first `fields` cell fields
 // (from kUx) are copied: a layer with a fixed orientation needs no O1..O3.
 template <class Gen>
 const Neighbourhood& neighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3], unsigned fields, Gen&& gen) {
-  Neighbourhood& h = threadNeighbourhood(id, lo);
-  if (h.valid && h.id == id && h.lo[0] == lo[0] && h.lo[1] == lo[1] && h.lo[2] == lo[2] && h.hi[0] == hi[0] &&
-      h.hi[1] == hi[1] && h.hi[2] == hi[2])
-    return h;
+  Neighbourhood& h = threadNeighbourhood(id, lo, hi);
+  if (h.valid) return h;
   CellCache& cache = threadCellCache();
   h.valid = false;
   h.n = 0;
+  for (int32_t k = lo[2]; k <= hi[2]; ++k)
+    for (int32_t j = lo[1]; j <= hi[1]; ++j)
+      for (int32_t i = lo[0]; i <= hi[0]; ++i) cache.prefetchEntry(id, i, j, k);
+  for (int32_t k = lo[2]; k <= hi[2]; ++k)
+    for (int32_t j = lo[1]; j <= hi[1]; ++j)
+      for (int32_t i = lo[0]; i <= hi[0]; ++i) cache.prefetchRecords(id, i, j, k);
   for (int32_t k = lo[2]; k <= hi[2]; ++k)
     for (int32_t j = lo[1]; j <= hi[1]; ++j)
       for (int32_t i = lo[0]; i <= hi[0]; ++i) {
