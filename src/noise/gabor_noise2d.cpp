@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "noise/evaluation_common.h"
 #include "noise/fast_math.h"
+#include "noise/impulse_cache.h"
 #include "noise/impulses.h"
 #include "noise/kernel_loops.h"
 #include "noise/spectrum.h"
@@ -21,6 +23,11 @@ using detail::layerOffset;
 using detail::Sum8;
 
 constexpr float kTwoPi = 6.28318530717958648f;
+
+// The term loops run in whole blocks of kLanes (as kernel_loops.cpp's): no scalar
+// epilogue, whose branchy sin/cos cost as much as the vector body for ~30 kernels. Lanes
+// past the count compute on Compact's padding and are never summed.
+constexpr std::size_t kLanes = 16;
 
 // Per-call constants of one layer in cell units (the evaluator works in the frame of the
 // cell holding the point, which keeps precision far from the origin).
@@ -104,27 +111,51 @@ struct Neighbourhood {
 struct Compact {
   std::vector<float> d2, phase, amp, dx, dy, fx, fy, term, gx, gy;
   std::vector<float> allD2, allPhase;  // value path: every impulse, before culling
+  std::size_t size = 0;                 // of every array
   void reserve(std::size_t n) {
-    for (auto* v : {&d2, &phase, &amp, &dx, &dy, &fx, &fy, &term, &gx, &gy, &allD2, &allPhase})
-      if (v->size() < n) v->resize(n);
+    if (n <= size) return;
+    size = 2 * n;
+    for (auto* v : {&d2, &phase, &amp, &dx, &dy, &fx, &fy, &term, &gx, &gy, &allD2, &allPhase}) v->resize(size);
   }
 };
 
+// The 3x3 cells around (ci, cj), each from the thread's CellCache (impulse_cache.h; a
+// cell's records: position in the cell, K w, and the frequency fx, fy of Eq. 6 in the
+// fields Ux, Uy, WK, F0, O1), generated on a miss: the rows of an image share cells, so
+// most are generated once per image rather than once per row. x = di + (position in the
+// cell) is the sum forEachImpulse forms, so the impulses are the same bits either way.
 void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, int32_t cj) {
   h.clear();
+  detail::CellCache& cache = detail::threadCellCache();
   for (int dj = -1; dj <= 1; ++dj)
-    for (int di = -1; di <= 1; ++di)
-      detail::forEachImpulse(
-          L, ci + di, cj + dj, float(di), float(dj), F.skipMul, [](float, float) { return true; },
-          [&](float x, float y, float w, float F0, float w0) {
-            float fx, fy;
-            F.frequency(F0, w0, fx, fy);
-            h.x.push_back(x);
-            h.y.push_back(y);
-            h.amp.push_back(L.K * w);
-            h.fx.push_back(fx);
-            h.fy.push_back(fy);
-          });
+    for (int di = -1; di <= 1; ++di) {
+      const detail::CellImpulses c = cache.get(L.id, ci + di, cj + dj, 0, [&](auto&& reserve) {
+        detail::CellSink sink{nullptr, 0};
+        std::size_t m = 0;
+        detail::forEachImpulse(
+            L, ci + di, cj + dj, 0.0f, 0.0f, F.skipMul, [](float, float) { return true; },
+            [&](float x, float y, float w, float F0, float w0) {
+              float fx, fy;
+              F.frequency(F0, w0, fx, fy);
+              sink.put(m++, x, y, 0.0f, L.K * w, fx, fy, 0.0f, 0.0f);
+            },
+            [&](unsigned count) { sink = reserve(count); });
+      });
+      const float ox = float(di), oy = float(dj);
+      const float* ux = c.data + (detail::kUx - detail::kUx) * c.stride;
+      const float* uy = c.data + (detail::kUy - detail::kUx) * c.stride;
+      const float* amp = c.data + (detail::kWK - detail::kUx) * c.stride;
+      const float* fx = c.data + (detail::kF0 - detail::kUx) * c.stride;
+      const float* fy = c.data + (detail::kO1 - detail::kUx) * c.stride;
+      const std::size_t n0 = h.x.size(), n = c.count;
+      for (auto* v : {&h.x, &h.y, &h.amp, &h.fx, &h.fy}) v->resize(n0 + n);
+      float* __restrict x = h.x.data() + n0;
+      float* __restrict y = h.y.data() + n0;
+      for (std::size_t m = 0; m < n; ++m) x[m] = ox + ux[m], y[m] = oy + uy[m];
+      std::memcpy(h.amp.data() + n0, amp, n * sizeof(float));
+      std::memcpy(h.fx.data() + n0, fx, n * sizeof(float));
+      std::memcpy(h.fy.data() + n0, fy, n * sizeof(float));
+    }
   h.ci = ci;
   h.cj = cj;
   h.valid = true;
@@ -206,7 +237,7 @@ const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("
 #endif
 
 std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  c.reserve(h.x.size() + 8);  // the 8-wide stores may write up to 7 floats past the count
+  c.reserve(h.x.size() + kLanes);  // 8-wide stores and 16-lane term blocks pass the count
 #if defined(__x86_64__) && defined(__GNUC__)
   if (kHasAvx2) return cullAvx2(h, F, lx, ly, c);
 #endif
@@ -216,7 +247,7 @@ std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly
 // Gradient path: also keeps the offsets and frequencies.
 std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   const std::size_t n = h.x.size();
-  c.reserve(n);
+  c.reserve(n + kLanes);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const float dx = lx - h.x[i], dy = ly - h.y[i];
@@ -235,12 +266,13 @@ std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float l
 template <bool kWindow>
 inline void kernelTermsLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
                             const float* __restrict phase, const float* __restrict amp, float* __restrict term) {
-  for (std::size_t i = 0; i < n; ++i) term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i]);
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i) term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i]);
 }
 
 // The vectorisable inner loops, cloned for AVX2 and dispatched at run time (the default
 // clone is plain x86-64 SSE2). Same arithmetic in every clone: identical results.
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
                  float* term) {
   if (F.window)
@@ -253,10 +285,12 @@ template <bool kWindow>
 inline void kernelTermsPhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
                                   const float* __restrict phase, const float* __restrict amp, float* __restrict re,
                                   float* __restrict im) {
-  for (std::size_t i = 0; i < n; ++i) kernelPhasor<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i], re[i], im[i]);
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i)
+      kernelPhasor<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i], re[i], im[i]);
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTermsPhasor(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
                        float* re, float* im) {
   if (F.window)
@@ -299,7 +333,8 @@ inline void kernelTermsGradLoop(float piA2, float invRadius2, std::size_t n, con
                                 const float* __restrict amp, const float* __restrict fx,
                                 const float* __restrict fy, float* __restrict term, float* __restrict gx,
                                 float* __restrict gy) {
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
     float v, x, y;
     kernelValueGrad<kWindow>(piA2, invRadius2, amp[i], d2[i], dx[i], dy[i], fx[i], fy[i], v, x, y);
     term[i] = v;
@@ -308,7 +343,7 @@ inline void kernelTermsGradLoop(float piA2, float invRadius2, std::size_t n, con
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTermsGrad(const LayerFrame& F, std::size_t n, const float* d2, const float* dx, const float* dy,
                      const float* amp, const float* fx, const float* fy, float* term, float* gx, float* gy) {
   if (F.window)
@@ -389,7 +424,6 @@ GaborNoise2D::GaborNoise2D(const NoiseParams& params) : params_(params) {
     L.K = lp.K;
     L.piA2 = float(M_PI * double(lp.a) * double(lp.a));
     L.radius2 = float(g.radius * g.radius);
-    L.invRadius2 = float(1.0 / (g.radius * g.radius));
     L.cellSize = float(g.cellSize);
     L.invCellSize = float(1.0 / g.cellSize);
     L.F0min = lp.band.F0min;
@@ -402,6 +436,7 @@ GaborNoise2D::GaborNoise2D(const NoiseParams& params) : params_(params) {
     L.fixedCount = uint16_t(g.fixedCount);
     L.strata = uint8_t(g.strata);
     L.flags = 0;
+    L.id = uint32_t(detail::newLayerId());
     if (fast) L.flags |= kFlagFast;
     if (fast && params_.window) L.flags |= kFlagWindow;
     const BandType t = lp.band.type;

@@ -23,7 +23,6 @@ struct Layer2D {
   float K;             // magnitude
   float piA2;          // pi a^2 (envelope exponent)
   float radius2;       // truncation radius squared
-  float invRadius2;    // 1 / r^2 (window)
   float cellSize;      // >= r; equals r unless a tile size forces a slightly larger cell
   float invCellSize;
   float F0min, F0range;  // F0 = F0min + F0range * U
@@ -33,6 +32,8 @@ struct Layer2D {
   uint16_t fixedCount; // impulses per cell in fast mode
   uint8_t strata;      // m for m x m stratification (fast, stratified), else 0
   uint8_t flags;       // kFlag* below
+  uint32_t id;         // key of the layer's cells in the thread's impulse cache (newLayerId:
+                       // one per layer constructed, far below 2^32 in any process)
 };
 static_assert(sizeof(Layer2D) <= 64, "noise state must stay a few dozen bytes");
 

@@ -23,12 +23,17 @@ inline uint32_t cellSeed(const Layer2D& L, int32_t i, int32_t j) {
 // of the cell that holds the evaluation point: (di, dj) is this cell's offset from it.
 // `accept(x, y)` sees the position first; a rejected impulse skips its remaining draws
 // (so culling costs no exp/cos and no sincos of w0). `emit(x, y, w, F0, w0)` gets the rest.
-template <class Accept, class Emit>
+// `counted(n)`, when given, hears the impulse count before the first impulse.
+struct NoCount {
+  void operator()(unsigned) const {}
+};
+template <class Accept, class Emit, class Counted = NoCount>
 inline void forEachImpulse(const Layer2D& L, int32_t i, int32_t j, float di, float dj, uint32_t skipMul,
-                           Accept&& accept, Emit&& emit) {
+                           Accept&& accept, Emit&& emit, Counted&& counted = {}) {
   Prng rng(cellSeed(L, i, j));
   const bool fast = (L.flags & GaborNoise2D::kFlagFast) != 0;
   const unsigned count = fast ? L.fixedCount : rng.poisson(L.expNegMean);
+  counted(count);
   const unsigned m = L.strata;
   const float invM = m ? 1.0f / float(m) : 1.0f;
   for (unsigned k = 0; k < count; ++k) {
