@@ -10,6 +10,9 @@
 //                                 single-point API at random points;
 //                                 kernels_per_eval is N, the impulses whose kernels reach a point
 //   Image512       items_per_second = pixels/s (MPix/s = that / 1e6) on 1 and 2 threads
+//   Floor          time_per_eval  the hardware floor (floor_bench.h): 30 pre-culled kernels
+//                                 per point with the library's polynomials, best vector width;
+//                                 the target for Batch is 2x this at 30 impulses
 //   BaselineExpCos time_per_kernel one std::exp * std::cos, the floor of one kernel evaluation;
 //                                 Batch time_per_eval / (N * this) says how close to that floor
 //                                 the noise gets (it also visits impulses beyond the radius).
@@ -22,6 +25,7 @@
 #include <random>
 #include <vector>
 
+#include "floor_bench.h"
 #include "noise/gabor_noise2d.h"
 
 namespace {
@@ -130,6 +134,7 @@ void BaselineExpCos(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(bench::Floor)->Name("Floor");
 BENCHMARK(Batch)->ArgNames({"fast", "impulses"})->ArgsProduct({{0, 1}, {16, 32, 64}});
 BENCHMARK(Single)->ArgNames({"fast", "impulses"})->ArgsProduct({{0, 1}, {16, 32, 64}});
 BENCHMARK(Image512)->ArgNames({"fast", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -25,6 +25,7 @@
 #include <random>
 #include <vector>
 
+#include "floor_bench.h"
 #include "noise/fast_math.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/kernel_loops.h"
@@ -117,44 +118,6 @@ void Scattered(benchmark::State& state) {
   run(state, hits);
 }
 
-// The floor: 30 kernels per point, already culled, their d^2 and phase in L1. Per point
-// the arrays are read afresh (a point-dependent offset keeps the compiler from hoisting).
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-float floorPoint(const float* __restrict d2, const float* __restrict phase, const float* __restrict amp, float shift,
-                 float piA2) {
-  float lanes[32] = {};
-  for (int i = 0; i < 32; ++i) {
-    float s, c;
-    gabor::fastmath::sinCos(phase[i] + shift, s, c);
-    lanes[i] = amp[i] * gabor::fastmath::expNonPositive(-piA2 * d2[i]) * c;
-  }
-  float total = 0.0f;
-  for (int i = 0; i < 32; ++i) total += lanes[i];
-  return total;
-}
-
-void Floor(benchmark::State& state) {
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  alignas(64) float d2[32], phase[32], amp[32];
-  for (int i = 0; i < 32; ++i) {
-    d2[i] = u(rng) * 400.0f;
-    phase[i] = u(rng) * 8.0f;
-    amp[i] = i < 30 ? 2.0f * u(rng) - 1.0f : 0.0f;  // 30 kernels in 32 lanes
-  }
-  const float piA2 = float(M_PI) * 0.05f * 0.05f;
-  constexpr int kPoints = 4096;
-  for (auto _ : state) {
-    float sum = 0.0f;
-    for (int p = 0; p < kPoints; ++p) sum += floorPoint(d2, phase, amp, float(p) * 1e-3f, piA2);
-    benchmark::DoNotOptimize(sum);
-  }
-  setCounters(state, kPoints);
-  state.SetLabel(std::string("30 kernels per point [") + gabor::detail::simdTarget() + "]");
-}
-
 gt::tex::NoiseTextureDesc desc(gt::tex::NoiseDomain domain, bool filter) {
   gt::tex::NoiseTextureDesc d;
   d.domain = domain;
@@ -196,7 +159,7 @@ void Shade(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(Floor);
+BENCHMARK(bench::Floor)->Name("Floor");
 BENCHMARK(Eval)->ArgNames({"solid", "filtered", "cached"})->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
 BENCHMARK(Scattered)->ArgNames({"solid", "filtered", "cached"})->ArgsProduct({{0, 1}, {0, 1}, {0, 1}});
 BENCHMARK(Shade)

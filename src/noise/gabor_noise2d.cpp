@@ -103,8 +103,9 @@ inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) 
 struct Neighbourhood {
   int32_t ci = 0, cj = 0;
   bool valid = false;
+  std::size_t n = 0;  // impulses; the arrays keep their (larger) size, so rebuilds do not
+                      // zero-fill them
   std::vector<float> x, y, amp, fx, fy;
-  void clear() { x.clear(); y.clear(); amp.clear(); fx.clear(); fy.clear(); }
 };
 
 // Impulses within the radius of one point, compacted so exp/cos run only on them.
@@ -125,7 +126,7 @@ struct Compact {
 // most are generated once per image rather than once per row. x = di + (position in the
 // cell) is the sum forEachImpulse forms, so the impulses are the same bits either way.
 void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, int32_t cj) {
-  h.clear();
+  h.n = 0;
   detail::CellCache& cache = detail::threadCellCache();
   for (int dj = -1; dj <= 1; ++dj)
     for (int di = -1; di <= 1; ++di) {
@@ -147,14 +148,16 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
       const float* amp = c.data + (detail::kWK - detail::kUx) * c.stride;
       const float* fx = c.data + (detail::kF0 - detail::kUx) * c.stride;
       const float* fy = c.data + (detail::kO1 - detail::kUx) * c.stride;
-      const std::size_t n0 = h.x.size(), n = c.count;
-      for (auto* v : {&h.x, &h.y, &h.amp, &h.fx, &h.fy}) v->resize(n0 + n);
+      const std::size_t n0 = h.n, n = c.count;
+      if (h.x.size() < n0 + n)
+        for (auto* v : {&h.x, &h.y, &h.amp, &h.fx, &h.fy}) v->resize(2 * (n0 + n));
       float* __restrict x = h.x.data() + n0;
       float* __restrict y = h.y.data() + n0;
       for (std::size_t m = 0; m < n; ++m) x[m] = ox + ux[m], y[m] = oy + uy[m];
       std::memcpy(h.amp.data() + n0, amp, n * sizeof(float));
       std::memcpy(h.fx.data() + n0, fx, n * sizeof(float));
       std::memcpy(h.fy.data() + n0, fy, n * sizeof(float));
+      h.n = n0 + n;
     }
   h.ci = ci;
   h.cj = cj;
@@ -177,7 +180,7 @@ void distancesAndPhases(std::size_t n, float lx, float ly, const float* __restri
 // Value path: keeps the impulses within the radius of (lx, ly); returns their count.
 // Portable version: vectorised distances, then a branch-free scalar compaction.
 std::size_t cullPortable(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.x.size();
+  const std::size_t n = h.n;
   distancesAndPhases(n, lx, ly, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), c.allD2.data(), c.allPhase.data());
   const float* __restrict allD2 = c.allD2.data();
   const float* __restrict allPhase = c.allPhase.data();
@@ -205,7 +208,7 @@ using detail::kLeftPack;  // kernel_loops.h
 
 __attribute__((target("avx2,popcnt")))
 std::size_t cullAvx2(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.x.size();
+  const std::size_t n = h.n;
   const float *x = h.x.data(), *y = h.y.data(), *fx = h.fx.data(), *fy = h.fy.data(), *am = h.amp.data();
   float *d2o = c.d2.data(), *pho = c.phase.data(), *ampo = c.amp.data();
   const __m256 vlx = _mm256_set1_ps(lx), vly = _mm256_set1_ps(ly), vr2 = _mm256_set1_ps(F.radius2);
@@ -237,7 +240,7 @@ const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("
 #endif
 
 std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  c.reserve(h.x.size() + kLanes);  // 8-wide stores and 16-lane term blocks pass the count
+  c.reserve(h.n + kLanes);  // 8-wide stores and 16-lane term blocks pass the count
 #if defined(__x86_64__) && defined(__GNUC__)
   if (kHasAvx2) return cullAvx2(h, F, lx, ly, c);
 #endif
@@ -246,7 +249,7 @@ std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly
 
 // Gradient path: also keeps the offsets and frequencies.
 std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.x.size();
+  const std::size_t n = h.n;
   c.reserve(n + kLanes);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
