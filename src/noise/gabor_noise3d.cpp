@@ -114,6 +114,7 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     if (fast && mean > 65535.0) throw ParamError(at, "too many impulses per cell");
     L.expNegMean = std::exp(-mean);
     L.fixedCount = uint16_t(std::max(1.0, std::round(mean)));
+    L.intensity = IntensityProfile::of(L.weight, solidLambdaEW2(lp, params_, k), L.K, L.a, L.radius, L.window, true);
     layers_.push_back(L);
 
     const int nf = L.F0range > 0.0f ? 16 : 1;
@@ -180,7 +181,9 @@ double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f
     groups.push_back(std::move(g));
   }
   const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
-  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma)));
+  double missing = 0.0;  // the kernels beyond r that the footprint reaches, in expectation
+  for (const Layer& L : layers_) missing += L.intensity.missing(J, sigma);
+  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma) + missing));
 }
 
 template <int kMode>

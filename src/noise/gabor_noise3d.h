@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "noise/filter.h"
+#include "noise/intensity_filter.h"
 #include "noise/params.h"
 #include "noise/surface_noise.h"
 #include "noise/vec3.h"
@@ -67,6 +68,7 @@ class GaborNoise3D {
     bool fast, window;
     uint64_t id;  // the impulse caches' key (impulse_cache.h)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
+    IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
   };
   template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
   float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e,

@@ -3,6 +3,76 @@
 #include <cmath>
 
 namespace gabor {
+namespace {
+
+// P(|c| < r) for c ~ N(0, S) in 2D (S = [s00 s01; s01 s11]): in polar coordinates the
+// radial integral is closed, (1 - e^{-r^2 q / 2}) / q with q = u^T S^-1 u, and the angular
+// one (smooth and periodic) is exact to double precision with a few dozen midpoints.
+double discProbability(double s00, double s01, double s11, double r) {
+  const double det = s00 * s11 - s01 * s01;
+  if (!(det > 0.0)) return 1.0;
+  const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
+  constexpr int kAngles = 64;
+  double sum = 0.0;
+  for (int k = 0; k < kAngles; ++k) {
+    const double th = M_PI * (k + 0.5) / kAngles, c = std::cos(th), s = std::sin(th);
+    const double q = i00 * c * c + 2.0 * i01 * c * s + i11 * s * s;
+    sum += -std::expm1(-0.5 * r * r * q) / q;
+  }
+  return sum / kAngles / std::sqrt(det);
+}
+
+// The same in 3D with an independent third axis of variance sn2: the disc probability of
+// the slice at height z (radius sqrt(r^2 - z^2)), averaged over z ~ N(0, sn2).
+double ballProbability(double s00, double s01, double s11, double sn2, double r) {
+  constexpr int kHeights = 48;
+  const double sd = std::sqrt(sn2);
+  double sum = 0.0, wsum = 0.0;
+  for (int k = 0; k < kHeights; ++k) {  // midpoints over |z| < r, Gaussian weights
+    const double z = r * (-1.0 + (2.0 * k + 1.0) / kHeights);
+    const double w = std::exp(-0.5 * z * z / sn2);
+    sum += w * discProbability(s00, s01, s11, std::sqrt(std::max(0.0, r * r - z * z)));
+    wsum += w;
+  }
+  // The weights' total over |z| < r against the whole Gaussian: P(|z| < r) = erf(...).
+  return sum / wsum * std::erf(r / (sd * std::sqrt(2.0)));
+}
+
+}  // namespace
+
+IntensityProfile IntensityProfile::of(double weight, double lambdaEW2, double K, double a, double r, bool window,
+                                      bool ball) {
+  // int |g|^2 and its second moment over the disc or ball: |g|^2 = K^2 e^{-2 pi a^2 rho^2}
+  // W(rho)^2, W the fast mode's window (1 - rho^2 / r^2)^2 or 1.
+  constexpr int kSteps = 512;
+  double i0 = 0.0, i2 = 0.0;
+  for (int k = 0; k < kSteps; ++k) {
+    const double rho = r * (k + 0.5) / kSteps, t = 1.0 - rho * rho / (r * r);
+    const double w = window ? t * t : 1.0;
+    const double shell = ball ? 4.0 * M_PI * rho * rho : 2.0 * M_PI * rho;
+    const double g2 = K * K * std::exp(-2.0 * M_PI * a * a * rho * rho) * w * w * shell * (r / kSteps);
+    i0 += g2;
+    i2 += g2 * rho * rho;
+  }
+  IntensityProfile p;
+  p.ez2 = weight * weight * lambdaEW2 * i0;
+  p.s2 = i0 > 0.0 ? i2 / i0 / (ball ? 3.0 : 2.0) : 0.0;
+  p.r = r;
+  p.ball = ball;
+  return p;
+}
+
+double IntensityProfile::missing(const Jacobian2& J, double sigma) const {
+  // The footprint's covariance in the plane (Eq. 17's Gaussian of width sigma pixels
+  // through J), plus the kernel's own spread.
+  const double f00 = sigma * sigma * (J.j00 * J.j00 + J.j01 * J.j01);
+  const double f01 = sigma * sigma * (J.j00 * J.j10 + J.j01 * J.j11);
+  const double f11 = sigma * sigma * (J.j10 * J.j10 + J.j11 * J.j11);
+  if (!(ez2 > 0.0) || !(s2 > 0.0) || !std::isfinite(f00 + f01 + f11)) return 0.0;
+  const double kept = ball ? ballProbability(f00 + s2, f01, f11 + s2, s2, r) : discProbability(f00 + s2, f01, f11 + s2, r);
+  const double kept0 = ball ? ballProbability(s2, 0.0, s2, s2, r) : discProbability(s2, 0.0, s2, r);
+  return ez2 * std::max(0.0, 1.0 - kept / kept0);
+}
 
 double footprintMeanIntensity2(const std::vector<PlaneKernels>& groups, const Jacobian2& J, double sigma) {
   constexpr double kTwoPi = 6.283185307179586;

@@ -31,4 +31,22 @@ struct PlaneKernels {
 // |sum of all kernels|^2 at the point; sigma = 0 or a zero J: |z|^2 itself.
 double footprintMeanIntensity2(const std::vector<PlaneKernels>& groups, const Jacobian2& J, double sigma);
 
+// What footprintMeanIntensity2 misses: it sums the kernels within r of the point, but a
+// wide footprint averages |z|^2 over points that kernels farther away reach too. In
+// expectation over the impulses (cross terms vanish, E[w] = 0) a kernel centred at c
+// adds to the footprint mean its own |g(x - c)|^2 averaged over the footprint x, so the
+// kernels kept carry the fraction P(|x - y| < r) of E|z|^2, for x ~ the footprint and y
+// ~ |g|^2 / int |g|^2. The expected rest, E|z|^2 (1 - P / P0) (P0: P with no footprint,
+// so that nothing is added there), is what a layer adds. y is taken as a Gaussian of the
+// truncated (and windowed) |g|^2's second moment.
+struct IntensityProfile {
+  double ez2 = 0.0;  // E|z|^2 of the layer: weight^2 lambda E[w^2] int |g|^2
+  double s2 = 0.0;   // variance per axis of |g|^2 / int |g|^2
+  double r = 0.0;    // the radius within which kernels are kept
+  bool ball = false; // kept within a ball (solid noise) rather than a disc in the plane
+  // lambdaEW2: the layer's lambda E[w^2] (with the surface's E[(1 - |h|/r)^2] in it).
+  static IntensityProfile of(double weight, double lambdaEW2, double K, double a, double r, bool window, bool ball);
+  double missing(const Jacobian2& J, double sigma) const;
+};
+
 }  // namespace gabor

@@ -71,6 +71,7 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
                                   : lambda;
     const double ew2 = fast ? 1.0 : 1.0 / 3.0;
     L.lambdaEW2 = projected * ew2 / 3.0;  // E[(1 - |h|/r)^2] = 1/3 for h uniform on [-r, r]
+    L.intensity = IntensityProfile::of(L.weight, L.lambdaEW2, L.K, L.a, L.radius, L.window, false);
     layers_.push_back(L);
   }
   // Unfiltered variance with the exact truncated (or windowed) kernel energy.
@@ -271,7 +272,9 @@ double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footpri
     groups.push_back(std::move(g));
   }
   const Jacobian2 J = jacobian(s, f);
-  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma)));
+  double missing = 0.0;  // the kernels beyond r that the footprint reaches, in expectation
+  for (const Layer& L : layers_) missing += L.intensity.missing(J, sigma);
+  return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma) + missing));
 }
 
 namespace {

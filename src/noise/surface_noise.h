@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "noise/filter.h"
+#include "noise/intensity_filter.h"
 #include "noise/kernel_lanes.h"
 #include "noise/params.h"
 #include "noise/phasor.h"
@@ -93,6 +94,7 @@ class SurfaceGaborNoise {
     int orient;        // lanes::Orient
     float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
+    IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
   };
   // termOut: lanes::TermOut; with kTermPhasor the imaginary part goes to *imag.
   SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut, Evaluator e,

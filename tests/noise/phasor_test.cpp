@@ -258,6 +258,39 @@ TEST(FilteredIntensity, IsTheFootprintMeanOfIntensitySquared) {
   }
 }
 
+// Wide footprints: the footprint mean of |z|^2 has expectation E|z|^2 = 2 variance (Re
+// and Im alike) at any footprint, but the pair sum keeps only the kernels within r of the
+// point; IntensityProfile adds the expected rest. Mean filtered intensity^2 / E|z|^2 over
+// 600 points of a plane, 2 to 80 units per pixel (r = 19.5 units), footprint 2:1: measured
+// 0.92-1.05 (surface and solid, both bands); without the rest 0.81-0.84, 0.51-0.56 and
+// 0.19-0.20 at 24, 40 and 80. Bound: 5 standard errors of the sample mean (from the
+// sample) plus 3 % for the Gaussian stand-in for |g|^2 in the kept fraction.
+TEST(FilteredIntensity, KeepsItsExpectationAtWideFootprints) {
+  for (Band band : {Band::anisotropic(0.0625f, 0.5f), Band::isotropic(0.0625f)}) {
+    const NoiseParams p = params(band);
+    const SurfaceGaborNoise ns(p);
+    const GaborNoise3D n3(p);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 20000.0f);
+    for (float h : {2.0f, 12.0f, 24.0f, 40.0f, 80.0f}) {
+      const Footprint f{{h, 0, 0}, {0, 0.5f * h, 0}};  // anisotropic, as at a grazing angle
+      for (int which = 0; which < 2; ++which) {
+        const double ez2 = 2.0 * (which == 0 ? ns.variance() : n3.variance());
+        double sum = 0, sum2 = 0;
+        const int n = 600;
+        for (int k = 0; k < n; ++k) {
+          const SurfacePoint s{{u(rng), u(rng), 0.0f}, kUp, kX};
+          const double i = which == 0 ? ns.filteredIntensity(s, f, 0.5f) : n3.filteredIntensity(s, f, 0.5f);
+          sum += i * i, sum2 += i * i * i * i;
+        }
+        const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+        EXPECT_NEAR(mean / ez2, 1.0, (5 * se + 0.03 * mean) / ez2)
+            << (which == 0 ? "surface" : "solid") << " at " << h << " units per pixel";
+      }
+    }
+  }
+}
+
 // The filtered outputs against footprint averages of the unfiltered ones (256 Gaussian
 // samples per point, 300 random points of a plane, footprint std 3 units against a
 // 16-unit wavelength, where the unfiltered outputs alias badly). The RMS error of the
