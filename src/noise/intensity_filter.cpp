@@ -5,37 +5,41 @@
 namespace gabor {
 namespace {
 
-// P(|c| < r) for c ~ N(0, S) in 2D (S = [s00 s01; s01 s11]): in polar coordinates the
-// radial integral is closed, (1 - e^{-r^2 q / 2}) / q with q = u^T S^-1 u, and the angular
-// one (smooth and periodic) is exact to double precision with a few dozen midpoints.
-double discProbability(double s00, double s01, double s11, double r) {
-  const double det = s00 * s11 - s01 * s01;
-  if (!(det > 0.0)) return 1.0;
-  const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
-  constexpr int kAngles = 64;
+// P(|c| < r) for c ~ N(0, diag(l1, l2)) in 2D (the covariance's eigenvalues: the disc is
+// rotation invariant). In polar coordinates the radial integral is closed,
+// (1 - e^{-r^2 q / 2}) / q with q = cos^2 / l1 + sin^2 / l2; the angular one is smooth and
+// symmetric in each quadrant, so midpoints over a quarter turn converge fast (16 agree
+// with 4096 to 1e-12 up to anisotropy 100:1).
+double discProbability(double l1, double l2, double r) {
+  constexpr int kAngles = 16;
   double sum = 0.0;
   for (int k = 0; k < kAngles; ++k) {
-    const double th = M_PI * (k + 0.5) / kAngles, c = std::cos(th), s = std::sin(th);
-    const double q = i00 * c * c + 2.0 * i01 * c * s + i11 * s * s;
+    const double th = 0.5 * M_PI * (k + 0.5) / kAngles, c = std::cos(th), s = std::sin(th);
+    const double q = c * c / l1 + s * s / l2;
     sum += -std::expm1(-0.5 * r * r * q) / q;
   }
-  return sum / kAngles / std::sqrt(det);
+  return sum / kAngles / std::sqrt(l1 * l2);
 }
 
-// The same in 3D with an independent third axis of variance sn2: the disc probability of
-// the slice at height z (radius sqrt(r^2 - z^2)), averaged over z ~ N(0, sn2).
-double ballProbability(double s00, double s01, double s11, double sn2, double r) {
-  constexpr int kHeights = 48;
-  const double sd = std::sqrt(sn2);
-  double sum = 0.0, wsum = 0.0;
-  for (int k = 0; k < kHeights; ++k) {  // midpoints over |z| < r, Gaussian weights
-    const double z = r * (-1.0 + (2.0 * k + 1.0) / kHeights);
-    const double w = std::exp(-0.5 * z * z / sn2);
-    sum += w * discProbability(s00, s01, s11, std::sqrt(std::max(0.0, r * r - z * z)));
-    wsum += w;
+// The same in 3D with a third axis of variance sn2: the disc probability of the slice at
+// height z (radius sqrt(r^2 - z^2), 0 beyond r), averaged over z ~ N(0, sn2) by 6-point
+// Gauss-Hermite (symmetric: 3 evaluations; within 1e-3 relative of a 2000-height
+// quadrature for the default cutoff's kernels, 1e-5 for narrower ones).
+double ballProbability(double l1, double l2, double sn2, double r) {
+  constexpr double kNode[3] = {0.4360774119276165, 1.3358490740136970, 2.3506049736744923};
+  constexpr double kWeight[3] = {0.7246295952243925, 0.1570673203228566, 0.0045300099055088};
+  double sum = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double z = std::sqrt(2.0 * sn2) * kNode[k], rz2 = r * r - z * z;
+    if (rz2 > 0.0) sum += 2.0 * kWeight[k] * discProbability(l1, l2, std::sqrt(rz2));
   }
-  // The weights' total over |z| < r against the whole Gaussian: P(|z| < r) = erf(...).
-  return sum / wsum * std::erf(r / (sd * std::sqrt(2.0)));
+  return sum / std::sqrt(M_PI);
+}
+
+double keptFraction(double s00, double s01, double s11, double sn2, double r, bool ball) {
+  const double mean = 0.5 * (s00 + s11), d = std::sqrt(0.25 * (s00 - s11) * (s00 - s11) + s01 * s01);
+  const double l1 = mean + d, l2 = std::max(mean - d, 1e-300);
+  return ball ? ballProbability(l1, l2, sn2, r) : discProbability(l1, l2, r);
 }
 
 }  // namespace
@@ -59,6 +63,7 @@ IntensityProfile IntensityProfile::of(double weight, double lambdaEW2, double K,
   p.s2 = i0 > 0.0 ? i2 / i0 / (ball ? 3.0 : 2.0) : 0.0;
   p.r = r;
   p.ball = ball;
+  p.kept0 = p.s2 > 0.0 ? keptFraction(p.s2, 0.0, p.s2, p.s2, r, ball) : 1.0;
   return p;
 }
 
@@ -68,9 +73,12 @@ double IntensityProfile::missing(const Jacobian2& J, double sigma) const {
   const double f00 = sigma * sigma * (J.j00 * J.j00 + J.j01 * J.j01);
   const double f01 = sigma * sigma * (J.j00 * J.j10 + J.j01 * J.j11);
   const double f11 = sigma * sigma * (J.j10 * J.j10 + J.j11 * J.j11);
-  if (!(ez2 > 0.0) || !(s2 > 0.0) || !std::isfinite(f00 + f01 + f11)) return 0.0;
-  const double kept = ball ? ballProbability(f00 + s2, f01, f11 + s2, s2, r) : discProbability(f00 + s2, f01, f11 + s2, r);
-  const double kept0 = ball ? ballProbability(s2, 0.0, s2, s2, r) : discProbability(s2, 0.0, s2, r);
+  const double trace = f00 + f11;
+  if (!(ez2 > 0.0) || !(s2 > 0.0) || std::isnan(trace + f01)) return 0.0;
+  if (!std::isfinite(trace + f01)) return ez2;  // an infinite footprint keeps nothing
+  // Footprints far inside r lose nothing measurable (below 2e-4 of E|z|^2).
+  if (trace < 1e-3 * r * r) return 0.0;
+  const double kept = keptFraction(f00 + s2, f01, f11 + s2, s2, r, ball);
   return ez2 * std::max(0.0, 1.0 - kept / kept0);
 }
 

@@ -44,6 +44,7 @@ struct IntensityProfile {
   double s2 = 0.0;   // variance per axis of |g|^2 / int |g|^2
   double r = 0.0;    // the radius within which kernels are kept
   bool ball = false; // kept within a ball (solid noise) rather than a disc in the plane
+  double kept0 = 1.0; // the fraction kept at a zero footprint
   // lambdaEW2: the layer's lambda E[w^2] (with the surface's E[(1 - |h|/r)^2] in it).
   static IntensityProfile of(double weight, double lambdaEW2, double K, double a, double r, bool window, bool ball);
   double missing(const Jacobian2& J, double sigma) const;
