@@ -1,9 +1,5 @@
 #include "noise/gabor_noise2d.h"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -24,9 +20,7 @@ using detail::Sum8;
 
 constexpr float kTwoPi = 6.28318530717958648f;
 
-// The term loops run in whole blocks of kLanes (as kernel_loops.cpp's): no scalar
-// epilogue, whose branchy sin/cos cost as much as the vector body for ~30 kernels. Lanes
-// past the count compute on Compact's padding and are never summed.
+// Compact's padding: kernel_loops.cpp's term loops run in whole blocks of 16 lanes.
 constexpr std::size_t kLanes = 16;
 
 // Per-call constants of one layer in cell units (the evaluator works in the frame of the
@@ -65,38 +59,9 @@ struct LayerFrame {
   }
 };
 
-// One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
-// The optional C1 window (1 - d^2/r^2)^2 vanishes with its derivative at r.
-template <bool kWindow>
-inline float kernelValue(float piA2, float invRadius2, float amp, float d2, float phase) {
-  float s, c;
-  fastmath::sinCos(phase, s, c);
-  float v = amp * fastmath::expNonPositive(-piA2 * d2) * c;
-  if constexpr (kWindow) {
-    const float t = 1.0f - d2 * invRadius2;
-    v *= t * t;
-  }
-  return v;
-}
-
-// The complex kernel (Tricard et al. 2019): re as kernelValue, im with sin for cos.
-template <bool kWindow>
-inline void kernelPhasor(float piA2, float invRadius2, float amp, float d2, float phase, float& re, float& im) {
-  float s, c;
-  fastmath::sinCos(phase, s, c);
-  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
-  re = e * c;
-  im = e * s;
-  if constexpr (kWindow) {
-    const float t = 1.0f - d2 * invRadius2;
-    re *= t * t;
-    im *= t * t;
-  }
-}
-
 inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) {
-  return F.window ? kernelValue<true>(F.piA2, F.invRadius2, amp, d2, phase)
-                  : kernelValue<false>(F.piA2, F.invRadius2, amp, d2, phase);
+  return F.window ? lanes::plane2Value<true>(F.piA2, F.invRadius2, amp, d2, phase)
+                  : lanes::plane2Value<false>(F.piA2, F.invRadius2, amp, d2, phase);
 }
 
 // Cached impulses of the 3x3 neighbourhood of one cell, struct-of-arrays.
@@ -164,195 +129,43 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
   h.valid = true;
 }
 
-// Distance and phase of every impulse of the neighbourhood to (lx, ly), cell units.
-// Vectorised (cheap for all ~3 N impulses); exp/cos wait until after culling.
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-void distancesAndPhases(std::size_t n, float lx, float ly, const float* __restrict x, const float* __restrict y,
-                        const float* __restrict fx, const float* __restrict fy, float* __restrict d2,
-                        float* __restrict phase) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const float dx = lx - x[i], dy = ly - y[i];
-    d2[i] = dx * dx + dy * dy;
-    phase[i] = fx[i] * dx + fy[i] * dy;
-  }
-}
 
-// Value path: keeps the impulses within the radius of (lx, ly); returns their count.
-// Portable version: vectorised distances, then a branch-free scalar compaction.
-std::size_t cullPortable(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.n;
-  distancesAndPhases(n, lx, ly, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), c.allD2.data(), c.allPhase.data());
-  const float* __restrict allD2 = c.allD2.data();
-  const float* __restrict allPhase = c.allPhase.data();
-  const float* __restrict allAmp = h.amp.data();
-  float* __restrict d2 = c.d2.data();
-  float* __restrict phase = c.phase.data();
-  float* __restrict amp = c.amp.data();
-  const float radius2 = F.radius2;
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    // Branch-free compaction: always write, advance only when inside.
-    d2[m] = allD2[i];
-    phase[m] = allPhase[i];
-    amp[m] = allAmp[i];
-    m += allD2[i] < radius2 ? 1 : 0;
-  }
-  return m;
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// AVX2 version: distances, phases and an 8-wide left-pack (a permutation looked up from
-// the comparison mask) in one pass. Same operations in the same order as the portable
-// version (explicit mul/add, no FMA), so the results are bit-identical.
-using detail::kLeftPack;  // kernel_loops.h
-
-__attribute__((target("avx2,popcnt")))
-std::size_t cullAvx2(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.n;
-  const float *x = h.x.data(), *y = h.y.data(), *fx = h.fx.data(), *fy = h.fy.data(), *am = h.amp.data();
-  float *d2o = c.d2.data(), *pho = c.phase.data(), *ampo = c.amp.data();
-  const __m256 vlx = _mm256_set1_ps(lx), vly = _mm256_set1_ps(ly), vr2 = _mm256_set1_ps(F.radius2);
-  std::size_t m = 0, i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const __m256 dx = _mm256_sub_ps(vlx, _mm256_loadu_ps(x + i));
-    const __m256 dy = _mm256_sub_ps(vly, _mm256_loadu_ps(y + i));
-    const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
-    const __m256 ph = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(fx + i), dx), _mm256_mul_ps(_mm256_loadu_ps(fy + i), dy));
-    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
-    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
-    _mm256_storeu_ps(d2o + m, _mm256_permutevar8x32_ps(d2, perm));
-    _mm256_storeu_ps(pho + m, _mm256_permutevar8x32_ps(ph, perm));
-    _mm256_storeu_ps(ampo + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(am + i), perm));
-    m += unsigned(__builtin_popcount(mask));
-  }
-  for (; i < n; ++i) {
-    const float dx = lx - x[i], dy = ly - y[i];
-    const float d2 = dx * dx + dy * dy;
-    d2o[m] = d2;
-    pho[m] = fx[i] * dx + fy[i] * dy;
-    ampo[m] = am[i];
-    m += d2 < F.radius2 ? 1 : 0;
-  }
-  return m;
-}
-
-const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
-#endif
-
+// Passes 1-2 (cull, compaction) and 3 (terms) of the batch path: kernel_loops.cpp.
 std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   c.reserve(h.n + kLanes);  // 8-wide stores and 16-lane term blocks pass the count
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (kHasAvx2) return cullAvx2(h, F, lx, ly, c);
-#endif
-  return cullPortable(h, F, lx, ly, c);
+  return detail::plane2Cull(h.n, lx, ly, F.radius2, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), h.amp.data(),
+                            c.allD2.data(), c.allPhase.data(), c.d2.data(), c.phase.data(), c.amp.data());
 }
 
 // Gradient path: also keeps the offsets and frequencies.
 std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  const std::size_t n = h.n;
-  c.reserve(n + kLanes);
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const float dx = lx - h.x[i], dy = ly - h.y[i];
-    const float d2 = dx * dx + dy * dy;
-    c.d2[m] = d2;
-    c.dx[m] = dx;
-    c.dy[m] = dy;
-    c.amp[m] = h.amp[i];
-    c.fx[m] = h.fx[i];
-    c.fy[m] = h.fy[i];
-    m += d2 < F.radius2 ? 1 : 0;
-  }
-  return m;
+  c.reserve(h.n + kLanes);
+  return detail::plane2CullWithOffsets(h.n, lx, ly, F.radius2, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(),
+                                       h.amp.data(), c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(),
+                                       c.fx.data(), c.fy.data());
 }
 
-template <bool kWindow>
-inline void kernelTermsLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
-                            const float* __restrict phase, const float* __restrict amp, float* __restrict term) {
-  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
-    for (std::size_t i = i0; i < i0 + kLanes; ++i) term[i] = kernelValue<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i]);
-}
-
-// The vectorisable inner loops, cloned for AVX2 and dispatched at run time (the default
-// clone is plain x86-64 SSE2). Same arithmetic in every clone: identical results.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
                  float* term) {
-  if (F.window)
-    kernelTermsLoop<true>(F.piA2, F.invRadius2, n, d2, phase, amp, term);
-  else
-    kernelTermsLoop<false>(F.piA2, F.invRadius2, n, d2, phase, amp, term);
+  detail::plane2Terms(F.piA2, F.invRadius2, F.window, n, d2, phase, amp, term);
 }
 
-template <bool kWindow>
-inline void kernelTermsPhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
-                                  const float* __restrict phase, const float* __restrict amp, float* __restrict re,
-                                  float* __restrict im) {
-  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
-    for (std::size_t i = i0; i < i0 + kLanes; ++i)
-      kernelPhasor<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i], re[i], im[i]);
-}
-
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTermsPhasor(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
                        float* re, float* im) {
-  if (F.window)
-    kernelTermsPhasorLoop<true>(F.piA2, F.invRadius2, n, d2, phase, amp, re, im);
-  else
-    kernelTermsPhasorLoop<false>(F.piA2, F.invRadius2, n, d2, phase, amp, re, im);
-}
-
-// Gradient with respect to the point, in cell units (the caller divides by the cell size):
-// d/dx [e(d2) cos(phase) W(d2)] = e W (-2 pi a^2 dx cos - fx sin) + e cos W' 2 dx.
-template <bool kWindow>
-inline void kernelValueGrad(float piA2, float invRadius2, float amp, float d2, float dx, float dy, float fx,
-                            float fy, float& v, float& gx, float& gy) {
-  float s, c;
-  fastmath::sinCos(fx * dx + fy * dy, s, c);
-  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
-  float win = 1.0f, dwin = 0.0f;  // W and dW/d(d2)
-  if constexpr (kWindow) {
-    const float t = 1.0f - d2 * invRadius2;
-    win = t * t;
-    dwin = -2.0f * t * invRadius2;
-  }
-  const float radial = -2.0f * piA2 * c * win + 2.0f * c * dwin;
-  v = e * c * win;
-  gx = e * (radial * dx - s * fx * win);
-  gy = e * (radial * dy - s * fy * win);
+  detail::plane2TermsPhasor(F.piA2, F.invRadius2, F.window, n, d2, phase, amp, re, im);
 }
 
 inline void kernelValueGrad(const LayerFrame& F, float amp, float d2, float dx, float dy, float fx, float fy,
                             float& v, float& gx, float& gy) {
   if (F.window)
-    kernelValueGrad<true>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
+    lanes::plane2ValueGrad<true>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
   else
-    kernelValueGrad<false>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
+    lanes::plane2ValueGrad<false>(F.piA2, F.invRadius2, amp, d2, dx, dy, fx, fy, v, gx, gy);
 }
 
-template <bool kWindow>
-inline void kernelTermsGradLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
-                                const float* __restrict dx, const float* __restrict dy,
-                                const float* __restrict amp, const float* __restrict fx,
-                                const float* __restrict fy, float* __restrict term, float* __restrict gx,
-                                float* __restrict gy) {
-  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
-  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
-    float v, x, y;
-    kernelValueGrad<kWindow>(piA2, invRadius2, amp[i], d2[i], dx[i], dy[i], fx[i], fy[i], v, x, y);
-    term[i] = v;
-    gx[i] = x;
-    gy[i] = y;
-  }
-}
-
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void kernelTermsGrad(const LayerFrame& F, std::size_t n, const float* d2, const float* dx, const float* dy,
                      const float* amp, const float* fx, const float* fy, float* term, float* gx, float* gy) {
-  if (F.window)
-    kernelTermsGradLoop<true>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
-  else
-    kernelTermsGradLoop<false>(F.piA2, F.invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
+  detail::plane2TermsGrad(F.piA2, F.invRadius2, F.window, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
 }
 
 inline void cellOf(const Layer2D& L, float x, float y, int32_t& ci, int32_t& cj, float& lx, float& ly) {
@@ -399,8 +212,8 @@ void evaluateLayerPoint(const Layer2D& L, float x, float y, float& v, float& gx,
               sy.add(index, ty);
             } else if constexpr (kOut == 2) {
               float re, im;
-              if (F.window) kernelPhasor<true>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
-              else kernelPhasor<false>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
+              if (F.window) lanes::plane2Phasor<true>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
+              else lanes::plane2Phasor<false>(F.piA2, F.invRadius2, amp, d2k, fx * dxk + fy * dyk, re, im);
               sv.add(index, re);
               sx.add(index, im);
             } else {
@@ -542,29 +355,6 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
 
 }  // namespace
 
-namespace {
-
-// One row of a separable kernel added to the image (rasterize): out += Re[row * col]
-// where the pixel is within the truncation radius, times the C1 window in fast mode.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-void splatRow(float* __restrict out, int n, const float* __restrict re, const float* __restrict im,
-              const float* __restrict dx2, float cr, float ci, float dy2, float r2, float invR2, bool window) {
-  if (window) {
-    for (int q = 0; q < n; ++q) {
-      const float d2 = dx2[q] + dy2, t = 1.0f - d2 * invR2;
-      const float v = (re[q] * cr - im[q] * ci) * t * t;
-      out[q] += d2 < r2 ? v : 0.0f;
-    }
-  } else {
-    for (int q = 0; q < n; ++q) {
-      const float v = re[q] * cr - im[q] * ci;
-      out[q] += dx2[q] + dy2 < r2 ? v : 0.0f;
-    }
-  }
-}
-
-}  // namespace
-
 void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, float* out) const {
   if (W <= 0 || H <= 0) return;
   // Splatting visits every cell reaching the image; when cells are far smaller than
@@ -649,8 +439,9 @@ void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, f
                 const int q0 = std::max(0, int(std::floor((-half - xFirst) / scale)));
                 const int q1 = std::min(nx - 1, int(std::ceil((half - xFirst) / scale)));
                 if (q0 > q1) continue;
-                splatRow(out + std::size_t(j0 + k) * W + i0 + q0, q1 - q0 + 1, rowRe.data() + q0, rowIm.data() + q0,
-                         rowD2.data() + q0, colRe[k], colIm[k], colD2[k], rr, invR2, window);
+                detail::plane2SplatRow(out + std::size_t(j0 + k) * W + i0 + q0, q1 - q0 + 1, rowRe.data() + q0,
+                                       rowIm.data() + q0, rowD2.data() + q0, colRe[k], colIm[k], colD2[k], rr,
+                                       invR2, window);
               }
             });
   }

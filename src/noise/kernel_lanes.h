@@ -1,5 +1,5 @@
-// The per-impulse arithmetic of surface and solid noise, one lane at a time: the scalar
-// twin of kernel_loops.cpp. The reference evaluators call these functions impulse by
+// The per-impulse arithmetic of surface, solid and 2D noise, one lane at a time: the
+// scalar twin of kernel_loops.cpp. The reference evaluators call these functions impulse by
 // impulse; kernel_loops.cpp calls the very same inline functions inside loops that GCC
 // vectorises (cloned for AVX-512, AVX2 and SSE2, chosen at run time). Only +, *, /,
 // sqrt, comparisons and selects (fast_math.h), compiled with -ffp-contract=off: every
@@ -282,6 +282,80 @@ inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d
       gz = e * (radial * dz - sn * fz * win);
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// 2D noise (Sec. 2-4), in the units of the cell holding the point (GaborNoise2D). An
+// impulse at (x, y) seen from the point (lx, ly): offset, squared distance, and the phase
+// of its kernel of angular frequency (fx, fy).
+inline void plane2Offsets(float lx, float ly, float x, float y, float fx, float fy, float& dx, float& dy, float& d2,
+                          float& phase) {
+  dx = lx - x;
+  dy = ly - y;
+  d2 = dx * dx + dy * dy;
+  phase = fx * dx + fy * dy;
+}
+
+// One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
+// The optional C1 window (1 - d^2/r^2)^2 vanishes with its derivative at r.
+template <bool kWindow>
+inline float plane2Value(float piA2, float invRadius2, float amp, float d2, float phase) {
+  float s, c;
+  fastmath::sinCos(phase, s, c);
+  float v = amp * fastmath::expNonPositive(-piA2 * d2) * c;
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    v *= t * t;
+  }
+  return v;
+}
+
+// The complex kernel (Tricard et al. 2019): re as plane2Value, im with sin for cos.
+template <bool kWindow>
+inline void plane2Phasor(float piA2, float invRadius2, float amp, float d2, float phase, float& re, float& im) {
+  float s, c;
+  fastmath::sinCos(phase, s, c);
+  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
+  re = e * c;
+  im = e * s;
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    re *= t * t;
+    im *= t * t;
+  }
+}
+
+// Value and gradient with respect to the point, in cell units (the caller divides by the
+// cell size): d/dx [e(d2) cos(phase) W(d2)] = e W (-2 pi a^2 dx cos - fx sin) + e cos W' 2 dx.
+template <bool kWindow>
+inline void plane2ValueGrad(float piA2, float invRadius2, float amp, float d2, float dx, float dy, float fx, float fy,
+                            float& v, float& gx, float& gy) {
+  float s, c;
+  fastmath::sinCos(fx * dx + fy * dy, s, c);
+  const float e = amp * fastmath::expNonPositive(-piA2 * d2);
+  float win = 1.0f, dwin = 0.0f;  // W and dW/d(d2)
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invRadius2;
+    win = t * t;
+    dwin = -2.0f * t * invRadius2;
+  }
+  const float radial = -2.0f * piA2 * c * win + 2.0f * c * dwin;
+  v = e * c * win;
+  gx = e * (radial * dx - s * fx * win);
+  gy = e * (radial * dy - s * fy * win);
+}
+
+// Rasterisation (GaborNoise2D::rasterize): one pixel of a separable kernel, Re[(re + i im)
+// (cr + i ci)] where the pixel (squared offsets dx2 + dy2) is within r, times the window.
+template <bool kWindow>
+inline float plane2Splat(float re, float im, float cr, float ci, float dx2, float dy2, float r2, float invR2) {
+  const float d2 = dx2 + dy2;
+  float v = re * cr - im * ci;
+  if constexpr (kWindow) {
+    const float t = 1.0f - d2 * invR2;
+    v = v * t * t;
+  }
+  return d2 < r2 ? v : 0.0f;
 }
 
 }  // namespace gabor::lanes

@@ -210,6 +210,116 @@ void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float*
                                       gz);
 }
 
+
+// ---- 2D noise ---------------------------------------------------------------------------
+GT_CLONES
+void plane2OffsetsLoop(std::size_t n, float lx, float ly, const float* __restrict x, const float* __restrict y,
+                       const float* __restrict fx, const float* __restrict fy, float* __restrict d2,
+                       float* __restrict phase) {
+  for (std::size_t i = 0; i < n; ++i) {
+    float dx, dy;
+    plane2Offsets(lx, ly, x[i], y[i], fx[i], fy[i], dx, dy, d2[i], phase[i]);
+  }
+}
+
+#if GT_X86
+// plane2Offsets on 8 impulses (the same operations in the same order, no FMA: the same
+// bits), left-packed by the comparison mask (kLeftPack); the tail as the scalar twin.
+__attribute__((target("avx2,popcnt")))
+std::size_t plane2CullAvx2(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                           const float* fx, const float* fy, const float* am, float* d2o, float* pho, float* ampo) {
+  const __m256 vlx = _mm256_set1_ps(lx), vly = _mm256_set1_ps(ly), vr2 = _mm256_set1_ps(radius2);
+  std::size_t m = 0, i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 dx = _mm256_sub_ps(vlx, _mm256_loadu_ps(x + i));
+    const __m256 dy = _mm256_sub_ps(vly, _mm256_loadu_ps(y + i));
+    const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+    const __m256 ph = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(fx + i), dx), _mm256_mul_ps(_mm256_loadu_ps(fy + i), dy));
+    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+    _mm256_storeu_ps(d2o + m, _mm256_permutevar8x32_ps(d2, perm));
+    _mm256_storeu_ps(pho + m, _mm256_permutevar8x32_ps(ph, perm));
+    _mm256_storeu_ps(ampo + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(am + i), perm));
+    m += unsigned(__builtin_popcount(mask));
+  }
+  for (; i < n; ++i) {
+    float dx, dy, d2, ph;
+    plane2Offsets(lx, ly, x[i], y[i], fx[i], fy[i], dx, dy, d2, ph);
+    d2o[m] = d2;
+    pho[m] = ph;
+    ampo[m] = am[i];
+    m += d2 < radius2 ? 1 : 0;
+  }
+  return m;
+}
+#endif
+
+template <bool kWindow>
+GT_INLINE void plane2TermsLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                               const float* __restrict phase, const float* __restrict amp, float* __restrict term) {
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i) term[i] = plane2Value<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i]);
+}
+
+GT_CLONES
+void plane2TermsDispatch(float piA2, float invRadius2, bool window, std::size_t n, const float* d2, const float* phase,
+                         const float* amp, float* term) {
+  if (window) plane2TermsLoop<true>(piA2, invRadius2, n, d2, phase, amp, term);
+  else plane2TermsLoop<false>(piA2, invRadius2, n, d2, phase, amp, term);
+}
+
+template <bool kWindow>
+GT_INLINE void plane2PhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                                const float* __restrict phase, const float* __restrict amp, float* __restrict re,
+                                float* __restrict im) {
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i)
+      plane2Phasor<kWindow>(piA2, invRadius2, amp[i], d2[i], phase[i], re[i], im[i]);
+}
+
+GT_CLONES
+void plane2PhasorDispatch(float piA2, float invRadius2, bool window, std::size_t n, const float* d2,
+                          const float* phase, const float* amp, float* re, float* im) {
+  if (window) plane2PhasorLoop<true>(piA2, invRadius2, n, d2, phase, amp, re, im);
+  else plane2PhasorLoop<false>(piA2, invRadius2, n, d2, phase, amp, re, im);
+}
+
+template <bool kWindow>
+GT_INLINE void plane2GradLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
+                              const float* __restrict dx, const float* __restrict dy, const float* __restrict amp,
+                              const float* __restrict fx, const float* __restrict fy, float* __restrict term,
+                              float* __restrict gx, float* __restrict gy) {
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes)
+    for (std::size_t i = i0; i < i0 + kLanes; ++i) {
+      float v, x, y;
+      plane2ValueGrad<kWindow>(piA2, invRadius2, amp[i], d2[i], dx[i], dy[i], fx[i], fy[i], v, x, y);
+      term[i] = v;
+      gx[i] = x;
+      gy[i] = y;
+    }
+}
+
+GT_CLONES
+void plane2GradDispatch(float piA2, float invRadius2, bool window, std::size_t n, const float* d2, const float* dx,
+                        const float* dy, const float* amp, const float* fx, const float* fy, float* term, float* gx,
+                        float* gy) {
+  if (window) plane2GradLoop<true>(piA2, invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
+  else plane2GradLoop<false>(piA2, invRadius2, n, d2, dx, dy, amp, fx, fy, term, gx, gy);
+}
+
+template <bool kWindow>
+GT_INLINE void plane2SplatLoop(float* __restrict out, int n, const float* __restrict re, const float* __restrict im,
+                               const float* __restrict dx2, float cr, float ci, float dy2, float r2, float invR2) {
+  for (int q = 0; q < n; ++q) out[q] += plane2Splat<kWindow>(re[q], im[q], cr, ci, dx2[q], dy2, r2, invR2);
+}
+
+GT_CLONES
+void plane2SplatDispatch(float* out, int n, const float* re, const float* im, const float* dx2, float cr, float ci,
+                         float dy2, float r2, float invR2, bool window) {
+  if (window) plane2SplatLoop<true>(out, n, re, im, dx2, cr, ci, dy2, r2, invR2);
+  else plane2SplatLoop<false>(out, n, re, im, dx2, cr, ci, dy2, r2, invR2);
+}
+
 }  // namespace
 
 LeftPackTable::LeftPackTable() {
@@ -281,6 +391,59 @@ std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, L
   const std::size_t m = compact(n, s.keep.data(), LaneScratch::kArrays, src, dst);
   solidTermsDispatch(F, mode, m, dst, s.val.data(), s.g0.data(), s.g1.data(), s.g2.data());
   return m;
+}
+
+std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                       const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,
+                       float* phase, float* ampOut) {
+#if GT_X86
+  if (kIsa != Isa::kSse2) return plane2CullAvx2(n, lx, ly, radius2, x, y, fx, fy, amp, d2, phase, ampOut);
+#endif
+  plane2OffsetsLoop(n, lx, ly, x, y, fx, fy, allD2, allPhase);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // branch-free: always write, advance if inside
+    d2[m] = allD2[i];
+    phase[m] = allPhase[i];
+    ampOut[m] = amp[i];
+    m += allD2[i] < radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                                  const float* fx, const float* fy, const float* amp, float* d2, float* dx, float* dy,
+                                  float* ampOut, float* fxOut, float* fyOut) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    float ph;
+    plane2Offsets(lx, ly, x[i], y[i], 0.0f, 0.0f, dx[m], dy[m], d2[m], ph);
+    ampOut[m] = amp[i];
+    fxOut[m] = fx[i];
+    fyOut[m] = fy[i];
+    m += d2[m] < radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+void plane2Terms(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
+                 const float* amp, float* term) {
+  plane2TermsDispatch(piA2, invRadius2, window, m, d2, phase, amp, term);
+}
+
+void plane2TermsPhasor(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
+                       const float* amp, float* re, float* im) {
+  plane2PhasorDispatch(piA2, invRadius2, window, m, d2, phase, amp, re, im);
+}
+
+void plane2TermsGrad(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* dx,
+                     const float* dy, const float* amp, const float* fx, const float* fy, float* term, float* gx,
+                     float* gy) {
+  plane2GradDispatch(piA2, invRadius2, window, m, d2, dx, dy, amp, fx, fy, term, gx, gy);
+}
+
+void plane2SplatRow(float* out, int n, const float* re, const float* im, const float* dx2, float cr, float ci,
+                    float dy2, float r2, float invR2, bool window) {
+  plane2SplatDispatch(out, n, re, im, dx2, cr, ci, dy2, r2, invR2, window);
 }
 
 }  // namespace gabor::detail

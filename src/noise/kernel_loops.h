@@ -1,5 +1,5 @@
-// The vector loops of surface and solid noise, the one place where their SIMD lives (the
-// 2D noise's older batch path still has its own AVX2 cull). Each loop applies a
+// The vector loops of surface, solid and 2D noise, the one place where the noise's SIMD
+// lives. Each loop applies a
 // kernel_lanes.h function (the scalar twin that documents it) to arrays: generation of a
 // missed cell's impulses 16 at a time, then three passes per layer and point:
 //   1. offsets and the cull test for every candidate of the neighbourhood;
@@ -53,5 +53,31 @@ std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered
 // kSolidSlice (the filtered slice), or kSolidPhasor / kSolidSlicePhasor (s.g0 =
 // imaginary parts).
 std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s);
+
+// 2D noise (GaborNoise2D's batch path and rasterisation), cell units; lanes::plane2*.
+// Passes 1-2 over the n impulses (x, y, frequency fx, fy, amplitude amp) of a 3x3
+// neighbourhood seen from (lx, ly): the d2, phase and amp of those within r (squared:
+// radius2) into d2/phase/ampOut; returns their count. AVX2: one pass with an 8-wide
+// left-pack; otherwise all distances into allD2/allPhase, then a scalar compaction.
+// Outputs need n + 16 floats of room.
+std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                       const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,
+                       float* phase, float* ampOut);
+// The gradient path's cull: also the offsets and frequencies of those kept.
+std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                                  const float* fx, const float* fy, const float* amp, float* d2, float* dx, float* dy,
+                                  float* ampOut, float* fxOut, float* fyOut);
+// Pass 3 for m kernels, in whole blocks of 16 lanes (arrays padded to m + 16): values;
+// real and imaginary parts; values and gradients (cell units).
+void plane2Terms(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
+                 const float* amp, float* term);
+void plane2TermsPhasor(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
+                       const float* amp, float* re, float* im);
+void plane2TermsGrad(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* dx,
+                     const float* dy, const float* amp, const float* fx, const float* fy, float* term, float* gx,
+                     float* gy);
+// Rasterisation: out[q] += lanes::plane2Splat(re[q], im[q], cr, ci, dx2[q], dy2, ...), q < n.
+void plane2SplatRow(float* out, int n, const float* re, const float* im, const float* dx2, float cr, float ci,
+                    float dy2, float r2, float invR2, bool window);
 
 }  // namespace gabor::detail
