@@ -13,6 +13,14 @@
 #include "noise/filter.h"
 #include "noise/prng.h"
 
+// Always inlined: the term loops vectorise only what is inlined into them, and GCC's
+// heuristics left 11 of the 18 surfaceTerm variants as out-of-line scalar calls.
+#if defined(__GNUC__)
+#define GT_LANE inline __attribute__((always_inline))
+#else
+#define GT_LANE inline
+#endif
+
 namespace gabor::lanes {
 
 constexpr float kTwoPi = 6.28318530717958648f;
@@ -42,7 +50,7 @@ struct FloatFilter {
     return r;
   }
   // Filtered frequency (cycles per unit) and amplitude factor of a kernel of frequency mu.
-  void apply(float mx, float my, float& ux, float& uy, float& kScale) const {
+  GT_LANE void apply(float mx, float my, float& ux, float& uy, float& kScale) const {
     ux = m00 * mx + m01 * my;
     uy = m01 * mx + m11 * my;
     const float q = mx * (q00 * mx + q01 * my) + my * (q10 * mx + q11 * my);
@@ -56,7 +64,7 @@ struct FloatFilter {
 // two for its orientation. Draw d of impulse m is a pure function of the state x0 after
 // the count: uniform(x0 a^(m draws + d + 1)) (the LCG is multiplicative), so impulses can
 // be generated in parallel lanes; the reference draws the same uniforms one by one.
-inline float uniformOf(uint32_t state) { return float(int32_t(state >> 8)) * (1.0f / 16777216.0f); }  // = Prng::uniform
+GT_LANE float uniformOf(uint32_t state) { return float(int32_t(state >> 8)) * (1.0f / 16777216.0f); }  // = Prng::uniform
 
 enum OrientOut : int { kOutDir3 = 0, kOutCosSin = 1, kOutFixed = 2 };
 
@@ -99,7 +107,7 @@ struct ImpulseGen {
 
 // An impulse's weight times K, F0 and orientation from its uniforms (uF, ua, ub unused
 // when the band does not draw them).
-inline void impulseKernel(const ImpulseGen& G, float uw, float uF, float ua, float ub, float& wK, float& F0,
+GT_LANE void impulseKernel(const ImpulseGen& G, float uw, float uF, float ua, float ub, float& wK, float& F0,
                           float& o1, float& o2, float& o3) {
   // Written as exact blends (flag * x + (1 - flag) * y with flags 0 or 1, ranges 0 when a
   // parameter is fixed) rather than selects on the layer's flags: GCC unswitches loops on
@@ -137,7 +145,7 @@ struct SurfaceFrame {
 // An impulse at cell (ci, cj, ck) + (ux, uy, uz) (cell units) relative to the point:
 // height h over the tangent plane, tangent coordinates (u, v), d2 = u^2 + v^2. Accepted
 // when inside the cylinder of radius r and half-height r along n.
-inline bool surfaceOffsets(const SurfaceFrame& F, float ci, float cj, float ck, float ux, float uy, float uz,
+GT_LANE bool surfaceOffsets(const SurfaceFrame& F, float ci, float cj, float ck, float ux, float uy, float uz,
                            float& h, float& u, float& v, float& d2) {
   const float dx = F.cell * ((ci - F.pc[0]) + ux);
   const float dy = F.cell * ((cj - F.pc[1]) + uy);
@@ -151,7 +159,7 @@ inline bool surfaceOffsets(const SurfaceFrame& F, float ci, float cj, float ck, 
 
 // The kernel's direction (cos w, sin w) in the frame (t, b).
 template <int kOrient>
-inline void surfaceDirection(const SurfaceFrame& F, float o1, float o2, float o3, float& cw, float& sw) {
+GT_LANE void surfaceDirection(const SurfaceFrame& F, float o1, float o2, float o3, float& cw, float& sw) {
   if constexpr (kOrient == kFixedW0) {
     cw = F.fixedCos;
     sw = F.fixedSin;
@@ -179,7 +187,7 @@ enum TermOut : int { kTermValue = 0, kTermGrad = 1, kTermPhasor = 2 };
 // by 1 - |h| / r; filtered by Eq. 22-23 when kFiltered; the C1 window in the fast mode.
 // kTermGrad: gradient (gt, gb) along (t, b), world units. kTermPhasor: gt = imaginary part.
 template <int kOrient, bool kFiltered, int kOut>
-inline void surfaceTerm(const SurfaceFrame& F, float h, float u, float v, float d2, float wK, float F0, float o1,
+GT_LANE void surfaceTerm(const SurfaceFrame& F, float h, float u, float v, float d2, float wK, float F0, float o1,
                         float o2, float o3, float& val, float& gt, float& gb) {
   float cw, sw;
   surfaceDirection<kOrient>(F, o1, o2, o3, cw, sw);
@@ -228,7 +236,7 @@ struct SolidFrame {
 };
 
 // d = p - q in world units; accepted inside the sphere of radius r.
-inline bool solidOffsets(const SolidFrame& F, float ci, float cj, float ck, float ux, float uy, float uz, float& dx,
+GT_LANE bool solidOffsets(const SolidFrame& F, float ci, float cj, float ck, float ux, float uy, float uz, float& dx,
                          float& dy, float& dz, float& d2) {
   dx = F.cell * ((F.pc[0] - ci) - ux);
   dy = F.cell * ((F.pc[1] - cj) - uy);
@@ -245,7 +253,7 @@ enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2, kSolidP
 // K e^{-pi a^2 h^2}, in-plane frequency F0 (D.t, D.b), phase 2 pi F0 (D.n) h, filtered by
 // Eq. 22-23.
 template <int kMode>
-inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d2, float wK, float F0, float Dx,
+GT_LANE void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d2, float wK, float F0, float Dx,
                       float Dy, float Dz, float& val, float& gx, float& gy, float& gz) {
   const float tt = 1.0f - d2 * F.invR2;
   const float win = F.window != 0.0f ? tt * tt : 1.0f;
@@ -288,7 +296,7 @@ inline void solidTerm(const SolidFrame& F, float dx, float dy, float dz, float d
 // 2D noise (Sec. 2-4), in the units of the cell holding the point (GaborNoise2D). An
 // impulse at (x, y) seen from the point (lx, ly): offset, squared distance, and the phase
 // of its kernel of angular frequency (fx, fy).
-inline void plane2Offsets(float lx, float ly, float x, float y, float fx, float fy, float& dx, float& dy, float& d2,
+GT_LANE void plane2Offsets(float lx, float ly, float x, float y, float fx, float fy, float& dx, float& dy, float& d2,
                           float& phase) {
   dx = lx - x;
   dy = ly - y;
@@ -299,7 +307,7 @@ inline void plane2Offsets(float lx, float ly, float x, float y, float fx, float 
 // One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
 // The optional C1 window (1 - d^2/r^2)^2 vanishes with its derivative at r.
 template <bool kWindow>
-inline float plane2Value(float piA2, float invRadius2, float amp, float d2, float phase) {
+GT_LANE float plane2Value(float piA2, float invRadius2, float amp, float d2, float phase) {
   float s, c;
   fastmath::sinCos(phase, s, c);
   float v = amp * fastmath::expNonPositive(-piA2 * d2) * c;
@@ -312,7 +320,7 @@ inline float plane2Value(float piA2, float invRadius2, float amp, float d2, floa
 
 // The complex kernel (Tricard et al. 2019): re as plane2Value, im with sin for cos.
 template <bool kWindow>
-inline void plane2Phasor(float piA2, float invRadius2, float amp, float d2, float phase, float& re, float& im) {
+GT_LANE void plane2Phasor(float piA2, float invRadius2, float amp, float d2, float phase, float& re, float& im) {
   float s, c;
   fastmath::sinCos(phase, s, c);
   const float e = amp * fastmath::expNonPositive(-piA2 * d2);
@@ -328,7 +336,7 @@ inline void plane2Phasor(float piA2, float invRadius2, float amp, float d2, floa
 // Value and gradient with respect to the point, in cell units (the caller divides by the
 // cell size): d/dx [e(d2) cos(phase) W(d2)] = e W (-2 pi a^2 dx cos - fx sin) + e cos W' 2 dx.
 template <bool kWindow>
-inline void plane2ValueGrad(float piA2, float invRadius2, float amp, float d2, float dx, float dy, float fx, float fy,
+GT_LANE void plane2ValueGrad(float piA2, float invRadius2, float amp, float d2, float dx, float dy, float fx, float fy,
                             float& v, float& gx, float& gy) {
   float s, c;
   fastmath::sinCos(fx * dx + fy * dy, s, c);
@@ -348,7 +356,7 @@ inline void plane2ValueGrad(float piA2, float invRadius2, float amp, float d2, f
 // Rasterisation (GaborNoise2D::rasterize): one pixel of a separable kernel, Re[(re + i im)
 // (cr + i ci)] where the pixel (squared offsets dx2 + dy2) is within r, times the window.
 template <bool kWindow>
-inline float plane2Splat(float re, float im, float cr, float ci, float dx2, float dy2, float r2, float invR2) {
+GT_LANE float plane2Splat(float re, float im, float cr, float ci, float dx2, float dy2, float r2, float invR2) {
   const float d2 = dx2 + dy2;
   float v = re * cr - im * ci;
   if constexpr (kWindow) {
