@@ -18,3 +18,10 @@ target_link_libraries(gt_noise_tests PRIVATE gt_noise)
 # noise library itself stays dependency-free).
 gt_add_test_suite(gt_noise_periodogram_tests periodogram_test.cpp)
 target_link_libraries(gt_noise_periodogram_tests PRIVATE gt_noise gt_imageio)
+
+# Structural check of the vector loops (not a timing): no lane function left out of line.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME KernelLoops.LaneFunctionsInlined
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_loops_inlined.sh $<TARGET_OBJECTS:gt_noise>
+           COMMAND_EXPAND_LISTS)
+endif()
