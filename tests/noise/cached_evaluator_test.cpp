@@ -54,6 +54,8 @@ struct Point {
 
 // Runs of 32 neighbouring points (coherent: caches hit) separated by random jumps
 // (incoherent: caches miss), random normals, and footprints from 0 to a few kernel radii.
+// In every other run the normal wobbles from point to point (a curved surface), so the
+// surface noise's boxes grow and shrink and are served by larger cached boxes.
 std::vector<Point> points(int n) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -65,8 +67,12 @@ std::vector<Point> points(int n) {
     const Vec3 helper = std::abs(nrm.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
     const Vec3 t = normalize(helper - dot(helper, nrm) * nrm), b = cross(nrm, t);
     const float step = 0.5f + 2.0f * (u(rng) + 1.0f), foot = (u(rng) + 1.0f) * 12.0f;
-    for (int k = 0; k < 32 && int(out.size()) < n; ++k)
-      out.push_back({{base + float(k) * step * t, nrm, t}, {foot * t, 0.3f * foot * b}});
+    const bool wobble = (out.size() / 32) % 2 == 1;
+    for (int k = 0; k < 32 && int(out.size()) < n; ++k) {
+      const Vec3 nk = wobble ? normalize(nrm + 0.3f * Vec3{u(rng), u(rng), u(rng)}) : nrm;
+      const Vec3 tk = normalize(t - dot(t, nk) * nk);
+      out.push_back({{base + float(k) * step * t, nk, tk}, {foot * tk, 0.3f * foot * cross(nk, tk)}});
+    }
   }
   return out;
 }
