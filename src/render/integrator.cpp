@@ -47,7 +47,11 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
     // A mix material draws one extra sample to choose between its two materials.
     const bool mix = hit.materialId >= 0 && hit.materialId < int(scene_.materials.size()) &&
                      scene_.materials[hit.materialId].type == scene::MaterialType::Mix;
-    MaterialParams params = resolveMaterial(scene_, procedural_, hit, mix ? rng.uniform() : 0.5f);
+    const float uMix = mix ? rng.uniform() : 0.5f;
+    // The path's last vertex only adds its emission: a shape that cannot emit needs no
+    // material (no noise evaluated). The same draws are made, so the image is unchanged.
+    if (depth > 0 && depth >= maxDepth_ && !lights_.mayEmit(hit)) break;
+    MaterialParams params = resolveMaterial(scene_, procedural_, hit, uMix);
     if (depth == 0) {
       out.hit = true;
       out.albedo = params.baseColor;

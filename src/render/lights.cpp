@@ -198,6 +198,11 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
   return std::isfinite(out.pdf);
 }
 
+bool LightSet::mayEmit(const SurfaceHit& hit) const {
+  if (hit.shapeId < 0) return false;
+  return shapeToLight_[hit.shapeId] >= 0 || !isBlack(unsampledEmission_[hit.shapeId]);
+}
+
 C3f LightSet::emitted(const SurfaceHit& hit) const {
   if (hit.shapeId < 0 || !hit.frontFace) return C3f(0.0f);
   int li = shapeToLight_[hit.shapeId];

@@ -43,6 +43,9 @@ class LightSet {
 
   // Emitted radiance of an area light at a hit, towards -ray direction (0 on the back).
   C3f emitted(const SurfaceHit& hit) const;
+  // False when emitted(hit) is black whatever the hit's material does to it (the shape
+  // is no light and has no emission).
+  bool mayEmit(const SurfaceHit& hit) const;
   // Density (selection x solid angle from `from`) with which sample() would have
   // produced the point of `hit` on its area light.
   float areaPdf(const V3f& from, const SurfaceHit& hit) const;
