@@ -56,26 +56,6 @@ std::size_t compactAvx512(std::size_t n, const int32_t* keep, unsigned arrays, c
   return m;
 }
 
-// Left-pack by an 8-lane permutation looked up from the comparison mask (kLeftPack).
-__attribute__((target("avx2,popcnt")))
-std::size_t compactAvx2(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
-                        float* const* dst) {
-  std::size_t m = 0, i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keep + i));
-    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(k)));  // sign bit of -1
-    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
-    for (unsigned a = 0; a < arrays; ++a)
-      _mm256_storeu_ps(dst[a] + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(src[a] + i), perm));
-    m += unsigned(__builtin_popcount(mask));
-  }
-  for (; i < n; ++i) {
-    for (unsigned a = 0; a < arrays; ++a) dst[a][m] = src[a][i];
-    m += keep[i] ? 1 : 0;
-  }
-  return m;
-}
-
 enum class Isa { kSse2, kAvx2, kAvx512 };
 const Isa kIsa = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")
@@ -87,8 +67,7 @@ const Isa kIsa = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("av
 std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
                     float* const* dst) {
 #if GT_X86
-  if (kIsa == Isa::kAvx512) return compactAvx512(n, keep, arrays, src, dst);
-  if (kIsa == Isa::kAvx2) return compactAvx2(n, keep, arrays, src, dst);
+  if (kIsa == Isa::kAvx512) return compactAvx512(n, keep, arrays, src, dst);  // (AVX2 fuses passes 1 and 2)
 #endif
   return compactScalar(n, keep, arrays, src, dst);
 }
@@ -211,6 +190,88 @@ void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float*
 }
 
 
+#if GT_X86
+// ---- passes 1 and 2 in one (AVX2) ---------------------------------------------------------
+// The cull of surfaceOffsets / solidOffsets on 8 candidates at a time (the same operations
+// in the same order, no FMA: the same bits), and the accepted ones' 4 offsets and kCopied
+// neighbourhood fields left-packed straight into dst: no per-candidate arrays and no
+// second pass over them (the separate passes moved 9 arrays of every candidate twice;
+// ~4 in 5 are culled). The last block masks its lanes past n (they read padding).
+#define GT_AVX2 __attribute__((target("avx2,popcnt")))
+
+template <unsigned kCopied>
+GT_AVX2 GT_INLINE std::size_t packBlockAvx2(std::size_t i, std::size_t n, std::size_t m, __m256 accept,
+                                            const __m256 (&out)[4], const float* const (&copied)[kCopied],
+                                            float* const (&dst)[4 + kCopied]) {
+  unsigned mask = unsigned(_mm256_movemask_ps(accept));
+  if (n - i < 8) mask &= (1u << (n - i)) - 1u;
+  const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+  for (unsigned a = 0; a < 4; ++a) _mm256_storeu_ps(dst[a] + m, _mm256_permutevar8x32_ps(out[a], perm));
+  for (unsigned c = 0; c < kCopied; ++c)
+    _mm256_storeu_ps(dst[4 + c] + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(copied[c] + i), perm));
+  return m + unsigned(__builtin_popcount(mask));
+}
+
+// Scalar twin: lanes::surfaceOffsets, then compactScalar.
+template <unsigned kCopied>
+GT_AVX2 std::size_t surfaceCullCompactAvx2(const SurfaceFrame& F, const Neighbourhood& nb, float* const* to) {
+  const std::size_t n = nb.n;
+  const float *ci = nb.field(kCi), *cj = nb.field(kCj), *ck = nb.field(kCk);
+  const float *ux = nb.field(kUx), *uy = nb.field(kUy), *uz = nb.field(kUz);
+  const float* copied[kCopied];
+  for (unsigned c = 0; c < kCopied; ++c) copied[c] = nb.field(kWK + c);
+  float* dst[4 + kCopied];
+  for (unsigned a = 0; a < 4 + kCopied; ++a) dst[a] = to[a];
+  const __m256 cell = _mm256_set1_ps(F.cell), p0 = _mm256_set1_ps(F.pc[0]), p1 = _mm256_set1_ps(F.pc[1]),
+               p2 = _mm256_set1_ps(F.pc[2]);
+  const __m256 n0 = _mm256_set1_ps(F.n[0]), n1 = _mm256_set1_ps(F.n[1]), n2 = _mm256_set1_ps(F.n[2]);
+  const __m256 t0 = _mm256_set1_ps(F.t[0]), t1 = _mm256_set1_ps(F.t[1]), t2 = _mm256_set1_ps(F.t[2]);
+  const __m256 b0 = _mm256_set1_ps(F.b[0]), b1 = _mm256_set1_ps(F.b[1]), b2 = _mm256_set1_ps(F.b[2]);
+  const __m256 r = _mm256_set1_ps(F.r), r2 = _mm256_set1_ps(F.r2), sign = _mm256_set1_ps(-0.0f);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 8) {
+    const __m256 dx = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ci + i), p0), _mm256_loadu_ps(ux + i)));
+    const __m256 dy = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(cj + i), p1), _mm256_loadu_ps(uy + i)));
+    const __m256 dz = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ck + i), p2), _mm256_loadu_ps(uz + i)));
+    __m256 out[4];
+    out[0] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, n0), _mm256_mul_ps(dy, n1)), _mm256_mul_ps(dz, n2));
+    out[1] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, t0), _mm256_mul_ps(dy, t1)), _mm256_mul_ps(dz, t2));
+    out[2] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, b0), _mm256_mul_ps(dy, b1)), _mm256_mul_ps(dz, b2));
+    out[3] = _mm256_add_ps(_mm256_mul_ps(out[1], out[1]), _mm256_mul_ps(out[2], out[2]));
+    const __m256 accept = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, out[0]), r, _CMP_LT_OQ),
+                                        _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ));
+    m = packBlockAvx2<kCopied>(i, n, m, accept, out, copied, dst);
+  }
+  return m;
+}
+
+// Scalar twin: lanes::solidOffsets, then compactScalar.
+GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhood& nb, float* const* to) {
+  constexpr unsigned kCopied = 5;
+  const std::size_t n = nb.n;
+  const float *ci = nb.field(kCi), *cj = nb.field(kCj), *ck = nb.field(kCk);
+  const float *ux = nb.field(kUx), *uy = nb.field(kUy), *uz = nb.field(kUz);
+  const float* copied[kCopied];
+  for (unsigned c = 0; c < kCopied; ++c) copied[c] = nb.field(kWK + c);
+  float* dst[4 + kCopied];
+  for (unsigned a = 0; a < 4 + kCopied; ++a) dst[a] = to[a];
+  const __m256 cell = _mm256_set1_ps(F.cell), p0 = _mm256_set1_ps(F.pc[0]), p1 = _mm256_set1_ps(F.pc[1]),
+               p2 = _mm256_set1_ps(F.pc[2]), r2 = _mm256_set1_ps(F.r2);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 8) {
+    __m256 out[4];
+    out[0] = _mm256_mul_ps(cell, _mm256_sub_ps(_mm256_sub_ps(p0, _mm256_loadu_ps(ci + i)), _mm256_loadu_ps(ux + i)));
+    out[1] = _mm256_mul_ps(cell, _mm256_sub_ps(_mm256_sub_ps(p1, _mm256_loadu_ps(cj + i)), _mm256_loadu_ps(uy + i)));
+    out[2] = _mm256_mul_ps(cell, _mm256_sub_ps(_mm256_sub_ps(p2, _mm256_loadu_ps(ck + i)), _mm256_loadu_ps(uz + i)));
+    out[3] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(out[0], out[0]), _mm256_mul_ps(out[1], out[1])),
+                           _mm256_mul_ps(out[2], out[2]));
+    m = packBlockAvx2<kCopied>(i, n, m, _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ), out, copied, dst);
+  }
+  return m;
+}
+#undef GT_AVX2
+#endif
+
 // ---- 2D noise ---------------------------------------------------------------------------
 GT_CLONES
 void plane2OffsetsLoop(std::size_t n, float lx, float ly, const float* __restrict x, const float* __restrict y,
@@ -320,6 +381,28 @@ void plane2SplatDispatch(float* out, int n, const float* re, const float* im, co
   else plane2SplatLoop<false>(out, n, re, im, dx2, cr, ci, dy2, r2, invR2);
 }
 
+// Passes 1 and 2 apart: the cull loop (vectorised by the clones), then compact().
+std::size_t surfaceCullThenCompact(const SurfaceFrame& F, unsigned arrays, const Neighbourhood& nb, LaneScratch& s,
+                                   float* const* dst) {
+  const std::size_t n = nb.n;
+  surfaceCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
+                  s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
+  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
+                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
+                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  return compact(n, s.keep.data(), arrays, src, dst);
+}
+
+std::size_t solidCullThenCompact(const SolidFrame& F, const Neighbourhood& nb, LaneScratch& s, float* const* dst) {
+  const std::size_t n = nb.n;
+  solidCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
+                s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
+  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
+                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
+                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  return compact(n, s.keep.data(), LaneScratch::kArrays, src, dst);
+}
+
 }  // namespace
 
 LeftPackTable::LeftPackTable() {
@@ -364,34 +447,37 @@ std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int o
                          LaneScratch& s) {
   const std::size_t n = nb.n;
   s.reserve(n);
-  surfaceCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
-                  s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
   // Fixed orientations need no per-impulse direction: fewer arrays to move.
   const unsigned arrays = orient == kFixedW0 ? 6u : orient == kRandomW0 ? 8u : 9u;
-  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
-                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
-                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
   float* dst[LaneScratch::kArrays];
   for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
-  const std::size_t m = compact(n, s.keep.data(), arrays, src, dst);
+  std::size_t m;
+#if GT_X86
+  if (kIsa == Isa::kAvx2)
+    m = arrays == 6u   ? surfaceCullCompactAvx2<2>(F, nb, dst)
+        : arrays == 8u ? surfaceCullCompactAvx2<4>(F, nb, dst)
+                       : surfaceCullCompactAvx2<5>(F, nb, dst);
+  else
+#endif
+    m = surfaceCullThenCompact(F, arrays, nb, s, dst);
   surfaceTermsDispatch(F, orient, filtered, out, m, dst, s.val.data(), s.g0.data(), s.g1.data());
   return m;
 }
 
 std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s) {
-  const std::size_t n = nb.n;
-  s.reserve(n);
-  solidCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
-                s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
-  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
-                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
-                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  s.reserve(nb.n);
   float* dst[LaneScratch::kArrays];
   for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
-  const std::size_t m = compact(n, s.keep.data(), LaneScratch::kArrays, src, dst);
+  std::size_t m;
+#if GT_X86
+  if (kIsa == Isa::kAvx2) m = solidCullCompactAvx2(F, nb, dst);
+  else
+#endif
+    m = solidCullThenCompact(F, nb, s, dst);
   solidTermsDispatch(F, mode, m, dst, s.val.data(), s.g0.data(), s.g1.data(), s.g2.data());
   return m;
 }
+
 
 std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                        const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,

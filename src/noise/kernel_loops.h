@@ -3,7 +3,8 @@
 // kernel_lanes.h function (the scalar twin that documents it) to arrays: generation of a
 // missed cell's impulses 16 at a time, then three passes per layer and point:
 //   1. offsets and the cull test for every candidate of the neighbourhood;
-//   2. compaction of the accepted candidates (AVX-512 compress, AVX2 permute, or scalar);
+//   2. compaction of the accepted candidates (AVX-512 compress, or scalar); with AVX2,
+//      passes 1 and 2 are one loop that left-packs each block of 8 as it is culled;
 //   3. kernel terms (Eq. 6, filtered by Eq. 20-23) of the accepted ones only.
 // Cloned for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64 and chosen
 // at run time; all clones give the same bits (no FP contraction), as does the scalar twin.

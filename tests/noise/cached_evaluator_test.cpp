@@ -65,7 +65,7 @@ std::vector<Point> points(int n) {
     const Vec3 base{400.0f * u(rng), 400.0f * u(rng), 400.0f * u(rng)};
     const Vec3 nrm = normalize({u(rng), u(rng), u(rng)});
     const Vec3 helper = std::abs(nrm.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    const Vec3 t = normalize(helper - dot(helper, nrm) * nrm), b = cross(nrm, t);
+    const Vec3 t = normalize(helper - dot(helper, nrm) * nrm);
     const float step = 0.5f + 2.0f * (u(rng) + 1.0f), foot = (u(rng) + 1.0f) * 12.0f;
     const bool wobble = (out.size() / 32) % 2 == 1;
     for (int k = 0; k < 32 && int(out.size()) < n; ++k) {
