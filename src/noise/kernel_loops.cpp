@@ -64,6 +64,18 @@ const Isa kIsa = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("av
                                                                                     : Isa::kSse2;
 #endif
 
+// Surface and solid noise's term loops run in blocks of 8 lanes, or 16 where AVX-512 runs
+// them: a point's ~30 accepted kernels then compute ~4 lanes of padding on average, not ~8
+// (AVX2, bench plane: solid filtered 6-8 % faster, the other kinds within noise). The 2D
+// loops keep 16: their cheaper terms gain more from a block's two independent AVX2 chains
+// than they lose to padding (blocks of 8 were 4-7 % slower there).
+#if GT_X86
+const bool kWideBlocks = kIsa == Isa::kAvx512;
+#else
+constexpr bool kWideBlocks = false;
+#endif
+#define GT_BLOCKED(loop, targs, args) (kWideBlocks ? loop<16, targs> args : loop<8, targs> args)
+
 std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
                     float* const* dst) {
 #if GT_X86
@@ -104,14 +116,14 @@ void surfaceCullLoop(const SurfaceFrame& frame, std::size_t n, const float* __re
       keep[i] = surfaceOffsets(F, ci[i], cj[i], ck[i], ux[i], uy[i], uz[i], h[i], u[i], v[i], d2[i]) ? -1 : 0;
 }
 
-template <int kOrient, bool kFiltered, int kOut>
+template <std::size_t kBlock, int kOrient, bool kFiltered, int kOut>
 GT_INLINE void surfaceTermsLoop(const SurfaceFrame& F, std::size_t m, const float* __restrict h,
                                 const float* __restrict u, const float* __restrict v, const float* __restrict d2,
                                 const float* __restrict wK, const float* __restrict F0, const float* __restrict o1,
                                 const float* __restrict o2, const float* __restrict o3, float* __restrict val,
                                 float* __restrict gt, float* __restrict gb) {
-  for (std::size_t i0 = 0; i0 < m; i0 += kLanes)
-  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
+  for (std::size_t i0 = 0; i0 < m; i0 += kBlock)
+  for (std::size_t i = i0; i < i0 + kBlock; ++i) {
     float a, b = 0.0f, c = 0.0f;
     surfaceTerm<kOrient, kFiltered, kOut>(F, h[i], u[i], v[i], d2[i], wK[i], F0[i], o1[i], o2[i], o3[i], a, b, c);
     val[i] = a;
@@ -130,8 +142,10 @@ void surfaceTermsDispatch(const SurfaceFrame& frame, int orient, bool filtered, 
   const SurfaceFrame F = frame;
 #define GT_SURFACE(O, FI, G)                                                                                \
   if (orient == O && filtered == FI && out == G)                                                            \
-    return surfaceTermsLoop<O, FI, G>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, \
-                                      gt, gb);
+    return kWideBlocks ? surfaceTermsLoop<16, O, FI, G>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6],   \
+                                                        in[7], in[8], val, gt, gb)                              \
+                       : surfaceTermsLoop<8, O, FI, G>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], \
+                                                       in[8], val, gt, gb);
 #define GT_SURFACE_OUTS(O, FI) GT_SURFACE(O, FI, kTermValue) GT_SURFACE(O, FI, kTermGrad) GT_SURFACE(O, FI, kTermPhasor)
   GT_SURFACE_OUTS(kFixedW0, false) GT_SURFACE_OUTS(kFixedW0, true)
   GT_SURFACE_OUTS(kRandomW0, false) GT_SURFACE_OUTS(kRandomW0, true)
@@ -152,14 +166,14 @@ void solidCullLoop(const SolidFrame& frame, std::size_t n, const float* __restri
       keep[i] = solidOffsets(F, ci[i], cj[i], ck[i], ux[i], uy[i], uz[i], dx[i], dy[i], dz[i], d2[i]) ? -1 : 0;
 }
 
-template <int kMode>
+template <std::size_t kBlock, int kMode>
 GT_INLINE void solidTermsLoop(const SolidFrame& F, std::size_t m, const float* __restrict dx,
                               const float* __restrict dy, const float* __restrict dz, const float* __restrict d2,
                               const float* __restrict wK, const float* __restrict F0, const float* __restrict Dx,
                               const float* __restrict Dy, const float* __restrict Dz, float* __restrict val,
                               float* __restrict gx, float* __restrict gy, float* __restrict gz) {
-  for (std::size_t i0 = 0; i0 < m; i0 += kLanes)
-  for (std::size_t i = i0; i < i0 + kLanes; ++i) {
+  for (std::size_t i0 = 0; i0 < m; i0 += kBlock)
+  for (std::size_t i = i0; i < i0 + kBlock; ++i) {
     float a, b = 0.0f, c = 0.0f, d = 0.0f;
     solidTerm<kMode>(F, dx[i], dy[i], dz[i], d2[i], wK[i], F0[i], Dx[i], Dy[i], Dz[i], a, b, c, d);
     val[i] = a;
@@ -176,17 +190,14 @@ GT_CLONES
 void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float* const* in, float* val, float* gx,
                         float* gy, float* gz) {
   const SolidFrame F = frame;
-  if (mode == kSolidValue)
-    solidTermsLoop<kSolidValue>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
-  else if (mode == kSolidGrad)
-    solidTermsLoop<kSolidGrad>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
-  else if (mode == kSolidSlice)
-    solidTermsLoop<kSolidSlice>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
-  else if (mode == kSolidPhasor)
-    solidTermsLoop<kSolidPhasor>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz);
-  else
-    solidTermsLoop<kSolidSlicePhasor>(F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy,
-                                      gz);
+#define GT_SOLID(M) \
+  GT_BLOCKED(solidTermsLoop, M, (F, m, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], val, gx, gy, gz))
+  if (mode == kSolidValue) GT_SOLID(kSolidValue);
+  else if (mode == kSolidGrad) GT_SOLID(kSolidGrad);
+  else if (mode == kSolidSlice) GT_SOLID(kSolidSlice);
+  else if (mode == kSolidPhasor) GT_SOLID(kSolidPhasor);
+  else GT_SOLID(kSolidSlicePhasor);
+#undef GT_SOLID
 }
 
 
@@ -230,9 +241,12 @@ GT_AVX2 std::size_t surfaceCullCompactAvx2(const SurfaceFrame& F, const Neighbou
   const __m256 r = _mm256_set1_ps(F.r), r2 = _mm256_set1_ps(F.r2), sign = _mm256_set1_ps(-0.0f);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; i += 8) {
-    const __m256 dx = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ci + i), p0), _mm256_loadu_ps(ux + i)));
-    const __m256 dy = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(cj + i), p1), _mm256_loadu_ps(uy + i)));
-    const __m256 dz = _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ck + i), p2), _mm256_loadu_ps(uz + i)));
+    const __m256 dx =
+        _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ci + i), p0), _mm256_loadu_ps(ux + i)));
+    const __m256 dy =
+        _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(cj + i), p1), _mm256_loadu_ps(uy + i)));
+    const __m256 dz =
+        _mm256_mul_ps(cell, _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(ck + i), p2), _mm256_loadu_ps(uz + i)));
     __m256 out[4];
     out[0] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, n0), _mm256_mul_ps(dy, n1)), _mm256_mul_ps(dz, n2));
     out[1] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, t0), _mm256_mul_ps(dy, t1)), _mm256_mul_ps(dz, t2));
