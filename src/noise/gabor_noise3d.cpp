@@ -101,7 +101,6 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.offset = layerOffset(params_.seed, k);
     L.fast = fast;
     L.window = fast && params_.window;
-    L.id = detail::newLayerId();
     const float dir[3] = {L.dirX, L.dirY, L.dirZ};
     const bool iso = b.type == BandType::Isotropic;
     L.gen = lanes::ImpulseGen::make(L.K, fast, L.F0min, L.F0range, iso, L.w0range > 0.0f, L.w0min, L.w0range,
@@ -115,6 +114,9 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.expNegMean = std::exp(-mean);
     L.fixedCount = uint16_t(std::max(1.0, std::round(mean)));
     L.intensity = IntensityProfile::of(L.weight, solidLambdaEW2(lp, params_, k), L.K, L.a, L.radius, L.window, true);
+    L.id = detail::sharedLayerId(detail::LayerKey('V')
+                                     .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
+                                     .add(L.expNegMean).add(L.gen).bytes);
     layers_.push_back(L);
 
     const int nf = L.F0range > 0.0f ? 16 : 1;

@@ -2,12 +2,25 @@
 
 #include <atomic>
 #include <cstring>
+#include <mutex>
+#include <unordered_map>
 
 namespace gabor::detail {
 
 uint64_t newLayerId() {
   static std::atomic<uint64_t> next{1};
   return next.fetch_add(1, std::memory_order_relaxed);
+}
+
+uint64_t sharedLayerId(const std::string& key) {
+  // One entry per distinct layer ever built (a few hundred bytes each); noise objects are
+  // built at scene load, so a lock is cheap.
+  static std::mutex mutex;
+  static std::unordered_map<std::string, uint64_t> ids;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto [it, fresh] = ids.try_emplace(key, 0);
+  if (fresh) it->second = newLayerId();
+  return it->second;
 }
 
 CellCache::CellCache() : table_(kSlots), arena_(kArenaFloats) {}

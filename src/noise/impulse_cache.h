@@ -15,6 +15,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace gabor::detail {
@@ -50,6 +52,26 @@ struct CellImpulses {
 
 // A fresh id per noise layer (never reused): the caches' keys.
 uint64_t newLayerId();
+
+// The caches' key for a layer whose cells are drawn from `key`: the bytes of everything its
+// records and neighbourhoods depend on (LayerKey). Layers with equal bytes share one id, in
+// any noise object: scenes often drive two slots from the same layers (colour and bump,
+// colour and roughness), and with one id their cells are cached once and the neighbourhood
+// the first slot builds at a hit serves the second. Values cannot change: a record is a
+// pure function of its key and cell.
+uint64_t sharedLayerId(const std::string& key);
+
+// Appends the bytes of trivially copyable values (ints, floats, padding-free structs).
+struct LayerKey {
+  std::string bytes;
+  explicit LayerKey(char kind) : bytes(1, kind) {}
+  template <class T>
+  LayerKey& add(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>, "a key holds plain bytes");
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    return *this;
+  }
+};
 
 class CellCache {
  public:

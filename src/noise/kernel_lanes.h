@@ -105,6 +105,8 @@ struct ImpulseGen {
   }
 };
 
+static_assert(sizeof(ImpulseGen) == 42 * 4, "no padding: its bytes are part of a cache key (LayerKey)");
+
 // An impulse's weight times K, F0 and orientation from its uniforms (uF, ua, ub unused
 // when the band does not draw them).
 GT_LANE void impulseKernel(const ImpulseGen& G, float uw, float uF, float ua, float ub, float& wK, float& F0,

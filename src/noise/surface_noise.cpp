@@ -48,7 +48,6 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
     L.offset = layerOffset(params_.seed, k);
     L.fast = fast;
     L.window = fast && params_.window;
-    L.id = detail::newLayerId();
     L.orient = lp.band.type == BandType::Isotropic ? lanes::kDir3 : L.w0range > 0.0f ? lanes::kRandomW0 : lanes::kFixedW0;
     L.cosW0 = std::cos(L.w0min), L.sinW0 = std::sin(L.w0min);
     const float none[3] = {0.0f, 0.0f, 0.0f};
@@ -72,6 +71,10 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
     const double ew2 = fast ? 1.0 : 1.0 / 3.0;
     L.lambdaEW2 = projected * ew2 / 3.0;  // E[(1 - |h|/r)^2] = 1/3 for h uniform on [-r, r]
     L.intensity = IntensityProfile::of(L.weight, L.lambdaEW2, L.K, L.a, L.radius, L.window, false);
+    // What the cells and neighbourhoods depend on (layerNeighbourhood copies by orient).
+    L.id = detail::sharedLayerId(detail::LayerKey('S')
+                                     .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
+                                     .add(L.expNegMean).add(L.orient).add(L.gen).bytes);
     layers_.push_back(L);
   }
   // Unfiltered variance with the exact truncated (or windowed) kernel energy.

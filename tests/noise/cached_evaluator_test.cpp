@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "noise/gabor_noise3d.h"
+#include "noise/impulse_cache.h"
 #include "noise/kernel_loops.h"
 #include "noise/surface_noise.h"
 
@@ -138,6 +139,57 @@ TEST_P(CachedEvaluator, ValuesDoNotDependOnCacheState) {
 
 INSTANTIATE_TEST_SUITE_P(Bands, CachedEvaluator, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
+
+// Layers with the same cells share one cache id across noise objects (a scene's colour and
+// bump textures often share layers): sharing must never merge layers whose records differ.
+// Each variant of a layer, evaluated interleaved with the base noise in one thread (shared
+// caches, and for the identical variant a shared id), gets the bits it gets alone.
+TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
+  const Case base{"base", Band::isotropic(0.06f), EvalMode::Classic, false, 3000};
+  const NoiseParams a = params(base);
+  std::vector<NoiseParams> variants(6, a);
+  variants[1].layers.resize(1);           // the first layer only: the same cells
+  variants[2].layers[0].K = 2.0f;         // weights differ
+  variants[3].mode = EvalMode::Fast;      // counts differ
+  variants[4].period = 8;                 // seeds differ
+  variants[5].layers[0].band = Band::anisotropic(0.06f, 0.5f);  // fewer fields copied
+  const std::vector<Point> pts = points(base.points);
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    for (bool solid : {false, true}) {
+      const SurfaceGaborNoise sa(a), sb(variants[v]);
+      const GaborNoise3D va(a), vb(variants[v]);
+      auto eval = [&](bool second, const Point& p) {
+        if (solid) return (second ? vb : va).evaluateFiltered(p.s, p.f, 0.5f);
+        return (second ? sb : sa).evaluateFiltered(p.s, p.f, 0.5f);
+      };
+      std::vector<float> alone(pts.size()), mixed(pts.size()), first(pts.size()), firstAlone(pts.size());
+      std::thread([&] {
+        for (std::size_t k = 0; k < pts.size(); ++k) alone[k] = eval(true, pts[k]);
+      }).join();
+      std::thread([&] {
+        for (std::size_t k = 0; k < pts.size(); ++k) firstAlone[k] = eval(false, pts[k]);
+      }).join();
+      std::thread([&] {
+        for (std::size_t k = 0; k < pts.size(); ++k) {
+          first[k] = eval(false, pts[k]);
+          mixed[k] = eval(true, pts[k]);
+        }
+      }).join();
+      int differ = 0;
+      for (std::size_t k = 0; k < pts.size(); ++k) differ += !(alone[k] == mixed[k]) + !(first[k] == firstAlone[k]);
+      EXPECT_EQ(differ, 0) << "variant " << v << (solid ? " solid" : " surface");
+    }
+  }
+}
+
+TEST(CachedEvaluator, SharedLayerIdsFollowTheirKeys) {
+  const auto key = [](uint32_t offset, float K) { return detail::LayerKey('S').add(offset).add(K).bytes; };
+  EXPECT_EQ(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(7, 1.0f)));
+  EXPECT_NE(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(8, 1.0f)));
+  EXPECT_NE(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(7, 2.0f)));
+  EXPECT_NE(detail::sharedLayerId(detail::LayerKey('S').add(7u).bytes),
+            detail::sharedLayerId(detail::LayerKey('V').add(7u).bytes));
+}
 
 TEST(CachedEvaluator, ReportsItsInstructionSet) {
   const std::string isa = detail::simdTarget();
