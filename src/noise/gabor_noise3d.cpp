@@ -114,9 +114,10 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.expNegMean = std::exp(-mean);
     L.fixedCount = uint16_t(std::max(1.0, std::round(mean)));
     L.intensity = IntensityProfile::of(L.weight, solidLambdaEW2(lp, params_, k), L.K, L.a, L.radius, L.window, true);
-    L.id = detail::sharedLayerId(detail::LayerKey('V')
+    L.id = detail::SharedLayer(detail::LayerKey('V')
                                      .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
-                                     .add(L.expNegMean).add(L.gen).bytes);
+                                     .add(L.expNegMean).add(L.gen).bytes)
+               .id();
     layers_.push_back(L);
 
     const int nf = L.F0range > 0.0f ? 16 : 1;

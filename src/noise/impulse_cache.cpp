@@ -12,15 +12,38 @@ uint64_t newLayerId() {
   return next.fetch_add(1, std::memory_order_relaxed);
 }
 
-uint64_t sharedLayerId(const std::string& key) {
+SharedLayer::SharedLayer(const std::string& key) {
   // One entry per distinct layer ever built (a few hundred bytes each); noise objects are
-  // built at scene load, so a lock is cheap.
+  // built at scene load, so a lock is cheap. Map nodes never move: users_ stays valid.
+  struct Entry {
+    uint64_t id = newLayerId();
+    std::atomic<int> users{0};
+  };
   static std::mutex mutex;
-  static std::unordered_map<std::string, uint64_t> ids;
+  static std::unordered_map<std::string, Entry> ids;
   const std::lock_guard<std::mutex> lock(mutex);
-  const auto [it, fresh] = ids.try_emplace(key, 0);
-  if (fresh) it->second = newLayerId();
-  return it->second;
+  Entry& e = ids.try_emplace(key).first->second;
+  id_ = e.id;
+  users_ = &e.users;
+  users_->fetch_add(1, std::memory_order_relaxed);
+}
+
+SharedLayer::SharedLayer(const SharedLayer& o) : id_(o.id_), users_(o.users_) {
+  if (users_) users_->fetch_add(1, std::memory_order_relaxed);
+}
+
+SharedLayer& SharedLayer::operator=(const SharedLayer& o) {
+  if (this != &o) {
+    if (o.users_) o.users_->fetch_add(1, std::memory_order_relaxed);
+    if (users_) users_->fetch_sub(1, std::memory_order_relaxed);
+    id_ = o.id_;
+    users_ = o.users_;
+  }
+  return *this;
+}
+
+SharedLayer::~SharedLayer() {
+  if (users_) users_->fetch_sub(1, std::memory_order_relaxed);
 }
 
 CellCache::CellCache() : table_(kSlots), arena_(kArenaFloats) {}

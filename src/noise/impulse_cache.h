@@ -12,6 +12,7 @@
 // Values never depend on the caches' state: a record is what generation would give, and
 // a point's candidates are visited in the same (cell, draw) order whatever is cached.
 #pragma once
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -58,8 +59,22 @@ uint64_t newLayerId();
 // any noise object: scenes often drive two slots from the same layers (colour and bump,
 // colour and roughness), and with one id their cells are cached once and the neighbourhood
 // the first slot builds at a hit serves the second. Values cannot change: a record is a
-// pure function of its key and cell.
-uint64_t sharedLayerId(const std::string& key);
+// pure function of its key and cell. A SharedLayer counts the live layers holding its id:
+// only while there are two is a layer's last cull worth keeping (LaneScratch::culled).
+class SharedLayer {
+ public:
+  SharedLayer() = default;
+  explicit SharedLayer(const std::string& key);
+  SharedLayer(const SharedLayer& o);
+  SharedLayer& operator=(const SharedLayer& o);
+  ~SharedLayer();
+  uint64_t id() const { return id_; }
+  bool shared() const { return users_ && users_->load(std::memory_order_relaxed) > 1; }
+
+ private:
+  uint64_t id_ = 0;
+  std::atomic<int>* users_ = nullptr;  // a registry entry's count (entries never move)
+};
 
 // Appends the bytes of trivially copyable values (ints, floats, padding-free structs).
 struct LayerKey {

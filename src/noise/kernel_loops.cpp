@@ -1,5 +1,7 @@
 #include "noise/kernel_loops.h"
 
+#include <cstring>
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define GT_X86 1
@@ -458,23 +460,54 @@ void generateImpulses(const ImpulseGen& G, uint32_t x0, std::size_t count, float
 }
 
 std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int out, const Neighbourhood& nb,
-                         LaneScratch& s) {
-  const std::size_t n = nb.n;
-  s.reserve(n);
-  // Fixed orientations need no per-impulse direction: fewer arrays to move.
-  const unsigned arrays = orient == kFixedW0 ? 6u : orient == kRandomW0 ? 8u : 9u;
-  float* dst[LaneScratch::kArrays];
-  for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
-  std::size_t m;
+                         LaneScratch& s, bool keep) {
+  // With keep, each layer's last cull is kept (LaneScratch::culled), keyed by its inputs as
+  // bits, the point first (it differs on a miss, ending the compare). One entry per layer id
+  // (direct-mapped): a layer's next point overwrites it, so its arrays stay in L1 (a shared
+  // round-robin set cost 12 % per evaluation). Without keep (no other noise object shares
+  // the layer: the memo would only cost, ~5 %) the arrays are s.dense, one warm set.
+  LaneScratch::Culled* c = nullptr;
+  uint32_t key[LaneScratch::kKey];
+  unsigned same = 0;
+  if (keep) {
+    const float in15[15] = {F.pc[0], F.pc[1], F.pc[2], F.cell, F.r,    F.r2,   F.n[0], F.n[1],
+                            F.n[2],  F.t[0],  F.t[1],  F.t[2], F.b[0], F.b[1], F.b[2]};
+    const int32_t box[8] = {nb.lo[0], nb.lo[1], nb.lo[2], nb.hi[0], nb.hi[1], nb.hi[2], int32_t(uint32_t(nb.id)),
+                            int32_t(uint32_t(nb.id >> 32))};
+    std::memcpy(key, in15, sizeof in15);
+    std::memcpy(key + 15, box, sizeof box);
+    c = &s.culled[nb.id % LaneScratch::kCulled];
+    while (same < LaneScratch::kKey && c->key[same] == key[same]) ++same;
+  }
+  std::vector<float>* dense = c ? c->dense : s.dense;
+  std::size_t m = c ? c->m : 0;
+  if (same < LaneScratch::kKey) {  // passes 1 and 2
+    const std::size_t n = nb.n, need = n + Neighbourhood::kPad;
+    s.reserve(n);
+    if (dense[0].size() < need)
+      for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dense[a].resize(2 * need);
+    // Fixed orientations need no per-impulse direction: fewer arrays to move.
+    const unsigned arrays = orient == kFixedW0 ? 6u : orient == kRandomW0 ? 8u : 9u;
+    float* dst[LaneScratch::kArrays];
+    for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = dense[a].data();
 #if GT_X86
-  if (kIsa == Isa::kAvx2)
-    m = arrays == 6u   ? surfaceCullCompactAvx2<2>(F, nb, dst)
-        : arrays == 8u ? surfaceCullCompactAvx2<4>(F, nb, dst)
-                       : surfaceCullCompactAvx2<5>(F, nb, dst);
-  else
+    if (kIsa == Isa::kAvx2)
+      m = arrays == 6u   ? surfaceCullCompactAvx2<2>(F, nb, dst)
+          : arrays == 8u ? surfaceCullCompactAvx2<4>(F, nb, dst)
+                         : surfaceCullCompactAvx2<5>(F, nb, dst);
+    else
 #endif
-    m = surfaceCullThenCompact(F, arrays, nb, s, dst);
-  surfaceTermsDispatch(F, orient, filtered, out, m, dst, s.val.data(), s.g0.data(), s.g1.data());
+      m = surfaceCullThenCompact(F, arrays, nb, s, dst);
+    if (c) {
+      c->m = m;
+      std::memcpy(c->key, key, sizeof key);
+    }
+  } else if (s.val.size() < m + Neighbourhood::kPad) {
+    s.reserve(m);
+  }
+  float* in[LaneScratch::kArrays];
+  for (unsigned a = 0; a < LaneScratch::kArrays; ++a) s.accepted[a] = in[a] = dense[a].data();
+  surfaceTermsDispatch(F, orient, filtered, out, m, in, s.val.data(), s.g0.data(), s.g1.data());
   return m;
 }
 

@@ -72,9 +72,10 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
     L.lambdaEW2 = projected * ew2 / 3.0;  // E[(1 - |h|/r)^2] = 1/3 for h uniform on [-r, r]
     L.intensity = IntensityProfile::of(L.weight, L.lambdaEW2, L.K, L.a, L.radius, L.window, false);
     // What the cells and neighbourhoods depend on (layerNeighbourhood copies by orient).
-    L.id = detail::sharedLayerId(detail::LayerKey('S')
+    L.ref = detail::SharedLayer(detail::LayerKey('S')
                                      .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
                                      .add(L.expNegMean).add(L.orient).add(L.gen).bytes);
+    L.id = L.ref.id();
     layers_.push_back(L);
   }
   // Unfiltered variance with the exact truncated (or windowed) kernel energy.
@@ -167,7 +168,8 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
     if (evaluator == Evaluator::Cached) {
       const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls);
+      const bool keep = L.ref.shared();
+      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
       sv.addAll(ls.val.data(), m);
       if (phasor) sx.addAll(ls.g0.data(), m);
       if (grad) {
@@ -253,24 +255,27 @@ double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footpri
     int32_t lo[3], hi[3];
     layerFrame(L, s, n, t, b, PixelFilter::identity(L.a), F, lo, hi);
     detail::LaneScratch& ls = detail::threadLaneScratch();
-    // The cull and compaction of the value path; its accepted impulses stay in ls.dense.
-    const std::size_t m = detail::surfaceTerms(F, L.orient, false, lanes::kTermValue, layerNeighbourhood(L, lo, hi), ls);
+    // The cull and compaction of the value path; its accepted impulses stay in ls.accepted.
+    const std::size_t m = detail::surfaceTerms(F, L.orient, false, lanes::kTermValue, layerNeighbourhood(L, lo, hi), ls,
+                                               L.ref.shared());
     PlaneKernels g;
     g.a = L.a;
     for (std::size_t i = 0; i < m; ++i) {
       using LS = detail::LaneScratch;
-      const float h = ls.dense[LS::kA][i], u = ls.dense[LS::kB][i], v = ls.dense[LS::kC][i], d2 = ls.dense[LS::kD][i];
+      const float h = ls.accepted[LS::kA][i], u = ls.accepted[LS::kB][i], v = ls.accepted[LS::kC][i];
+      const float d2 = ls.accepted[LS::kD][i];
       float cw, sw;
-      const float o1 = ls.dense[LS::kO1][i], o2 = ls.dense[LS::kO2][i], o3 = ls.dense[LS::kO3][i];
+      const float o1 = ls.accepted[LS::kO1][i], o2 = ls.accepted[LS::kO2][i], o3 = ls.accepted[LS::kO3][i];
       if (L.orient == lanes::kFixedW0) lanes::surfaceDirection<lanes::kFixedW0>(F, o1, o2, o3, cw, sw);
       else if (L.orient == lanes::kRandomW0) lanes::surfaceDirection<lanes::kRandomW0>(F, o1, o2, o3, cw, sw);
       else lanes::surfaceDirection<lanes::kDir3>(F, o1, o2, o3, cw, sw);
       // The fast mode's window taken at the point (a product of windows is no Gaussian).
       const float tt = 1.0f - d2 * F.invR2;
       const float win = L.window ? tt * tt : 1.0f;
-      const double F0 = ls.dense[LS::kF0][i];
+      const double F0 = ls.accepted[LS::kF0][i];
       // Kernel of Eq. 6 centred at q: tangent offset q - p = (u, v), phase 0 there.
-      g.add(u, v, double(L.weight) * ls.dense[LS::kWK][i] * (1.0 - std::abs(h) * F.invR) * win, F0 * cw, F0 * sw, 0.0);
+      const double w = double(L.weight) * ls.accepted[LS::kWK][i] * (1.0 - std::abs(h) * F.invR) * win;
+      g.add(u, v, w, F0 * cw, F0 * sw, 0.0);
     }
     groups.push_back(std::move(g));
   }

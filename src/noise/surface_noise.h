@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "noise/filter.h"
+#include "noise/impulse_cache.h"
 #include "noise/intensity_filter.h"
 #include "noise/kernel_lanes.h"
 #include "noise/params.h"
@@ -91,6 +92,7 @@ class SurfaceGaborNoise {
     bool fast, window;
     double lambdaEW2;  // projected density times E[W^2] times E[(1-|h|/r)^2]
     uint64_t id;       // the impulse caches' key (impulse_cache.h)
+    detail::SharedLayer ref;  // counts the live layers with this id (id == ref.id())
     int orient;        // lanes::Orient
     float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn

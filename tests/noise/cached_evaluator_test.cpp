@@ -141,9 +141,11 @@ INSTANTIATE_TEST_SUITE_P(Bands, CachedEvaluator, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& i) { return i.param.name; });
 
 // Layers with the same cells share one cache id across noise objects (a scene's colour and
-// bump textures often share layers): sharing must never merge layers whose records differ.
-// Each variant of a layer, evaluated interleaved with the base noise in one thread (shared
-// caches, and for the identical variant a shared id), gets the bits it gets alone.
+// bump textures often share layers), and while two live layers share an id, surface noise
+// keeps each layer's last cull for the other: neither may merge layers whose records differ
+// or reuse a cull at another point. Each variant of a layer, evaluated interleaved with the
+// base noise at the same points (shared caches, memo hits for the identical variants),
+// gets the reference's bits (the scalar path: no caches at all).
 TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
   const Case base{"base", Band::isotropic(0.06f), EvalMode::Classic, false, 3000};
   const NoiseParams a = params(base);
@@ -158,25 +160,23 @@ TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
     for (bool solid : {false, true}) {
       const SurfaceGaborNoise sa(a), sb(variants[v]);
       const GaborNoise3D va(a), vb(variants[v]);
-      auto eval = [&](bool second, const Point& p) {
-        if (solid) return (second ? vb : va).evaluateFiltered(p.s, p.f, 0.5f);
-        return (second ? sb : sa).evaluateFiltered(p.s, p.f, 0.5f);
+      auto eval = [&](bool second, const Point& p, Evaluator e) {
+        if (solid) return (second ? vb : va).evaluateFiltered(p.s, p.f, 0.5f, e);
+        return (second ? sb : sa).evaluateFiltered(p.s, p.f, 0.5f, e);
       };
-      std::vector<float> alone(pts.size()), mixed(pts.size()), first(pts.size()), firstAlone(pts.size());
-      std::thread([&] {
-        for (std::size_t k = 0; k < pts.size(); ++k) alone[k] = eval(true, pts[k]);
-      }).join();
-      std::thread([&] {
-        for (std::size_t k = 0; k < pts.size(); ++k) firstAlone[k] = eval(false, pts[k]);
-      }).join();
+      auto grad = [&](bool second, const Point& p, Evaluator e) {  // the bump slot's call
+        return solid ? 0.0f : (second ? sb : sa).evaluateGrad(p.s, nullptr, 0.0f, e).gradient.x;
+      };
+      int differ = 0;
       std::thread([&] {
         for (std::size_t k = 0; k < pts.size(); ++k) {
-          first[k] = eval(false, pts[k]);
-          mixed[k] = eval(true, pts[k]);
+          const float x = eval(false, pts[k], Evaluator::Cached), y = grad(true, pts[k], Evaluator::Cached);
+          const float z = eval(true, pts[k], Evaluator::Cached);
+          differ += !(x == eval(false, pts[k], Evaluator::Reference));
+          differ += !(y == grad(true, pts[k], Evaluator::Reference));
+          differ += !(z == eval(true, pts[k], Evaluator::Reference));
         }
       }).join();
-      int differ = 0;
-      for (std::size_t k = 0; k < pts.size(); ++k) differ += !(alone[k] == mixed[k]) + !(first[k] == firstAlone[k]);
       EXPECT_EQ(differ, 0) << "variant " << v << (solid ? " solid" : " surface");
     }
   }
@@ -184,11 +184,20 @@ TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
 
 TEST(CachedEvaluator, SharedLayerIdsFollowTheirKeys) {
   const auto key = [](uint32_t offset, float K) { return detail::LayerKey('S').add(offset).add(K).bytes; };
-  EXPECT_EQ(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(7, 1.0f)));
-  EXPECT_NE(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(8, 1.0f)));
-  EXPECT_NE(detail::sharedLayerId(key(7, 1.0f)), detail::sharedLayerId(key(7, 2.0f)));
-  EXPECT_NE(detail::sharedLayerId(detail::LayerKey('S').add(7u).bytes),
-            detail::sharedLayerId(detail::LayerKey('V').add(7u).bytes));
+  const detail::SharedLayer first(key(7, 1.0f));
+  EXPECT_FALSE(first.shared()) << "one live layer with this key";
+  {
+    const detail::SharedLayer second(key(7, 1.0f));
+    EXPECT_EQ(first.id(), second.id());
+    EXPECT_TRUE(first.shared());
+    const detail::SharedLayer copy = second;  // a copied noise holds the id too
+    EXPECT_EQ(copy.id(), first.id());
+  }
+  EXPECT_FALSE(first.shared()) << "the other holders are gone";
+  EXPECT_NE(first.id(), detail::SharedLayer(key(8, 1.0f)).id());
+  EXPECT_NE(first.id(), detail::SharedLayer(key(7, 2.0f)).id());
+  EXPECT_NE(detail::SharedLayer(detail::LayerKey('S').add(7u).bytes).id(),
+            detail::SharedLayer(detail::LayerKey('V').add(7u).bytes).id());
 }
 
 TEST(CachedEvaluator, ReportsItsInstructionSet) {
