@@ -27,6 +27,9 @@ using namespace lanes;
 constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
+// AVX2 runs passes 1 and 2 as one loop unless a test asks for the two passes (useFusedCull).
+bool fusedCull = true;
+
 // ---- pass 2: compaction ---------------------------------------------------------------
 // Copies src[a][i] for every i with keep[i] != 0, in order, to dst[a][0..m); returns m.
 // dst arrays need n + 16 floats of room: the vector versions store whole registers.
@@ -225,16 +228,26 @@ GT_AVX2 GT_INLINE std::size_t packBlockAvx2(std::size_t i, std::size_t n, std::s
   return m + unsigned(__builtin_popcount(mask));
 }
 
+// What a fused loop reads (a candidate's cell and position in it; the kCopied kernel fields
+// from kWK) and the arrays it packs into (4 offsets, then the copied fields).
+template <unsigned kCopied>
+struct PackStreams {
+  const float* in[6];
+  const float* copied[kCopied];
+  float* dst[4 + kCopied];
+  PackStreams(const Neighbourhood& nb, float* const* to) {
+    for (unsigned a = 0; a < 6; ++a) in[a] = nb.field(kCi + a);
+    for (unsigned c = 0; c < kCopied; ++c) copied[c] = nb.field(kWK + c);
+    for (unsigned a = 0; a < 4 + kCopied; ++a) dst[a] = to[a];
+  }
+};
+
 // Scalar twin: lanes::surfaceOffsets, then compactScalar.
 template <unsigned kCopied>
 GT_AVX2 std::size_t surfaceCullCompactAvx2(const SurfaceFrame& F, const Neighbourhood& nb, float* const* to) {
   const std::size_t n = nb.n;
-  const float *ci = nb.field(kCi), *cj = nb.field(kCj), *ck = nb.field(kCk);
-  const float *ux = nb.field(kUx), *uy = nb.field(kUy), *uz = nb.field(kUz);
-  const float* copied[kCopied];
-  for (unsigned c = 0; c < kCopied; ++c) copied[c] = nb.field(kWK + c);
-  float* dst[4 + kCopied];
-  for (unsigned a = 0; a < 4 + kCopied; ++a) dst[a] = to[a];
+  const PackStreams<kCopied> S(nb, to);
+  const float *ci = S.in[0], *cj = S.in[1], *ck = S.in[2], *ux = S.in[3], *uy = S.in[4], *uz = S.in[5];
   const __m256 cell = _mm256_set1_ps(F.cell), p0 = _mm256_set1_ps(F.pc[0]), p1 = _mm256_set1_ps(F.pc[1]),
                p2 = _mm256_set1_ps(F.pc[2]);
   const __m256 n0 = _mm256_set1_ps(F.n[0]), n1 = _mm256_set1_ps(F.n[1]), n2 = _mm256_set1_ps(F.n[2]);
@@ -256,7 +269,7 @@ GT_AVX2 std::size_t surfaceCullCompactAvx2(const SurfaceFrame& F, const Neighbou
     out[3] = _mm256_add_ps(_mm256_mul_ps(out[1], out[1]), _mm256_mul_ps(out[2], out[2]));
     const __m256 accept = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, out[0]), r, _CMP_LT_OQ),
                                         _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ));
-    m = packBlockAvx2<kCopied>(i, n, m, accept, out, copied, dst);
+    m = packBlockAvx2<kCopied>(i, n, m, accept, out, S.copied, S.dst);
   }
   return m;
 }
@@ -265,12 +278,8 @@ GT_AVX2 std::size_t surfaceCullCompactAvx2(const SurfaceFrame& F, const Neighbou
 GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhood& nb, float* const* to) {
   constexpr unsigned kCopied = 5;
   const std::size_t n = nb.n;
-  const float *ci = nb.field(kCi), *cj = nb.field(kCj), *ck = nb.field(kCk);
-  const float *ux = nb.field(kUx), *uy = nb.field(kUy), *uz = nb.field(kUz);
-  const float* copied[kCopied];
-  for (unsigned c = 0; c < kCopied; ++c) copied[c] = nb.field(kWK + c);
-  float* dst[4 + kCopied];
-  for (unsigned a = 0; a < 4 + kCopied; ++a) dst[a] = to[a];
+  const PackStreams<kCopied> S(nb, to);
+  const float *ci = S.in[0], *cj = S.in[1], *ck = S.in[2], *ux = S.in[3], *uy = S.in[4], *uz = S.in[5];
   const __m256 cell = _mm256_set1_ps(F.cell), p0 = _mm256_set1_ps(F.pc[0]), p1 = _mm256_set1_ps(F.pc[1]),
                p2 = _mm256_set1_ps(F.pc[2]), r2 = _mm256_set1_ps(F.r2);
   std::size_t m = 0;
@@ -281,7 +290,7 @@ GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhoo
     out[2] = _mm256_mul_ps(cell, _mm256_sub_ps(_mm256_sub_ps(p2, _mm256_loadu_ps(ck + i)), _mm256_loadu_ps(uz + i)));
     out[3] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(out[0], out[0]), _mm256_mul_ps(out[1], out[1])),
                            _mm256_mul_ps(out[2], out[2]));
-    m = packBlockAvx2<kCopied>(i, n, m, _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ), out, copied, dst);
+    m = packBlockAvx2<kCopied>(i, n, m, _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ), out, S.copied, S.dst);
   }
   return m;
 }
@@ -397,26 +406,28 @@ void plane2SplatDispatch(float* out, int n, const float* re, const float* im, co
   else plane2SplatLoop<false>(out, n, re, im, dx2, cr, ci, dy2, r2, invR2);
 }
 
+// Pass 2 after a cull loop: the first `arrays` of the offsets (s.all) and kernel fields.
+std::size_t compactCulled(const Neighbourhood& nb, LaneScratch& s, unsigned arrays, float* const* dst) {
+  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
+                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
+                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
+  return compact(nb.n, s.keep.data(), arrays, src, dst);
+}
+
 // Passes 1 and 2 apart: the cull loop (vectorised by the clones), then compact().
 std::size_t surfaceCullThenCompact(const SurfaceFrame& F, unsigned arrays, const Neighbourhood& nb, LaneScratch& s,
                                    float* const* dst) {
   const std::size_t n = nb.n;
   surfaceCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
                   s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
-  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
-                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
-                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
-  return compact(n, s.keep.data(), arrays, src, dst);
+  return compactCulled(nb, s, arrays, dst);
 }
 
 std::size_t solidCullThenCompact(const SolidFrame& F, const Neighbourhood& nb, LaneScratch& s, float* const* dst) {
   const std::size_t n = nb.n;
   solidCullLoop(F, n, nb.field(kCi), nb.field(kCj), nb.field(kCk), nb.field(kUx), nb.field(kUy), nb.field(kUz),
                 s.all[0].data(), s.all[1].data(), s.all[2].data(), s.all[3].data(), s.keep.data());
-  const float* src[LaneScratch::kArrays] = {s.all[0].data(), s.all[1].data(), s.all[2].data(),
-                                            s.all[3].data(), nb.field(kWK),   nb.field(kF0),
-                                            nb.field(kO1),   nb.field(kO2),   nb.field(kO3)};
-  return compact(n, s.keep.data(), LaneScratch::kArrays, src, dst);
+  return compactCulled(nb, s, LaneScratch::kArrays, dst);
 }
 
 }  // namespace
@@ -445,6 +456,8 @@ LaneScratch& threadLaneScratch() {
   thread_local LaneScratch s;
   return s;
 }
+
+void useFusedCull(bool on) { fusedCull = on; }
 
 const char* simdTarget() {
 #if GT_X86
@@ -491,7 +504,7 @@ std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int o
     float* dst[LaneScratch::kArrays];
     for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = dense[a].data();
 #if GT_X86
-    if (kIsa == Isa::kAvx2)
+    if (kIsa == Isa::kAvx2 && fusedCull)
       m = arrays == 6u   ? surfaceCullCompactAvx2<2>(F, nb, dst)
           : arrays == 8u ? surfaceCullCompactAvx2<4>(F, nb, dst)
                          : surfaceCullCompactAvx2<5>(F, nb, dst);
@@ -517,7 +530,7 @@ std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, L
   for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
   std::size_t m;
 #if GT_X86
-  if (kIsa == Isa::kAvx2) m = solidCullCompactAvx2(F, nb, dst);
+  if (kIsa == Isa::kAvx2 && fusedCull) m = solidCullCompactAvx2(F, nb, dst);
   else
 #endif
     m = solidCullThenCompact(F, nb, s, dst);

@@ -53,6 +53,9 @@ extern const LeftPackTable kLeftPack;
 
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
+// Tests: with false, AVX2 runs the two separate passes (cull loop, scalar compaction) that
+// the other instruction sets take, so this machine checks them too. Not thread-safe.
+void useFusedCull(bool on);
 
 // Generates impulses [0, count) of a cell whose generator is at state x0 after the count
 // (stride >= count rounded up to 16): field f of impulse m at data[f * stride + m].

@@ -124,6 +124,19 @@ TEST_P(CachedEvaluator, SolidNoiseEqualsReference) {
              "gradient.z");
 }
 
+// The two-pass cull and compaction that AVX-512 and SSE2 machines run (AVX2 fuses them).
+TEST_P(CachedEvaluator, TwoPassCullEqualsReference) {
+  detail::useFusedCull(false);
+  const SurfaceGaborNoise surface(params(GetParam()));
+  const GaborNoise3D solid(params(GetParam()));
+  const std::vector<Point> pts = points(4000);
+  expectSame(pts, [&](const Point& p, Evaluator e) { return surface.evaluateFiltered(p.s, p.f, 0.5f, e); },
+             "surface filtered");
+  expectSame(pts, [&](const Point& p, Evaluator e) { return solid.evaluateFiltered(p.s, p.f, 0.5f, e); },
+             "solid filtered");
+  detail::useFusedCull(true);
+}
+
 // Values never depend on what a thread's caches hold: a fresh thread (empty caches),
 // visiting the points backwards, gets the same bits.
 TEST_P(CachedEvaluator, ValuesDoNotDependOnCacheState) {
