@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 
 #include "noise/evaluation_common.h"
@@ -127,6 +128,47 @@ const detail::Neighbourhood& SurfaceGaborNoise::layerNeighbourhood(const Layer& 
 
 namespace {
 
+// A shared layer's last sums, per layer id (direct-mapped), keyed by everything its terms
+// depend on: the whole frame (point, tangent frame, filter) as bits, the box, the id and
+// whether the kernels are filtered. The bump slot's value-and-gradient pass leaves the
+// value that the colour slot then asks for at the same hit (kTermGrad's value is
+// kTermValue's, term by term and in the same order), and a colour slot the value a
+// roughness slot over the same layer asks for. Off for unshared layers.
+constexpr unsigned kSumsKey = sizeof(lanes::SurfaceFrame) / 4 + 9;
+static_assert(sizeof(lanes::SurfaceFrame) % 4 == 0, "a frame is floats: its bytes are a key");
+struct KeptSums {
+  uint32_t key[kSumsKey] = {};  // all zero: never a real key (cell > 0)
+  int out = -1;
+  float sums[3] = {};
+};
+thread_local KeptSums keptSumsTable[8];
+
+void sumsKey(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, uint32_t* key) {
+  std::memcpy(key, &F, sizeof F);
+  const int32_t rest[9] = {nb.lo[0], nb.lo[1], nb.lo[2], nb.hi[0], nb.hi[1], nb.hi[2], int32_t(uint32_t(nb.id)),
+                           int32_t(uint32_t(nb.id >> 32)), int32_t(filtered)};
+  std::memcpy(key + sizeof F / 4, rest, sizeof rest);
+}
+
+bool keptSums(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, int out, float* sums) {
+  const KeptSums& k = keptSumsTable[nb.id % 8];
+  // A value-and-gradient pass also serves a value; otherwise the same output only.
+  if (!(k.out == out || (k.out == lanes::kTermGrad && out == lanes::kTermValue))) return false;
+  uint32_t key[kSumsKey];
+  sumsKey(F, nb, filtered, key);
+  if (std::memcmp(k.key, key, sizeof key) != 0) return false;
+  std::memcpy(sums, k.sums, sizeof k.sums);
+  return true;
+}
+
+void keepSums(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, int out,
+              const float* sums) {
+  KeptSums& k = keptSumsTable[nb.id % 8];
+  sumsKey(F, nb, filtered, k.key);
+  k.out = out;
+  std::memcpy(k.sums, sums, sizeof k.sums);
+}
+
 // Calls f with the orientation, filtering and output (lanes::TermOut) as compile-time
 // constants.
 template <class F>
@@ -165,16 +207,18 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
     int32_t lo[3], hi[3];
     layerFrame(L, s, n, t, b, filter, F, lo, hi);
     Sum8 sv, sx, sy;
+    float sums[3];  // the layer's value and gradient (or imaginary part) sums
     if (evaluator == Evaluator::Cached) {
       const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const bool keep = L.ref.shared();
-      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
-      sv.addAll(ls.val.data(), m);
-      if (phasor) sx.addAll(ls.g0.data(), m);
-      if (grad) {
-        sx.addAll(ls.g0.data(), m);
-        sy.addAll(ls.g1.data(), m);
+      if (!(keep && keptSums(F, nb, filtered, termOut, sums))) {
+        const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
+        sv.addAll(ls.val.data(), m);
+        if (phasor || grad) sx.addAll(ls.g0.data(), m);
+        if (grad) sy.addAll(ls.g1.data(), m);
+        sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
+        if (keep) keepSums(F, nb, filtered, termOut, sums);
       }
     } else {
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
@@ -205,13 +249,14 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
               }
             }
       });
+      sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
     }
-    out.value += L.weight * sv.total();
+    out.value += L.weight * sums[0];
     if (grad) {
-      gt += L.weight * sx.total();
-      gb += L.weight * sy.total();
+      gt += L.weight * sums[1];
+      gb += L.weight * sums[2];
     }
-    if (phasor) gt += L.weight * sx.total();
+    if (phasor) gt += L.weight * sums[1];
   }
   if (grad) out.gradient = gt * t + gb * b;
   if (phasor && imag) *imag = gt;

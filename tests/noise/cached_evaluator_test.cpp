@@ -177,18 +177,26 @@ TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
         if (solid) return (second ? vb : va).evaluateFiltered(p.s, p.f, 0.5f, e);
         return (second ? sb : sa).evaluateFiltered(p.s, p.f, 0.5f, e);
       };
-      auto grad = [&](bool second, const Point& p, Evaluator e) {  // the bump slot's call
-        return solid ? 0.0f : (second ? sb : sa).evaluateGrad(p.s, nullptr, 0.0f, e).gradient.x;
+      auto grad = [&](bool second, const Point& p, bool filtered, Evaluator e) {  // the bump slot's call
+        if (solid) return 0.0f;
+        const SurfaceValueGrad g = (second ? sb : sa).evaluateGrad(p.s, filtered ? &p.f : nullptr, 0.5f, e);
+        return g.value + 3.0f * g.gradient.x;
       };
       int differ = 0;
       std::thread([&] {
         for (std::size_t k = 0; k < pts.size(); ++k) {
-          const float x = eval(false, pts[k], Evaluator::Cached), y = grad(true, pts[k], Evaluator::Cached);
-          const float z = eval(true, pts[k], Evaluator::Cached);
+          // Colour, bump (a value-only pass must not serve a gradient), colour again (the
+          // bump's value-and-gradient pass serves it), an unfiltered bump.
+          const float x = eval(false, pts[k], Evaluator::Cached), y = grad(true, pts[k], true, Evaluator::Cached);
+          const float z = eval(true, pts[k], Evaluator::Cached), w = grad(true, pts[k], false, Evaluator::Cached);
           differ += !(x == eval(false, pts[k], Evaluator::Reference));
-          differ += !(y == grad(true, pts[k], Evaluator::Reference));
+          differ += !(y == grad(true, pts[k], true, Evaluator::Reference));
           differ += !(z == eval(true, pts[k], Evaluator::Reference));
+          differ += !(w == grad(true, pts[k], false, Evaluator::Reference));
         }
+        // One slot alone, point after point: kept sums must not outlive their point.
+        for (std::size_t k = 0; k < pts.size(); ++k)
+          differ += !(eval(true, pts[k], Evaluator::Cached) == eval(true, pts[k], Evaluator::Reference));
       }).join();
       EXPECT_EQ(differ, 0) << "variant " << v << (solid ? " solid" : " surface");
     }
