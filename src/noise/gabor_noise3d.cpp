@@ -114,6 +114,7 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
     L.expNegMean = std::exp(-mean);
     L.fixedCount = uint16_t(std::max(1.0, std::round(mean)));
     L.intensity = IntensityProfile::of(L.weight, solidLambdaEW2(lp, params_, k), L.K, L.a, L.radius, L.window, true);
+    // The shared id only: solid noise keeps no culls, so it holds no SharedLayer.
     L.id = detail::SharedLayer(detail::LayerKey('V')
                                      .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
                                      .add(L.expNegMean).add(L.gen).bytes)

@@ -538,7 +538,6 @@ std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, L
   return m;
 }
 
-
 std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                        const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,
                        float* phase, float* ampOut) {

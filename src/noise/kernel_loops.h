@@ -23,14 +23,14 @@ struct LaneScratch {
   enum : unsigned { kA, kB, kC, kD, kWK, kF0, kO1, kO2, kO3, kArrays };
   std::vector<float> all[4];        // pass 1: per candidate (h,u,v,d2 or dx,dy,dz,d2)
   std::vector<int32_t> keep;        // pass 1: -1 accepted, 0 culled
-  std::vector<float> dense[kArrays];  // pass 2: accepted candidates, compacted (solid noise)
+  std::vector<float> dense[kArrays];  // pass 2: accepted candidates (surface noise: unless kept)
   std::vector<float> val, g0, g1, g2;  // pass 3: terms
   void reserve(std::size_t n);
 
   // Surface noise keeps each layer's last cull's accepted candidates, keyed by the
   // neighbourhood (layer id and box: its contents) and the frame's cull inputs, so a
   // second texture slot evaluating the same layer at the same point (colour and bump,
-  // colour and roughness: sharedLayerId gives them one id) skips passes 1 and 2.
+  // colour and roughness: SharedLayer gives them one id) skips passes 1 and 2.
   static constexpr unsigned kKey = 23;  // bits of pc, cell, r, r2, n, t, b; box; layer id
   struct Culled {
     uint32_t key[kKey] = {};  // all zero: never a real key (cell > 0)
@@ -62,9 +62,9 @@ void useFusedCull(bool on);
 void generateImpulses(const lanes::ImpulseGen& G, uint32_t x0, std::size_t count, float* data, std::size_t stride);
 
 // Surface noise: passes 1-3 for one layer at one point (with keep, 1-2 from s.culled when
-// they ran for it last); leaves the terms in s.val (with out = lanes::kTermGrad their tangent-frame
-// gradients in s.g0 / s.g1; with kTermPhasor their imaginary parts in s.g0), the accepted
-// candidates in s.accepted, and returns their count.
+// they ran for it last); leaves the terms in s.val (with out = lanes::kTermGrad their
+// tangent-frame gradients in s.g0 / s.g1; with kTermPhasor their imaginary parts in s.g0),
+// the accepted candidates in s.accepted, and returns their count.
 std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered, int out,
                          const Neighbourhood& nb, LaneScratch& s, bool keep);
 

@@ -150,21 +150,18 @@ void sumsKey(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool
   std::memcpy(key + sizeof F / 4, rest, sizeof rest);
 }
 
-bool keptSums(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, int out, float* sums) {
-  const KeptSums& k = keptSumsTable[nb.id % 8];
+bool keptSums(uint64_t id, const uint32_t* key, int out, float* sums) {
+  const KeptSums& k = keptSumsTable[id % 8];
   // A value-and-gradient pass also serves a value; otherwise the same output only.
   if (!(k.out == out || (k.out == lanes::kTermGrad && out == lanes::kTermValue))) return false;
-  uint32_t key[kSumsKey];
-  sumsKey(F, nb, filtered, key);
-  if (std::memcmp(k.key, key, sizeof key) != 0) return false;
+  if (std::memcmp(k.key, key, sizeof k.key) != 0) return false;
   std::memcpy(sums, k.sums, sizeof k.sums);
   return true;
 }
 
-void keepSums(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, int out,
-              const float* sums) {
-  KeptSums& k = keptSumsTable[nb.id % 8];
-  sumsKey(F, nb, filtered, k.key);
+void keepSums(uint64_t id, const uint32_t* key, int out, const float* sums) {
+  KeptSums& k = keptSumsTable[id % 8];
+  std::memcpy(k.key, key, sizeof k.key);
   k.out = out;
   std::memcpy(k.sums, sums, sizeof k.sums);
 }
@@ -212,13 +209,15 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const bool keep = L.ref.shared();
-      if (!(keep && keptSums(F, nb, filtered, termOut, sums))) {
+      uint32_t key[kSumsKey];
+      if (keep) sumsKey(F, nb, filtered, key);
+      if (!(keep && keptSums(nb.id, key, termOut, sums))) {
         const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
         sv.addAll(ls.val.data(), m);
         if (phasor || grad) sx.addAll(ls.g0.data(), m);
         if (grad) sy.addAll(ls.g1.data(), m);
         sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
-        if (keep) keepSums(F, nb, filtered, termOut, sums);
+        if (keep) keepSums(nb.id, key, termOut, sums);
       }
     } else {
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
