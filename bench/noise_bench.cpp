@@ -135,7 +135,9 @@ void BaselineExpCos(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(bench::Floor)->Name("Floor");
-BENCHMARK(Batch)->ArgNames({"fast", "impulses"})->ArgsProduct({{0, 1}, {16, 32, 64}});
+// 30 impulses is the setting for the 2D target (<= 2x Floor); 32 is kept for the
+// earlier tables in docs/PERFORMANCE.md.
+BENCHMARK(Batch)->ArgNames({"fast", "impulses"})->ArgsProduct({{0, 1}, {16, 30, 32, 64}});
 BENCHMARK(Single)->ArgNames({"fast", "impulses"})->ArgsProduct({{0, 1}, {16, 32, 64}});
 BENCHMARK(Image512)->ArgNames({"fast", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BaselineExpCos);

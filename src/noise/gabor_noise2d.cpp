@@ -64,9 +64,17 @@ inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) 
                   : lanes::plane2Value<false>(F.piA2, F.invRadius2, amp, d2, phase);
 }
 
-// Cached impulses of the 3x3 neighbourhood of one cell, struct-of-arrays.
+// Strips per cell for the batch neighbourhoods: a point in strip s of its cell (ly in
+// [s, s + 1] / kStrips) needs only the impulses of the 3x3 cells within r of the strip.
+// With cells of side r that is (1/4 + 2.5 + pi) / 9 = 65 % of them, which the cull then
+// tests for every point; rows of points (the images and design tool) stay in one strip
+// for a whole cell, so a neighbourhood is still built once per cell a row enters.
+constexpr int kStrips = 4;
+
+// The impulses of the 3x3 cells around (ci, cj) that can reach a point of strip `strip`
+// of cell (ci, cj), struct-of-arrays, in generation order.
 struct Neighbourhood {
-  int32_t ci = 0, cj = 0;
+  int32_t ci = 0, cj = 0, strip = 0;
   bool valid = false;
   std::size_t n = 0;  // impulses; the arrays keep their (larger) size, so rebuilds do not
                       // zero-fill them
@@ -90,8 +98,16 @@ struct Compact {
 // fields Ux, Uy, WK, F0, O1), generated on a miss: the rows of an image share cells, so
 // most are generated once per image rather than once per row. x = di + (position in the
 // cell) is the sum forEachImpulse forms, so the impulses are the same bits either way.
-void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, int32_t cj) {
+//
+// Only the impulses within r of the strip are kept, and that keeps every one the cull
+// could accept: the cull's float d2 is within a few ulps (relative 1e-6) of the exact
+// squared distance to the point, which is at least that to the strip (ly lies in it
+// exactly: it is v - floor(v), and the strip's ends are multiples of 1/kStrips); reach2
+// adds 1e-4 relative. So the accepted impulses, their order and their sums are the same
+// bits as with all of them.
+void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, int32_t cj, int32_t strip) {
   h.n = 0;
+  const float y0 = float(strip) / kStrips, y1 = float(strip + 1) / kStrips, reach2 = F.radius2 * (1.0f + 1e-4f);
   detail::CellCache& cache = detail::threadCellCache();
   for (int dj = -1; dj <= 1; ++dj)
     for (int di = -1; di <= 1; ++di) {
@@ -107,25 +123,20 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
             },
             [&](unsigned count) { sink = reserve(count); });
       });
-      const float ox = float(di), oy = float(dj);
-      const float* ux = c.data + (detail::kUx - detail::kUx) * c.stride;
-      const float* uy = c.data + (detail::kUy - detail::kUx) * c.stride;
-      const float* amp = c.data + (detail::kWK - detail::kUx) * c.stride;
-      const float* fx = c.data + (detail::kF0 - detail::kUx) * c.stride;
-      const float* fy = c.data + (detail::kO1 - detail::kUx) * c.stride;
-      const std::size_t n0 = h.n, n = c.count;
-      if (h.x.size() < n0 + n)
-        for (auto* v : {&h.x, &h.y, &h.amp, &h.fx, &h.fy}) v->resize(2 * (n0 + n));
-      float* __restrict x = h.x.data() + n0;
-      float* __restrict y = h.y.data() + n0;
-      for (std::size_t m = 0; m < n; ++m) x[m] = ox + ux[m], y[m] = oy + uy[m];
-      std::memcpy(h.amp.data() + n0, amp, n * sizeof(float));
-      std::memcpy(h.fx.data() + n0, fx, n * sizeof(float));
-      std::memcpy(h.fy.data() + n0, fy, n * sizeof(float));
-      h.n = n0 + n;
+      const std::size_t n0 = h.n;
+      if (h.x.size() < n0 + c.count + kLanes)  // the culls read and write a block of 8 past the end
+        for (auto* v : {&h.x, &h.y, &h.amp, &h.fx, &h.fy}) v->resize(2 * (n0 + c.count) + kLanes);
+      const float* in[5] = {c.data + (detail::kUx - detail::kUx) * c.stride,
+                            c.data + (detail::kUy - detail::kUx) * c.stride,
+                            c.data + (detail::kF0 - detail::kUx) * c.stride,
+                            c.data + (detail::kO1 - detail::kUx) * c.stride,
+                            c.data + (detail::kWK - detail::kUx) * c.stride};
+      float* out[5] = {h.x.data() + n0, h.y.data() + n0, h.fx.data() + n0, h.fy.data() + n0, h.amp.data() + n0};
+      h.n = n0 + detail::plane2GatherCell(c.count, float(di), float(dj), y0, y1, reach2, in, out);
     }
   h.ci = ci;
   h.cj = cj;
+  h.strip = strip;
   h.valid = true;
 }
 
@@ -325,7 +336,8 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
       float lx, ly;
       cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
       Neighbourhood& h = hoods[k];
-      if (!h.valid || h.ci != ci || h.cj != cj) fill(h, L, F, ci, cj);
+      const int32_t strip = std::min(int32_t(ly * kStrips), int32_t(kStrips - 1));  // ly may round to 1
+      if (!h.valid || h.ci != ci || h.cj != cj || h.strip != strip) fill(h, L, F, ci, cj, strip);
       Sum8 sv, sx, sy;
       if constexpr (kWhat == Batch::Phasor) {  // the value path's cull, then complex terms
         const std::size_t m = cull(h, F, lx, ly, c);

@@ -306,6 +306,15 @@ GT_LANE void plane2Offsets(float lx, float ly, float x, float y, float fx, float
   phase = fx * dx + fy * dy;
 }
 
+// Squared distance from an impulse at (x, y) to the rectangle [x0, x1] x [y0, y1] (0
+// inside): no point of the rectangle is nearer. The batch neighbourhoods keep the impulses
+// that can reach some point of a strip of their cell.
+GT_LANE float plane2RectDistance2(float x0, float x1, float y0, float y1, float x, float y) {
+  const float ex = std::max(std::max(x0 - x, x - x1), 0.0f);
+  const float ey = std::max(std::max(y0 - y, y - y1), 0.0f);
+  return ex * ex + ey * ey;
+}
+
 // One kernel term (Eq. 6): K w exp(-pi a^2 d^2) cos(phase) [* window], d2 in cell units.
 // The optional C1 window (1 - d^2/r^2)^2 vanishes with its derivative at r.
 template <bool kWindow>

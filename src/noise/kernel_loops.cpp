@@ -27,7 +27,8 @@ using namespace lanes;
 constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
-// AVX2 runs passes 1 and 2 as one loop unless a test asks for the two passes (useFusedCull).
+// AVX2 runs passes 1 and 2 as one loop unless a test asks for the two passes (useFusedCull),
+// and the 2D culls with AVX2 (on AVX-512 machines too) unless it asks for their scalar twins.
 bool fusedCull = true;
 
 // ---- pass 2: compaction ---------------------------------------------------------------
@@ -315,26 +316,47 @@ __attribute__((target("avx2,popcnt")))
 std::size_t plane2CullAvx2(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                            const float* fx, const float* fy, const float* am, float* d2o, float* pho, float* ampo) {
   const __m256 vlx = _mm256_set1_ps(lx), vly = _mm256_set1_ps(ly), vr2 = _mm256_set1_ps(radius2);
-  std::size_t m = 0, i = 0;
-  for (; i + 8 <= n; i += 8) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 8) {  // the last block masks its lanes past n (padding)
     const __m256 dx = _mm256_sub_ps(vlx, _mm256_loadu_ps(x + i));
     const __m256 dy = _mm256_sub_ps(vly, _mm256_loadu_ps(y + i));
     const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
     const __m256 ph = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(fx + i), dx), _mm256_mul_ps(_mm256_loadu_ps(fy + i), dy));
-    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
+    unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
+    if (n - i < 8) mask &= (1u << (n - i)) - 1u;
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
     _mm256_storeu_ps(d2o + m, _mm256_permutevar8x32_ps(d2, perm));
     _mm256_storeu_ps(pho + m, _mm256_permutevar8x32_ps(ph, perm));
     _mm256_storeu_ps(ampo + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(am + i), perm));
     m += unsigned(__builtin_popcount(mask));
   }
-  for (; i < n; ++i) {
-    float dx, dy, d2, ph;
-    plane2Offsets(lx, ly, x[i], y[i], fx[i], fy[i], dx, dy, d2, ph);
-    d2o[m] = d2;
-    pho[m] = ph;
-    ampo[m] = am[i];
-    m += d2 < radius2 ? 1 : 0;
+  return m;
+}
+// Scalar twin: x = ox + ux, y = oy + uy and lanes::plane2RectDistance2 per impulse, then
+// an always-write, advance-if-kept copy (plane2GatherCell). Masked loads for the last
+// block: a cell's records need not be padded.
+__attribute__((target("avx2,popcnt")))
+std::size_t plane2GatherCellAvx2(std::size_t n, float ox, float oy, float y0, float y1, float reach2,
+                                 const float* const* in, float* const* out) {
+  const __m256 vox = _mm256_set1_ps(ox), voy = _mm256_set1_ps(oy), vy0 = _mm256_set1_ps(y0),
+               vy1 = _mm256_set1_ps(y1), one = _mm256_set1_ps(1.0f), vr2 = _mm256_set1_ps(reach2),
+               zero = _mm256_setzero_ps();
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 8) {
+    const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(std::min<std::size_t>(n - i, 8))), lane);
+    __m256 f[5];
+    for (unsigned a = 0; a < 5; ++a) f[a] = _mm256_maskload_ps(in[a] + i, live);
+    f[0] = _mm256_add_ps(vox, f[0]);
+    f[1] = _mm256_add_ps(voy, f[1]);
+    const __m256 ex = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(zero, f[0]), _mm256_sub_ps(f[0], one)), zero);
+    const __m256 ey = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(vy0, f[1]), _mm256_sub_ps(f[1], vy1)), zero);
+    const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey));
+    const unsigned mask = unsigned(_mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ),
+                                                                   _mm256_castsi256_ps(live))));
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+    for (unsigned a = 0; a < 5; ++a) _mm256_storeu_ps(out[a] + m, _mm256_permutevar8x32_ps(f[a], perm));
+    m += unsigned(__builtin_popcount(mask));
   }
   return m;
 }
@@ -542,7 +564,7 @@ std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const f
                        const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,
                        float* phase, float* ampOut) {
 #if GT_X86
-  if (kIsa != Isa::kSse2) return plane2CullAvx2(n, lx, ly, radius2, x, y, fx, fy, amp, d2, phase, ampOut);
+  if (kIsa != Isa::kSse2 && fusedCull) return plane2CullAvx2(n, lx, ly, radius2, x, y, fx, fy, amp, d2, phase, ampOut);
 #endif
   plane2OffsetsLoop(n, lx, ly, x, y, fx, fy, allD2, allPhase);
   std::size_t m = 0;
@@ -551,6 +573,21 @@ std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const f
     phase[m] = allPhase[i];
     ampOut[m] = amp[i];
     m += allD2[i] < radius2 ? 1 : 0;
+  }
+  return m;
+}
+
+std::size_t plane2GatherCell(std::size_t n, float ox, float oy, float y0, float y1, float reach2,
+                             const float* const* in, float* const* out) {
+#if GT_X86
+  if (kIsa != Isa::kSse2 && fusedCull) return plane2GatherCellAvx2(n, ox, oy, y0, y1, reach2, in, out);
+#endif
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = ox + in[0][i], y = oy + in[1][i];
+    out[0][m] = x, out[1][m] = y;
+    for (unsigned a = 2; a < 5; ++a) out[a][m] = in[a][i];
+    m += plane2RectDistance2(0.0f, 1.0f, y0, y1, x, y) < reach2 ? 1 : 0;
   }
   return m;
 }

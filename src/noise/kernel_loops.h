@@ -54,7 +54,8 @@ extern const LeftPackTable kLeftPack;
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
 // Tests: with false, AVX2 runs the two separate passes (cull loop, scalar compaction) that
-// the other instruction sets take, so this machine checks them too. Not thread-safe.
+// the other instruction sets take, and the 2D culls and gathering their scalar twins (as
+// SSE2 machines do), so this machine checks them too. Not thread-safe.
 void useFusedCull(bool on);
 
 // Generates impulses [0, count) of a cell whose generator is at state x0 after the count
@@ -78,10 +79,17 @@ std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood
 // neighbourhood seen from (lx, ly): the d2, phase and amp of those within r (squared:
 // radius2) into d2/phase/ampOut; returns their count. AVX2: one pass with an 8-wide
 // left-pack; otherwise all distances into allD2/allPhase, then a scalar compaction.
-// Outputs need n + 16 floats of room.
+// Outputs need n + 16 floats of room, the inputs 8 floats of padding past n.
 std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                        const float* fx, const float* fy, const float* amp, float* allD2, float* allPhase, float* d2,
                        float* phase, float* ampOut);
+// A batch neighbourhood's gathering, for the points of the strip [0, 1] x [y0, y1] of the
+// cell at the origin: of the n impulses of a cell (in: cell-local x, y, then fx, fy, amp)
+// seen at offset (ox, oy), those at squared distance below reach2 from the strip
+// (lanes::plane2RectDistance2 of x = ox + x, y = oy + y), in order, into out (same
+// fields, x and y offset; 8 floats of room past the count); returns their count.
+std::size_t plane2GatherCell(std::size_t n, float ox, float oy, float y0, float y1, float reach2,
+                             const float* const* in, float* const* out);
 // The gradient path's cull: also the offsets and frequencies of those kept.
 std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                                   const float* fx, const float* fy, const float* amp, float* d2, float* dx, float* dy,

@@ -8,6 +8,7 @@
 
 #include "noise/fast_math.h"
 #include "noise/gabor_noise2d.h"
+#include "noise/kernel_loops.h"
 #include "noise/prng.h"
 #include "noise/seeding.h"
 #include "noise/spectrum.h"
@@ -98,6 +99,59 @@ TEST(GaborNoise2D, SamePointSameValueAndBatchEqualsSingle) {
       const ValueGrad2 g = a.evaluateGrad(xs[i], ys[i]);
       ASSERT_EQ(g.dx, grads[i].dx);
       ASSERT_EQ(g.dy, grads[i].dy);
+    }
+  }
+}
+
+// The batch path keeps, per row of points, only the impulses within r of the strip of the
+// cell the row lies in (a quarter of the cell's height). Rows on and next to the strips'
+// edges, and rows crossing them point by point, must still see every impulse the single-
+// point path sums: the same bits, value, gradient and phasor; with the AVX2 loops and with
+// their scalar twins (what SSE2 machines run).
+TEST(GaborNoise2D, BatchEqualsSingleOnStripEdges) {
+  struct Restore {
+    ~Restore() { detail::useFusedCull(true); }
+  } restore;
+  for (int run = 0; run < 4; ++run) {
+    const bool vector = run < 2;
+    const EvalMode mode = run % 2 ? EvalMode::Fast : EvalMode::Classic;
+    detail::useFusedCull(vector);
+    NoiseParams p = defaults(BandType::Isotropic);
+    p.mode = mode;
+    p.window = mode == EvalMode::Fast;
+    const GaborNoise2D noise(p);
+    const double cell = layerGrid(p.layers[0], p, 0).cellSize;
+    std::vector<float> xs, ys;
+    for (int cellRow = -2; cellRow < 2; ++cellRow)
+      for (int edge = 0; edge <= 4; ++edge)
+        for (float nudge : {-1e-4f, 0.0f, 1e-4f}) {
+          const float y = float((cellRow + edge / 4.0) * cell) + nudge * float(cell);
+          for (int i = 0; i < 400; ++i) {
+            xs.push_back(float(-3.0 * cell) + 0.37f * float(i));
+            ys.push_back(y);
+          }
+        }
+    for (int i = 0; i < 2000; ++i) {  // a slanted row: a new strip every few points
+      xs.push_back(0.11f * float(i));
+      ys.push_back(float(-cell) + 0.021f * float(i));
+    }
+    const std::size_t n = xs.size();
+    std::vector<float> value(n);
+    std::vector<ValueGrad2> grad(n);
+    std::vector<Phasor> phasor(n);
+    noise.evaluate(xs.data(), ys.data(), value.data(), n);
+    noise.evaluateGrad(xs.data(), ys.data(), grad.data(), n);
+    noise.evaluatePhasor(xs.data(), ys.data(), phasor.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(value[i], noise.evaluate(xs[i], ys[i])) << i << " at " << xs[i] << ", " << ys[i] << ", "
+                                                        << (vector ? "vector" : "scalar");
+      const ValueGrad2 g = noise.evaluateGrad(xs[i], ys[i]);
+      ASSERT_EQ(grad[i].value, g.value) << i;
+      ASSERT_EQ(grad[i].dx, g.dx) << i;
+      ASSERT_EQ(grad[i].dy, g.dy) << i;
+      const Phasor z = noise.evaluatePhasor(xs[i], ys[i]);
+      ASSERT_EQ(phasor[i].re, z.re) << i;
+      ASSERT_EQ(phasor[i].im, z.im) << i;
     }
   }
 }
