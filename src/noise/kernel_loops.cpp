@@ -91,23 +91,38 @@ std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const f
 }
 
 // ---- generation -------------------------------------------------------------------------
+// Impulses m0 .. m0 + kWidth of a block of 16 whose generator state is `base` (lane l of
+// a block at base A^l, the next block at base A^16: ImpulseGen).
+template <std::size_t kWidth>
+GT_INLINE void generateBlock(const ImpulseGen& G, uint32_t base, std::size_t m0, float* __restrict ux,
+                             float* __restrict uy, float* __restrict uz, float* __restrict wk, float* __restrict f0,
+                             float* __restrict o1, float* __restrict o2, float* __restrict o3) {
+  for (std::size_t m = m0; m < m0 + kWidth; ++m) {
+    const uint32_t xm = base * G.lane[m - m0];
+    float w, f, a, b, c;
+    impulseKernel(G, uniformOf(xm * G.mW), uniformOf(xm * G.mF0), uniformOf(xm * G.mA), uniformOf(xm * G.mB), w, f,
+                  a, b, c);
+    wk[m] = w, f0[m] = f, o1[m] = a, o2[m] = b, o3[m] = c;
+    ux[m] = uniformOf(xm * G.mX);
+    uy[m] = uniformOf(xm * G.mY);
+    uz[m] = uniformOf(xm * G.mZ);
+  }
+}
+
+// Blocks of 16 lanes; a last block with at most 8 impulses computes only its first 8
+// lanes: 3D cells hold ~4-5 impulses (30 per kernel over 2 pi cells), so most cells are
+// one half block, and the generation of the cells a scattered point needs (bounce hits)
+// halves.
 GT_CLONES
 void generateLoop(const ImpulseGen& g, uint32_t x0, std::size_t count, float* __restrict ux, float* __restrict uy,
                   float* __restrict uz, float* __restrict wk, float* __restrict f0, float* __restrict o1,
                   float* __restrict o2, float* __restrict o3) {
   const ImpulseGen G = g;
   uint32_t base = x0;
-  for (std::size_t m0 = 0; m0 < count; m0 += kLanes, base *= G.block)
-    for (std::size_t m = m0; m < m0 + kLanes; ++m) {
-      const uint32_t xm = base * G.lane[m - m0];
-      float w, f, a, b, c;
-      impulseKernel(G, uniformOf(xm * G.mW), uniformOf(xm * G.mF0), uniformOf(xm * G.mA), uniformOf(xm * G.mB), w, f,
-                    a, b, c);
-      wk[m] = w, f0[m] = f, o1[m] = a, o2[m] = b, o3[m] = c;
-      ux[m] = uniformOf(xm * G.mX);
-      uy[m] = uniformOf(xm * G.mY);
-      uz[m] = uniformOf(xm * G.mZ);
-    }
+  for (std::size_t m0 = 0; m0 < count; m0 += kLanes, base *= G.block) {
+    if (count - m0 <= 8) generateBlock<8>(G, base, m0, ux, uy, uz, wk, f0, o1, o2, o3);
+    else generateBlock<kLanes>(G, base, m0, ux, uy, uz, wk, f0, o1, o2, o3);
+  }
 }
 
 // ---- surface noise ----------------------------------------------------------------------
