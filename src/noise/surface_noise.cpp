@@ -128,26 +128,42 @@ const detail::Neighbourhood& SurfaceGaborNoise::layerNeighbourhood(const Layer& 
 
 namespace {
 
-// A shared layer's last sums, per layer id (direct-mapped), keyed by everything its terms
-// depend on: the whole frame (point, tangent frame, filter) as bits, the box, the id and
-// whether the kernels are filtered. The bump slot's value-and-gradient pass leaves the
-// value that the colour slot then asks for at the same hit (kTermGrad's value is
-// kTermValue's, term by term and in the same order), and a colour slot the value a
-// roughness slot over the same layer asks for. Off for unshared layers.
-constexpr unsigned kSumsKey = sizeof(lanes::SurfaceFrame) / 4 + 9;
-static_assert(sizeof(lanes::SurfaceFrame) % 4 == 0, "a frame is floats: its bytes are a key");
+// A shared layer's last sums, per layer id (direct-mapped), keyed by what they are a pure
+// function of, as bits: the point (position, normal, tangent), the footprint and filter
+// width, the layer's id (its cells) and the layer fields its frame and filter read. The
+// bump slot's value-and-gradient pass leaves the value that the colour slot then asks for
+// at the same hit (kTermGrad's value is kTermValue's, term by term and in the same order),
+// and a colour slot the value a roughness slot over the same layer asks for. The key needs
+// no frame, filter or neighbourhood, so a kept layer skips building them. Off for unshared
+// layers.
+struct SumsInputs {
+  float point[9];       // s.p, s.n, s.t
+  int32_t filtered;     // a footprint was given
+  double footprint[5];  // J (zero when none), sigma
+  float layer[8];       // a, radius, cell, invCell, cosW0, sinW0, window, orient
+  uint64_t id;
+};
+constexpr unsigned kSumsKey = sizeof(SumsInputs) / 4;
+static_assert(sizeof(SumsInputs) == 4 * (9 + 1 + 10 + 8 + 2), "no padding inside the key: its bytes are compared");
 struct KeptSums {
-  uint32_t key[kSumsKey] = {};  // all zero: never a real key (cell > 0)
+  uint32_t key[kSumsKey] = {};  // all zero: never a real key (radius > 0)
   int out = -1;
   float sums[3] = {};
 };
 thread_local KeptSums keptSumsTable[8];
 
-void sumsKey(const lanes::SurfaceFrame& F, const detail::Neighbourhood& nb, bool filtered, uint32_t* key) {
-  std::memcpy(key, &F, sizeof F);
-  const int32_t rest[9] = {nb.lo[0], nb.lo[1], nb.lo[2], nb.hi[0], nb.hi[1], nb.hi[2], int32_t(uint32_t(nb.id)),
-                           int32_t(uint32_t(nb.id >> 32)), int32_t(filtered)};
-  std::memcpy(key + sizeof F / 4, rest, sizeof rest);
+template <class Layer>  // SurfaceGaborNoise::Layer
+void sumsKey(const SurfacePoint& s, const Jacobian2* J, float sigma, const Layer& L, uint32_t* key) {
+  SumsInputs in{};
+  const Vec3 v[3] = {s.p, s.n, s.t};
+  for (int k = 0; k < 3; ++k) in.point[3 * k] = v[k].x, in.point[3 * k + 1] = v[k].y, in.point[3 * k + 2] = v[k].z;
+  in.filtered = J != nullptr;
+  if (J) in.footprint[0] = J->j00, in.footprint[1] = J->j01, in.footprint[2] = J->j10, in.footprint[3] = J->j11;
+  in.footprint[4] = sigma;
+  const float layer[8] = {L.a, L.radius, L.cell, L.invCell, L.cosW0, L.sinW0, L.window ? 1.0f : 0.0f, float(L.orient)};
+  std::memcpy(in.layer, layer, sizeof layer);
+  in.id = L.id;
+  std::memcpy(key, &in, sizeof in);
 }
 
 bool keptSums(uint64_t id, const uint32_t* key, int out, float* sums) {
@@ -195,30 +211,46 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);
   float gt = 0.0f, gb = 0.0f;
+  const auto accumulate = [&](const Layer& L, const float* sums) {
+    out.value += L.weight * sums[0];
+    if (grad) {
+      gt += L.weight * sums[1];
+      gb += L.weight * sums[2];
+    }
+    if (phasor) gt += L.weight * sums[1];
+  };
+  const Layer* previous = nullptr;  // the last layer whose filter was built, and its filter
+  PixelFilter filter = PixelFilter::identity(1.0);
   for (const Layer& L : layers_) {
-    // Filtering: the footprint-dependent part of Eq. 22-23, once per layer and point.
-    const PixelFilter filter = J ? PixelFilter(L.a, *J, sigma) : PixelFilter::identity(L.a);
+    float sums[3];  // the layer's value and gradient (or imaginary part) sums
+    const bool keep = evaluator == Evaluator::Cached && L.ref.shared();
+    uint32_t key[kSumsKey];
+    if (keep) {
+      sumsKey(s, J, sigma, L, key);
+      if (keptSums(L.id, key, termOut, sums)) {
+        accumulate(L, sums);
+        continue;
+      }
+    }
+    // Filtering: the footprint-dependent part of Eq. 22-23, once per point for each
+    // bandwidth (layers of one bandwidth share it: the snake's three directions).
+    if (!previous || previous->a != L.a) filter = J ? PixelFilter(L.a, *J, sigma) : PixelFilter::identity(L.a);
+    previous = &L;
     if (filter.killsAll()) continue;  // the layer averages to its mean, 0
     const bool filtered = !filter.nothing();
     lanes::SurfaceFrame F{};
     int32_t lo[3], hi[3];
     layerFrame(L, s, n, t, b, filter, F, lo, hi);
     Sum8 sv, sx, sy;
-    float sums[3];  // the layer's value and gradient (or imaginary part) sums
     if (evaluator == Evaluator::Cached) {
       const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const bool keep = L.ref.shared();
-      uint32_t key[kSumsKey];
-      if (keep) sumsKey(F, nb, filtered, key);
-      if (!(keep && keptSums(nb.id, key, termOut, sums))) {
-        const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
-        sv.addAll(ls.val.data(), m);
-        if (phasor || grad) sx.addAll(ls.g0.data(), m);
-        if (grad) sy.addAll(ls.g1.data(), m);
-        sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
-        if (keep) keepSums(nb.id, key, termOut, sums);
-      }
+      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
+      sv.addAll(ls.val.data(), m);
+      if (phasor || grad) sx.addAll(ls.g0.data(), m);
+      if (grad) sy.addAll(ls.g1.data(), m);
+      sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
+      if (keep) keepSums(L.id, key, termOut, sums);
     } else {
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
       // rest of their draws.
@@ -250,12 +282,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Ja
       });
       sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
     }
-    out.value += L.weight * sums[0];
-    if (grad) {
-      gt += L.weight * sums[1];
-      gb += L.weight * sums[2];
-    }
-    if (phasor) gt += L.weight * sums[1];
+    accumulate(L, sums);
   }
   if (grad) out.gradient = gt * t + gb * b;
   if (phasor && imag) *imag = gt;

@@ -162,12 +162,14 @@ INSTANTIATE_TEST_SUITE_P(Bands, CachedEvaluator, ::testing::ValuesIn(kCases),
 TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
   const Case base{"base", Band::isotropic(0.06f), EvalMode::Classic, false, 3000};
   const NoiseParams a = params(base);
-  std::vector<NoiseParams> variants(6, a);
+  std::vector<NoiseParams> variants(7, a);
   variants[1].layers.resize(1);           // the first layer only: the same cells
   variants[2].layers[0].K = 2.0f;         // weights differ
   variants[3].mode = EvalMode::Fast;      // counts differ
   variants[4].period = 8;                 // seeds differ
   variants[5].layers[0].band = Band::anisotropic(0.06f, 0.5f);  // fewer fields copied
+  variants[6].layers[0].a *= 2.0f;  // radius / 2 exactly: the same mean count, so the same cells (one
+                                    // id), but another radius and filter
   const std::vector<Point> pts = points(base.points);
   for (std::size_t v = 0; v < variants.size(); ++v) {
     for (bool solid : {false, true}) {
@@ -185,11 +187,23 @@ TEST(CachedEvaluator, LayersSharedAcrossNoisesKeepTheirValues) {
       int differ = 0;
       std::thread([&] {
         for (std::size_t k = 0; k < pts.size(); ++k) {
-          // Colour, bump (a value-only pass must not serve a gradient), colour again (the
-          // bump's value-and-gradient pass serves it), an unfiltered bump.
-          const float x = eval(false, pts[k], Evaluator::Cached), y = grad(true, pts[k], true, Evaluator::Cached);
-          const float z = eval(true, pts[k], Evaluator::Cached), w = grad(true, pts[k], false, Evaluator::Cached);
+          // Colour, the variant's colour, its bump (a value-only pass must not serve a
+          // gradient), colour again (the bump's value-and-gradient pass serves it), the
+          // colour wider, an unfiltered bump.
+          const float x = eval(false, pts[k], Evaluator::Cached);
+          const float x2 = eval(true, pts[k], Evaluator::Cached);  // the variant right after the base
+          const float y = grad(true, pts[k], true, Evaluator::Cached);
+          const float z = eval(true, pts[k], Evaluator::Cached);
+          // The same point with a wider footprint and filter: kept sums must not serve it.
+          const Point wide{pts[k].s, {2.0f * pts[k].f.dpdx, 2.0f * pts[k].f.dpdy}};
+          const float u = solid ? vb.evaluateFiltered(wide.s, wide.f, 0.7f, Evaluator::Cached)
+                                : sb.evaluateFiltered(wide.s, wide.f, 0.7f, Evaluator::Cached);
+          const float w = grad(true, pts[k], false, Evaluator::Cached);
+          const float uRef = solid ? vb.evaluateFiltered(wide.s, wide.f, 0.7f, Evaluator::Reference)
+                                   : sb.evaluateFiltered(wide.s, wide.f, 0.7f, Evaluator::Reference);
+          differ += !(u == uRef);
           differ += !(x == eval(false, pts[k], Evaluator::Reference));
+          differ += !(x2 == eval(true, pts[k], Evaluator::Reference));
           differ += !(y == grad(true, pts[k], true, Evaluator::Reference));
           differ += !(z == eval(true, pts[k], Evaluator::Reference));
           differ += !(w == grad(true, pts[k], false, Evaluator::Reference));
