@@ -133,6 +133,32 @@ double GaborNoise3D::sigma() const { return std::sqrt(variance_); }
 
 namespace {
 
+// The impulses of box (the 3x3x3 cells around cell c) that can reach the points of the
+// half-cell sub-box of c holding pc (threadSubNeighbourhood), or box itself for a
+// point that is alone in its sub-box so far. Exact: the cull's float d2 is within a few
+// ulps (relative 1e-6, or 1e-7 cell^2 absolute) of the exact squared distance to the point,
+// which is at least that to the sub-box (pc - c is exact, the sub-box's sides are halves);
+// reach2 adds 1e-4 relative. So the accepted impulses, their order and their sums are the
+// same bits as with the whole box.
+const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lanes::SolidFrame& F, const int32_t c[3]) {
+  int sub = 0;
+  float lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const bool upper = F.pc[a] - float(c[a]) >= 0.5f;
+    sub |= int(upper) << a;
+    lo[a] = float(c[a] - box.lo[a]) + (upper ? 0.5f : 0.0f);
+    hi[a] = lo[a] + 0.5f;
+  }
+  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, sub);
+  if (!s) return box;
+  if (!s->valid) {
+    detail::solidSubCull(box, lo, hi, F.r2 / (F.cell * F.cell) * (1.0f + 1e-4f), *s);
+    s->sub = sub;
+    s->valid = true;
+  }
+  return *s;
+}
+
 }  // namespace
 
 lanes::SolidFrame GaborNoise3D::layerFrame(const Layer& L, Vec3 p) const {
@@ -217,7 +243,8 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     Sum8 sv, sx, sy, sz;
     if (evaluator == Evaluator::Cached) {
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const std::size_t m = detail::solidTerms(F, kMode, layerNeighbourhood(L, ci, cj, ck), ls);
+      const int32_t c[3] = {ci, cj, ck};
+      const std::size_t m = detail::solidTerms(F, kMode, subBox(layerNeighbourhood(L, ci, cj, ck), F, c), ls);
       sv.addAll(ls.val.data(), m);
       if constexpr (kPhasor) sx.addAll(ls.g0.data(), m);
       if constexpr (kMode == lanes::kSolidGrad) {

@@ -94,4 +94,42 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
   return *victim;
 }
 
+Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, int sub) {
+  constexpr unsigned kWays = 4;
+  thread_local Neighbourhood slots[64 * kWays];
+  struct Group {
+    Neighbourhood* last = nullptr;  // the slot returned last (most points ask for it again)
+    uint64_t id = 0;                // the box asked for last
+    int32_t lo[3] = {0, 0, 0};
+  };
+  thread_local Group groups[64];
+  thread_local uint64_t clock = 0;
+  const unsigned group = unsigned(box.id & 63u);
+  Group& g = groups[group];
+  // A solid box is its centre cell's 3x3x3 cells: lo fixes hi.
+  const auto holds = [&](const Neighbourhood& h) {
+    return h.valid && h.sub == sub && h.id == box.id && h.lo[0] == box.lo[0] && h.lo[1] == box.lo[1] &&
+           h.lo[2] == box.lo[2];
+  };
+  if (g.last && holds(*g.last)) return g.last;
+  const bool sameBox = g.id == box.id && g.lo[0] == box.lo[0] && g.lo[1] == box.lo[1] && g.lo[2] == box.lo[2];
+  g.id = box.id;
+  for (int k = 0; k < 3; ++k) g.lo[k] = box.lo[k];
+  Neighbourhood* set = slots + group * kWays;
+  Neighbourhood* victim = set;
+  ++clock;
+  for (unsigned w = 0; w < kWays; ++w) {
+    Neighbourhood& h = set[w];
+    if (holds(h)) {
+      h.used = clock;
+      return g.last = &h;
+    }
+    if (!h.valid || h.used < victim->used) victim = &h;
+  }
+  if (!sameBox) return g.last = nullptr;  // the first point in this box: maybe alone in it
+  victim->valid = false;
+  victim->used = clock;
+  return g.last = victim;
+}
+
 }  // namespace gabor::detail

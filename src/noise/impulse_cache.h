@@ -169,6 +169,7 @@ struct Neighbourhood {
   uint64_t id = 0;
   int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   bool valid = false;
+  int sub = -1;       // a sub-box neighbourhood's sub-box (threadSubNeighbourhood), else -1
   uint64_t used = 0;  // last use, for LRU replacement
   std::size_t n = 0;
   std::vector<float> f[kFieldCount];
@@ -180,6 +181,15 @@ struct Neighbourhood {
 // its last few boxes: a pixel's jittered samples straddle cell boundaries of fine layers
 // and bounce hits interleave with camera hits, so the same handful of boxes recur.
 Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3]);
+
+// Solid noise's sub-box neighbourhoods: of a box's impulses, those that can reach the
+// points of one of the eight half-cell sub-boxes (sub = 0..7) of its centre cell; a sphere
+// of radius r around such a point reaches ~10.5 of the box's 27 cells of volume r^3 (the
+// sub-box grown by r), so its cull tests ~40 % of the candidates. The thread's slot for
+// (box, sub): valid when built; not valid (the caller builds it, solidSubCull) when the
+// layer's previous request was for the same box; nullptr otherwise, so scattered points
+// (one point per box) take the whole box and pay nothing for the pre-cull.
+Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, int sub);
 
 // The neighbourhood of box [lo, hi] of layer `id`, rebuilt when the slot holds another
 // box; `gen(i, j, k, reserve)` generates a cell (see CellCache::get). Only the first `fields` cell fields

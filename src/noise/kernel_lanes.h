@@ -247,6 +247,15 @@ GT_LANE bool solidOffsets(const SolidFrame& F, float ci, float cj, float ck, flo
   return d2 < F.r2;
 }
 
+// Squared distance from (x, y, z) to the box [lo, hi] (0 inside): no point of the box is
+// nearer. Solid noise's sub-box pre-cull keeps the impulses within r of a sub-box.
+GT_LANE float boxDistance2(const float* lo, const float* hi, float x, float y, float z) {
+  const float ex = std::max(std::max(lo[0] - x, x - hi[0]), 0.0f);
+  const float ey = std::max(std::max(lo[1] - y, y - hi[1]), 0.0f);
+  const float ez = std::max(std::max(lo[2] - z, z - hi[2]), 0.0f);
+  return ex * ex + ey * ey + ez * ez;
+}
+
 // kSolidPhasor and kSolidSlicePhasor also write the imaginary part (gx), as kTermPhasor.
 enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2, kSolidPhasor = 3, kSolidSlicePhasor = 4 };
 

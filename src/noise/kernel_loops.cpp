@@ -28,7 +28,8 @@ constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
 // AVX2 runs passes 1 and 2 as one loop unless a test asks for the two passes (useFusedCull),
-// and the 2D culls with AVX2 (on AVX-512 machines too) unless it asks for their scalar twins.
+// and the 2D culls and the solid sub-box pre-cull with AVX2 (on AVX-512 machines too)
+// unless it asks for their scalar twins.
 bool fusedCull = true;
 
 // ---- pass 2: compaction ---------------------------------------------------------------
@@ -307,6 +308,34 @@ GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhoo
     out[3] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(out[0], out[0]), _mm256_mul_ps(out[1], out[1])),
                            _mm256_mul_ps(out[2], out[2]));
     m = packBlockAvx2<kCopied>(i, n, m, _mm256_cmp_ps(out[3], r2, _CMP_LT_OQ), out, S.copied, S.dst);
+  }
+  return m;
+}
+// Scalar twin: solidSubCull's loop. Positions relative to the box's low corner, (ci - lo)
+// + ux: small exact integers plus the position in the cell, so the distance keeps its
+// precision however far the box is from the origin.
+GT_AVX2 std::size_t solidSubCullAvx2(const Neighbourhood& box, const float* lo, const float* hi, float reach2,
+                                     Neighbourhood& out) {
+  const std::size_t n = box.n;
+  const __m256 zero = _mm256_setzero_ps(), r2 = _mm256_set1_ps(reach2);
+  __m256 org[3], l[3], h[3];
+  for (int a = 0; a < 3; ++a)
+    org[a] = _mm256_set1_ps(float(box.lo[a])), l[a] = _mm256_set1_ps(lo[a]), h[a] = _mm256_set1_ps(hi[a]);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 8) {
+    __m256 d2 = zero;
+    for (int a = 0; a < 3; ++a) {
+      const __m256 x = _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(box.field(kCi + a) + i), org[a]),
+                                     _mm256_loadu_ps(box.field(kUx + a) + i));
+      const __m256 e = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(l[a], x), _mm256_sub_ps(x, h[a])), zero);
+      d2 = _mm256_add_ps(d2, _mm256_mul_ps(e, e));
+    }
+    unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, r2, _CMP_LT_OQ)));
+    if (n - i < 8) mask &= (1u << (n - i)) - 1u;
+    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
+    for (unsigned k = 0; k < kFieldCount; ++k)
+      _mm256_storeu_ps(out.f[k].data() + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(box.field(k) + i), perm));
+    m += unsigned(__builtin_popcount(mask));
   }
   return m;
 }
@@ -590,6 +619,25 @@ std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const f
     m += allD2[i] < radius2 ? 1 : 0;
   }
   return m;
+}
+
+void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out) {
+  for (auto& v : out.f)
+    if (v.size() < box.n + Neighbourhood::kPad) v.resize(2 * (box.n + Neighbourhood::kPad), 0.0f);
+  std::size_t m = 0;
+#if GT_X86
+  if (kIsa != Isa::kSse2 && fusedCull) m = solidSubCullAvx2(box, lo, hi, reach2, out);
+  else
+#endif
+    for (std::size_t i = 0; i < box.n; ++i) {
+      for (unsigned k = 0; k < kFieldCount; ++k) out.f[k][m] = box.field(k)[i];
+      float x[3];
+      for (int a = 0; a < 3; ++a) x[a] = (box.field(kCi + a)[i] - float(box.lo[a])) + box.field(kUx + a)[i];
+      m += boxDistance2(lo, hi, x[0], x[1], x[2]) < reach2 ? 1 : 0;
+    }
+  out.n = m;
+  out.id = box.id;
+  for (int a = 0; a < 3; ++a) out.lo[a] = box.lo[a], out.hi[a] = box.hi[a];
 }
 
 std::size_t plane2GatherCell(std::size_t n, float ox, float oy, float y0, float y1, float reach2,

@@ -54,8 +54,9 @@ extern const LeftPackTable kLeftPack;
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
 // Tests: with false, AVX2 runs the two separate passes (cull loop, scalar compaction) that
-// the other instruction sets take, and the 2D culls and gathering their scalar twins (as
-// SSE2 machines do), so this machine checks them too. Not thread-safe.
+// the other instruction sets take, and the 2D culls and gathering and the solid sub-box
+// pre-cull their scalar twins (as SSE2 machines do), so this machine checks them too. Not
+// thread-safe.
 void useFusedCull(bool on);
 
 // Generates impulses [0, count) of a cell whose generator is at state x0 after the count
@@ -73,6 +74,12 @@ std::size_t surfaceTerms(const lanes::SurfaceFrame& F, int orient, bool filtered
 // kSolidSlice (the filtered slice), or kSolidPhasor / kSolidSlicePhasor (s.g0 =
 // imaginary parts).
 std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood& nb, LaneScratch& s);
+
+// Pass 0 of solid noise for the points of one sub-box [lo, hi] (cell units relative to
+// box.lo): box's impulses at squared distance below reach2 from it (lanes::boxDistance2 of
+// (ci - box.lo) + ux, ...), in order, every field, into out (n, fields, id and box set;
+// threadSubNeighbourhood sets sub and valid).
+void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out);
 
 // 2D noise (GaborNoise2D's batch path and rasterisation), cell units; lanes::plane2*.
 // Passes 1-2 over the n impulses (x, y, frequency fx, fy, amplitude amp) of a 3x3

@@ -16,6 +16,7 @@
 #include "noise/gabor_noise3d.h"
 #include "noise/impulse_cache.h"
 #include "noise/kernel_loops.h"
+#include "noise/spectrum.h"
 #include "noise/surface_noise.h"
 
 using namespace gabor;
@@ -135,6 +136,48 @@ TEST_P(CachedEvaluator, TwoPassCullEqualsReference) {
   expectSame(pts, [&](const Point& p, Evaluator e) { return solid.evaluateFiltered(p.s, p.f, 0.5f, e); },
              "solid filtered");
   detail::useFusedCull(true);
+}
+
+// Solid noise culls a run of points in one half-cell sub-box against only the impulses
+// within r of it (threadSubNeighbourhood). Runs on and beside the sub-boxes' faces (an
+// impulse just inside r across a face is then just inside r of the sub-box too) must still
+// see every impulse the reference sums; with the AVX2 pre-cull and its scalar twin.
+TEST(CachedEvaluator, SolidSubBoxesKeepEveryImpulse) {
+  struct Restore {
+    ~Restore() { detail::useFusedCull(true); }
+  } restore;
+  NoiseParams p = params(kCases[0]);
+  p.layers.resize(1);
+  const GaborNoise3D noise(p);
+  const float cell = float(truncationRadius(p.layers[0].a, p.cutoff));  // solid cells are r wide
+  std::vector<Vec3> pts;
+  for (int face = 0; face < 4; ++face)         // faces at 0 and 1/2 of a cell
+    for (float nudge : {-2e-6f, 0.0f, 2e-6f})  // just below, on, just above
+      for (int axis = 0; axis < 3; ++axis)
+        for (int run = 0; run < 12; ++run) {
+          const float at = (float(run % 4 - 2) + 0.5f * float(face % 2) + nudge) * cell;
+          for (int k = 0; k < 64; ++k) {  // along another axis, through several sub-boxes
+            float q[3] = {(0.31f + 0.071f * run) * cell, (0.17f + 0.053f * run) * cell,
+                          (0.43f + 0.029f * run) * cell};
+            q[(axis + 1) % 3] += 0.037f * float(k) * cell;
+            q[axis] = at;
+            if (face >= 2) q[(axis + 2) % 3] = at;  // on an edge: two faces at once
+            pts.push_back({q[0], q[1], q[2]});
+          }
+        }
+  for (bool vector : {true, false}) {
+    detail::useFusedCull(vector);
+    int differ = 0, nonzero = 0;
+    std::thread([&] {  // fresh caches
+      for (const Vec3& q : pts) {
+        const float a = noise.evaluate(q, Evaluator::Cached), b = noise.evaluate(q, Evaluator::Reference);
+        differ += !(a == b);
+        nonzero += b != 0.0f;
+      }
+    }).join();
+    EXPECT_EQ(differ, 0) << (vector ? "AVX2" : "scalar twin");
+    EXPECT_GT(nonzero, int(pts.size()) / 2);
+  }
 }
 
 // Values never depend on what a thread's caches hold: a fresh thread (empty caches),
