@@ -156,11 +156,6 @@ std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float l
                                        c.fx.data(), c.fy.data());
 }
 
-void kernelTerms(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
-                 float* term) {
-  detail::plane2Terms(F.piA2, F.invRadius2, F.window, n, d2, phase, amp, term);
-}
-
 void kernelTermsPhasor(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
                        float* re, float* im) {
   detail::plane2TermsPhasor(F.piA2, F.invRadius2, F.window, n, d2, phase, amp, re, im);
@@ -316,9 +311,44 @@ Phasor GaborNoise2D::evaluatePhasor(float x, float y) const {
 
 namespace {
 
-// What a batch computes: the value, the value and gradient, or the phasor (its imaginary
-// part carried in ValueGrad2::dx).
-enum class Batch { Value, Grad, Phasor };
+// What a point-major batch computes: the value and gradient, or the phasor (its imaginary
+// part carried in ValueGrad2::dx); values alone go layer by layer (evaluateValues).
+enum class Batch { Grad, Phasor };
+
+// The value batch layer by layer: each layer's points in runs that share a neighbourhood,
+// whose values kernel_loops.cpp computes in one call (plane2RunValues). A point's layers
+// are still added in order from 0 (value[p] = 0 + w0 s0 + w1 s1 ...), so it is the value
+// point-major evaluateBatch gives.
+void evaluateValues(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, float* out) {
+  std::fill(out, out + n, 0.0f);
+  Neighbourhood h;
+  Compact c;
+  std::vector<float> lx(n), ly(n), sums(n);
+  for (const Layer2D& L : layers) {
+    const LayerFrame F(L);
+    h.valid = false;
+    for (std::size_t p = 0; p < n;) {
+      int32_t ci, cj;
+      cellOf(L, xs[p], ys[p], ci, cj, lx[p], ly[p]);
+      const int32_t strip = std::min(int32_t(ly[p] * kStrips), int32_t(kStrips - 1));  // ly may round to 1
+      if (!h.valid || h.ci != ci || h.cj != cj || h.strip != strip) fill(h, L, F, ci, cj, strip);
+      std::size_t q = p + 1;  // the run: the following points in the same cell and strip
+      for (; q < n; ++q) {
+        int32_t cq, cr;
+        cellOf(L, xs[q], ys[q], cq, cr, lx[q], ly[q]);
+        if (cq != ci || cr != cj || std::min(int32_t(ly[q] * kStrips), int32_t(kStrips - 1)) != strip) break;
+      }
+      c.reserve(2 * h.n + 2 * kLanes);
+      const detail::Plane2Run run{h.n,           h.x.data(),     h.y.data(),       h.fx.data(),
+                                  h.fy.data(),   h.amp.data(),   F.radius2,        F.piA2,
+                                  F.invRadius2,  F.window,       c.allD2.data(),   c.allPhase.data(),
+                                  c.d2.data(),   c.phase.data(), c.amp.data(),     c.term.data()};
+      detail::plane2RunValues(run, q - p, lx.data() + p, ly.data() + p, sums.data() + p);
+      for (std::size_t k = p; k < q; ++k) out[k] += L.weight * sums[k];
+      p = q;
+    }
+  }
+}
 
 template <Batch kWhat, class Out>
 void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, Out&& out) {
@@ -345,7 +375,7 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
         sv.addAll(c.term.data(), m);
         sx.addAll(c.gx.data(), m);
         r.dx += L.weight * sx.total();
-      } else if constexpr (kWhat == Batch::Grad) {
+      } else {
         const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
         kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
                         c.term.data(), c.gx.data(), c.gy.data());
@@ -354,10 +384,6 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
         sy.addAll(c.gy.data(), m);
         r.dx += L.weight * (sx.total() * L.invCellSize);
         r.dy += L.weight * (sy.total() * L.invCellSize);
-      } else {
-        const std::size_t m = cull(h, F, lx, ly, c);
-        kernelTerms(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data());
-        sv.addAll(c.term.data(), m);
       }
       r.value += L.weight * sv.total();
     }
@@ -460,7 +486,7 @@ void GaborNoise2D::rasterize(double ox, double oy, double scale, int W, int H, f
 }
 
 void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::size_t n) const {
-  evaluateBatch<Batch::Value>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r.value; });
+  evaluateValues(layers_, xs, ys, n, out);
 }
 
 void GaborNoise2D::evaluatePhasor(const float* xs, const float* ys, Phasor* out, std::size_t n) const {

@@ -47,8 +47,9 @@ class GaborNoise2D {
   float evaluate(float x, float y) const;
   ValueGrad2 evaluateGrad(float x, float y) const;
 
-  // Batches: arrays in, array out. Consecutive points in the same cell share the cell
-  // neighbourhood's impulses, so coherent batches (image rows) are much cheaper per point.
+  // Batches: arrays in, array out (out must not overlap xs or ys). Consecutive points in
+  // the same cell share the cell neighbourhood's impulses, so coherent batches (image rows)
+  // are much cheaper per point.
   void evaluate(const float* xs, const float* ys, float* out, std::size_t n) const;
   void evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const;
   // The sum of complex kernels (noise/phasor.h): re equals evaluate() bit for bit, im is

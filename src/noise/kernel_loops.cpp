@@ -1,5 +1,7 @@
 #include "noise/kernel_loops.h"
 
+#include "noise/evaluation_common.h"
+
 #include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -420,6 +422,36 @@ void plane2TermsDispatch(float piA2, float invRadius2, bool window, std::size_t 
   else plane2TermsLoop<false>(piA2, invRadius2, n, d2, phase, amp, term);
 }
 
+#if GT_X86
+// The 2D batch path's value for a run of points sharing one neighbourhood, two points at a
+// time: each point's cull (plane2CullAvx2), the second point's accepted kernels right after
+// the first's, one term pass over both (16-lane blocks: a pair computes ~8 lanes of
+// padding where two points alone compute ~16), then each point's Sum8 over its own terms.
+// A term's bits do not depend on its lane, and Sum8 numbers a point's terms from its own
+// first, so every sum is the one point by point gives. No calls per point. (Scalar twin:
+// plane2Cull, plane2TermsDispatch and Sum8 per point.)
+template <bool kWindow>
+__attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, std::size_t k, const float* lx,
+                                                         const float* ly, float* sums) {
+  float *d2 = r.d2, *ph = r.phase, *am = r.amp, *term = r.term;
+  for (std::size_t q = 0; q < k; q += 2) {
+    const std::size_t mA = plane2CullAvx2(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2, ph, am);
+    const std::size_t off = mA;
+    const std::size_t mB = q + 1 < k ? plane2CullAvx2(r.n, lx[q + 1], ly[q + 1], r.radius2, r.x, r.y, r.fx, r.fy,
+                                                      r.am, d2 + off, ph + off, am + off)
+                                     : 0;
+    plane2TermsLoop<kWindow>(r.piA2, r.invRadius2, off + mB, d2, ph, am, term);
+    Sum8 a, b;
+    a.addAll(term, mA);
+    sums[q] = a.total();
+    if (q + 1 < k) {
+      b.addAll(term + off, mB);
+      sums[q + 1] = b.total();
+    }
+  }
+}
+#endif
+
 template <bool kWindow>
 GT_INLINE void plane2PhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
                                 const float* __restrict phase, const float* __restrict amp, float* __restrict re,
@@ -670,9 +702,22 @@ std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radiu
   return m;
 }
 
-void plane2Terms(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
-                 const float* amp, float* term) {
-  plane2TermsDispatch(piA2, invRadius2, window, m, d2, phase, amp, term);
+void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums) {
+#if GT_X86
+  if (kIsa == Isa::kAvx2 && fusedCull) {
+    if (r.window) plane2RunAvx2<true>(r, k, lx, ly, sums);
+    else plane2RunAvx2<false>(r, k, lx, ly, sums);
+    return;
+  }
+#endif
+  for (std::size_t q = 0; q < k; ++q) {
+    const std::size_t m = plane2Cull(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, r.allD2, r.allPhase,
+                                     r.d2, r.phase, r.amp);
+    plane2TermsDispatch(r.piA2, r.invRadius2, r.window, m, r.d2, r.phase, r.amp, r.term);
+    Sum8 sum;
+    sum.addAll(r.term, m);
+    sums[q] = sum.total();
+  }
 }
 
 void plane2TermsPhasor(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
