@@ -92,10 +92,17 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
   }
 }
 
+namespace {
+// The footprint in the tangent frame (t, b): the Jacobian of Eq. 20-23.
+Jacobian2 jacobianIn(Vec3 t, Vec3 b, const Footprint& f) {
+  return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
+}
+}  // namespace
+
 Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f) {
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);
-  return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
+  return jacobianIn(t, b, f);
 }
 
 void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b,
@@ -202,14 +209,20 @@ void withVariant(int orient, bool filtered, int out, F&& f) {
 
 }  // namespace
 
-SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut,
+SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut,
                                                  Evaluator evaluator, float* imag) const {
   SurfaceValueGrad out;
   const bool grad = termOut == lanes::kTermGrad, phasor = termOut == lanes::kTermPhasor;
   if (imag) *imag = 0.0f;
   if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return out;
   Vec3 n, t, b;
-  tangentFrame(s, n, t, b);
+  tangentFrame(s, n, t, b);  // once: the footprint's Jacobian is taken in the same frame
+  Jacobian2 footprint;
+  const Jacobian2* J = nullptr;  // none: the kernels are not filtered
+  if (f) {
+    footprint = jacobianIn(t, b, *f);
+    if (!noFiltering(footprint, sigma)) J = &footprint;
+  }
   float gt = 0.0f, gb = 0.0f;
   const auto accumulate = [&](const Layer& L, const float* sums) {
     out.value += L.weight * sums[0];
@@ -294,25 +307,17 @@ float SurfaceGaborNoise::evaluate(const SurfacePoint& s, Evaluator e) const {
 }
 
 float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
-  const Jacobian2 J = jacobian(s, f);
-  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermValue, e).value;
+  return evaluateImpl(s, &f, sigma, lanes::kTermValue, e).value;
 }
 
 SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma,
                                                  Evaluator e) const {
-  if (!f) return evaluateImpl(s, nullptr, 0.0f, lanes::kTermGrad, e);
-  const Jacobian2 J = jacobian(s, *f);
-  return evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermGrad, e);
+  return evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermGrad, e);
 }
 
 Phasor SurfaceGaborNoise::evaluatePhasor(const SurfacePoint& s, const Footprint* f, float sigma, Evaluator e) const {
   Phasor z;
-  if (!f) {
-    z.re = evaluateImpl(s, nullptr, 0.0f, lanes::kTermPhasor, e, &z.im).value;
-    return z;
-  }
-  const Jacobian2 J = jacobian(s, *f);
-  z.re = evaluateImpl(s, noFiltering(J, sigma) ? nullptr : &J, sigma, lanes::kTermPhasor, e, &z.im).value;
+  z.re = evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermPhasor, e, &z.im).value;
   return z;
 }
 

@@ -98,8 +98,9 @@ class SurfaceGaborNoise {
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
     IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
   };
+  // f: the pixel footprint, nullptr for none (then, or when noFiltering, unfiltered).
   // termOut: lanes::TermOut; with kTermPhasor the imaginary part goes to *imag.
-  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Jacobian2* J, float sigma, int termOut, Evaluator e,
+  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
                                 float* imag = nullptr) const;
 
   void layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b, const PixelFilter& filter,
