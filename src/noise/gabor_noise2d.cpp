@@ -141,24 +141,13 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
 }
 
 
-// Passes 1-2 (cull, compaction) and 3 (terms) of the batch path: kernel_loops.cpp.
-std::size_t cull(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
-  c.reserve(h.n + kLanes);  // 8-wide stores and 16-lane term blocks pass the count
-  return detail::plane2Cull(h.n, lx, ly, F.radius2, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(), h.amp.data(),
-                            c.allD2.data(), c.allPhase.data(), c.d2.data(), c.phase.data(), c.amp.data());
-}
-
+// Passes 1-2 (cull, compaction) and 3 (terms) of the gradient batch: kernel_loops.cpp.
 // Gradient path: also keeps the offsets and frequencies.
 std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   c.reserve(h.n + kLanes);
   return detail::plane2CullWithOffsets(h.n, lx, ly, F.radius2, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(),
                                        h.amp.data(), c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(),
                                        c.fx.data(), c.fy.data());
-}
-
-void kernelTermsPhasor(const LayerFrame& F, std::size_t n, const float* d2, const float* phase, const float* amp,
-                       float* re, float* im) {
-  detail::plane2TermsPhasor(F.piA2, F.invRadius2, F.window, n, d2, phase, amp, re, im);
 }
 
 inline void kernelValueGrad(const LayerFrame& F, float amp, float d2, float dx, float dy, float fx, float fy,
@@ -311,19 +300,17 @@ Phasor GaborNoise2D::evaluatePhasor(float x, float y) const {
 
 namespace {
 
-// What a point-major batch computes: the value and gradient, or the phasor (its imaginary
-// part carried in ValueGrad2::dx); values alone go layer by layer (evaluateValues).
-enum class Batch { Grad, Phasor };
-
-// The value batch layer by layer: each layer's points in runs that share a neighbourhood,
-// whose values kernel_loops.cpp computes in one call (plane2RunValues). A point's layers
-// are still added in order from 0 (value[p] = 0 + w0 s0 + w1 s1 ...), so it is the value
-// point-major evaluateBatch gives.
-void evaluateValues(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, float* out) {
+// Value (or, with imag, phasor) batches layer by layer: each layer's points in runs that
+// share a neighbourhood, whose sums kernel_loops.cpp computes in one call
+// (plane2RunValues). A point's layers are added in order from 0 (value = 0 + w0 s0 + w1 s1
+// ...), as a point-major loop would add them.
+void evaluateValues(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, float* out,
+                    float* imag = nullptr) {
   std::fill(out, out + n, 0.0f);
+  if (imag) std::fill(imag, imag + n, 0.0f);
   Neighbourhood h;
   Compact c;
-  std::vector<float> lx(n), ly(n), sums(n);
+  std::vector<float> lx(n), ly(n), sums(n), sumsIm(imag ? n : 0);
   for (const Layer2D& L : layers) {
     const LayerFrame F(L);
     h.valid = false;
@@ -342,16 +329,22 @@ void evaluateValues(const std::vector<Layer2D>& layers, const float* xs, const f
       const detail::Plane2Run run{h.n,           h.x.data(),     h.y.data(),       h.fx.data(),
                                   h.fy.data(),   h.amp.data(),   F.radius2,        F.piA2,
                                   F.invRadius2,  F.window,       c.allD2.data(),   c.allPhase.data(),
-                                  c.d2.data(),   c.phase.data(), c.amp.data(),     c.term.data()};
-      detail::plane2RunValues(run, q - p, lx.data() + p, ly.data() + p, sums.data() + p);
+                                  c.d2.data(),   c.phase.data(), c.amp.data(),     c.term.data(),
+                                  c.gx.data()};
+      detail::plane2RunValues(run, q - p, lx.data() + p, ly.data() + p, sums.data() + p,
+                              imag ? sumsIm.data() + p : nullptr);
       for (std::size_t k = p; k < q; ++k) out[k] += L.weight * sums[k];
+      if (imag)
+        for (std::size_t k = p; k < q; ++k) imag[k] += L.weight * sumsIm[k];
       p = q;
     }
   }
 }
 
-template <Batch kWhat, class Out>
-void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n, Out&& out) {
+// Value-and-gradient batches point by point (their terms cost more than the values', so
+// runs would gain less).
+void evaluateGrads(const std::vector<Layer2D>& layers, const float* xs, const float* ys, std::size_t n,
+                   ValueGrad2* out) {
   std::vector<Neighbourhood> hoods(layers.size());
   std::vector<LayerFrame> frames;
   frames.reserve(layers.size());
@@ -369,25 +362,17 @@ void evaluateBatch(const std::vector<Layer2D>& layers, const float* xs, const fl
       const int32_t strip = std::min(int32_t(ly * kStrips), int32_t(kStrips - 1));  // ly may round to 1
       if (!h.valid || h.ci != ci || h.cj != cj || h.strip != strip) fill(h, L, F, ci, cj, strip);
       Sum8 sv, sx, sy;
-      if constexpr (kWhat == Batch::Phasor) {  // the value path's cull, then complex terms
-        const std::size_t m = cull(h, F, lx, ly, c);
-        kernelTermsPhasor(F, m, c.d2.data(), c.phase.data(), c.amp.data(), c.term.data(), c.gx.data());
-        sv.addAll(c.term.data(), m);
-        sx.addAll(c.gx.data(), m);
-        r.dx += L.weight * sx.total();
-      } else {
-        const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
-        kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
-                        c.term.data(), c.gx.data(), c.gy.data());
-        sv.addAll(c.term.data(), m);
-        sx.addAll(c.gx.data(), m);
-        sy.addAll(c.gy.data(), m);
-        r.dx += L.weight * (sx.total() * L.invCellSize);
-        r.dy += L.weight * (sy.total() * L.invCellSize);
-      }
+      const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
+      kernelTermsGrad(F, m, c.d2.data(), c.dx.data(), c.dy.data(), c.amp.data(), c.fx.data(), c.fy.data(),
+                      c.term.data(), c.gx.data(), c.gy.data());
+      sv.addAll(c.term.data(), m);
+      sx.addAll(c.gx.data(), m);
+      sy.addAll(c.gy.data(), m);
+      r.dx += L.weight * (sx.total() * L.invCellSize);
+      r.dy += L.weight * (sy.total() * L.invCellSize);
       r.value += L.weight * sv.total();
     }
-    out(p, r);
+    out[p] = r;
   }
 }
 
@@ -490,12 +475,13 @@ void GaborNoise2D::evaluate(const float* xs, const float* ys, float* out, std::s
 }
 
 void GaborNoise2D::evaluatePhasor(const float* xs, const float* ys, Phasor* out, std::size_t n) const {
-  evaluateBatch<Batch::Phasor>(layers_, xs, ys, n,
-                               [out](std::size_t p, const ValueGrad2& r) { out[p] = Phasor{r.value, r.dx}; });
+  std::vector<float> re(n), im(n);
+  evaluateValues(layers_, xs, ys, n, re.data(), im.data());
+  for (std::size_t p = 0; p < n; ++p) out[p] = Phasor{re[p], im[p]};
 }
 
 void GaborNoise2D::evaluateGrad(const float* xs, const float* ys, ValueGrad2* out, std::size_t n) const {
-  evaluateBatch<Batch::Grad>(layers_, xs, ys, n, [out](std::size_t p, const ValueGrad2& r) { out[p] = r; });
+  evaluateGrads(layers_, xs, ys, n, out);
 }
 
 }  // namespace gabor

@@ -422,35 +422,6 @@ void plane2TermsDispatch(float piA2, float invRadius2, bool window, std::size_t 
   else plane2TermsLoop<false>(piA2, invRadius2, n, d2, phase, amp, term);
 }
 
-#if GT_X86
-// The 2D batch path's value for a run of points sharing one neighbourhood, two points at a
-// time: each point's cull (plane2CullAvx2), the second point's accepted kernels right after
-// the first's, one term pass over both (16-lane blocks: a pair computes ~8 lanes of
-// padding where two points alone compute ~16), then each point's Sum8 over its own terms.
-// A term's bits do not depend on its lane, and Sum8 numbers a point's terms from its own
-// first, so every sum is the one point by point gives. No calls per point. (Scalar twin:
-// plane2Cull, plane2TermsDispatch and Sum8 per point.)
-template <bool kWindow>
-__attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, std::size_t k, const float* lx,
-                                                         const float* ly, float* sums) {
-  float *d2 = r.d2, *ph = r.phase, *am = r.amp, *term = r.term;
-  for (std::size_t q = 0; q < k; q += 2) {
-    const std::size_t mA = plane2CullAvx2(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2, ph, am);
-    const std::size_t off = mA;
-    const std::size_t mB = q + 1 < k ? plane2CullAvx2(r.n, lx[q + 1], ly[q + 1], r.radius2, r.x, r.y, r.fx, r.fy,
-                                                      r.am, d2 + off, ph + off, am + off)
-                                     : 0;
-    plane2TermsLoop<kWindow>(r.piA2, r.invRadius2, off + mB, d2, ph, am, term);
-    Sum8 a, b;
-    a.addAll(term, mA);
-    sums[q] = a.total();
-    if (q + 1 < k) {
-      b.addAll(term + off, mB);
-      sums[q + 1] = b.total();
-    }
-  }
-}
-#endif
 
 template <bool kWindow>
 GT_INLINE void plane2PhasorLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
@@ -467,6 +438,41 @@ void plane2PhasorDispatch(float piA2, float invRadius2, bool window, std::size_t
   if (window) plane2PhasorLoop<true>(piA2, invRadius2, n, d2, phase, amp, re, im);
   else plane2PhasorLoop<false>(piA2, invRadius2, n, d2, phase, amp, re, im);
 }
+
+#if GT_X86
+// The 2D batch path's values (or phasors) for a run of points sharing one neighbourhood,
+// two points at a time: each point's cull (plane2CullAvx2), the second point's accepted
+// kernels right after the first's, one term pass over both (16-lane blocks: a pair
+// computes ~8 lanes of padding where two points alone compute ~16), then each point's
+// Sum8 over its own terms. A term's bits do not depend on its lane, and Sum8 numbers a
+// point's terms from its first, so every sum is the one point by point gives. No calls
+// per point. (Scalar twin: plane2Cull, the term loop and Sum8 per point.)
+template <bool kPhasor, bool kWindow>
+__attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, std::size_t k, const float* lx,
+                                                         const float* ly, float* sums, float* imag) {
+  float *d2 = r.d2, *ph = r.phase, *am = r.amp, *term = r.term, *im = r.term2;
+  for (std::size_t q = 0; q < k; q += 2) {
+    const std::size_t mA = plane2CullAvx2(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2, ph, am);
+    const bool pair = q + 1 < k;
+    const std::size_t mB = pair ? plane2CullAvx2(r.n, lx[q + 1], ly[q + 1], r.radius2, r.x, r.y, r.fx, r.fy, r.am,
+                                                 d2 + mA, ph + mA, am + mA)
+                                : 0;
+    if constexpr (kPhasor) plane2PhasorLoop<kWindow>(r.piA2, r.invRadius2, mA + mB, d2, ph, am, term, im);
+    else plane2TermsLoop<kWindow>(r.piA2, r.invRadius2, mA + mB, d2, ph, am, term);
+    for (unsigned s = 0; s < (pair ? 2u : 1u); ++s) {
+      const std::size_t at = s ? mA : 0, m = s ? mB : mA;
+      Sum8 re;
+      re.addAll(term + at, m);
+      sums[q + s] = re.total();
+      if constexpr (kPhasor) {
+        Sum8 i;
+        i.addAll(im + at, m);
+        imag[q + s] = i.total();
+      }
+    }
+  }
+}
+#endif
 
 template <bool kWindow>
 GT_INLINE void plane2GradLoop(float piA2, float invRadius2, std::size_t n, const float* __restrict d2,
@@ -702,27 +708,30 @@ std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radiu
   return m;
 }
 
-void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums) {
+void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums, float* imag) {
 #if GT_X86
   if (kIsa == Isa::kAvx2 && fusedCull) {
-    if (r.window) plane2RunAvx2<true>(r, k, lx, ly, sums);
-    else plane2RunAvx2<false>(r, k, lx, ly, sums);
+    if (imag && r.window) plane2RunAvx2<true, true>(r, k, lx, ly, sums, imag);
+    else if (imag) plane2RunAvx2<true, false>(r, k, lx, ly, sums, imag);
+    else if (r.window) plane2RunAvx2<false, true>(r, k, lx, ly, sums, imag);
+    else plane2RunAvx2<false, false>(r, k, lx, ly, sums, imag);
     return;
   }
 #endif
   for (std::size_t q = 0; q < k; ++q) {
     const std::size_t m = plane2Cull(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, r.allD2, r.allPhase,
                                      r.d2, r.phase, r.amp);
-    plane2TermsDispatch(r.piA2, r.invRadius2, r.window, m, r.d2, r.phase, r.amp, r.term);
+    if (imag) plane2PhasorDispatch(r.piA2, r.invRadius2, r.window, m, r.d2, r.phase, r.amp, r.term, r.term2);
+    else plane2TermsDispatch(r.piA2, r.invRadius2, r.window, m, r.d2, r.phase, r.amp, r.term);
     Sum8 sum;
     sum.addAll(r.term, m);
     sums[q] = sum.total();
+    if (imag) {
+      Sum8 i;
+      i.addAll(r.term2, m);
+      imag[q] = i.total();
+    }
   }
-}
-
-void plane2TermsPhasor(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
-                       const float* amp, float* re, float* im) {
-  plane2PhasorDispatch(piA2, invRadius2, window, m, d2, phase, amp, re, im);
 }
 
 void plane2TermsGrad(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* dx,

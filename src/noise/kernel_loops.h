@@ -101,24 +101,24 @@ std::size_t plane2GatherCell(std::size_t n, float ox, float oy, float y0, float 
 std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
                                   const float* fx, const float* fy, const float* amp, float* d2, float* dx, float* dy,
                                   float* ampOut, float* fxOut, float* fyOut);
-// Pass 3 for m kernels, in whole blocks of 16 lanes (arrays padded to m + 16): real and
-// imaginary parts; values and gradients (cell units). (Values: plane2RunValues.)
-void plane2TermsPhasor(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* phase,
-                       const float* amp, float* re, float* im);
+// Pass 3 for m kernels, in whole blocks of 16 lanes (arrays padded to m + 16): values and
+// gradients (cell units). (Values and phasors: plane2RunValues.)
 void plane2TermsGrad(float piA2, float invRadius2, bool window, std::size_t m, const float* d2, const float* dx,
                      const float* dy, const float* amp, const float* fx, const float* fy, float* term, float* gx,
                      float* gy);
-// The batch value path for k points (cell-local lx[q], ly[q]) sharing one neighbourhood
-// of n impulses: each point's passes 1-3 and Sum8 total into sums[q], as plane2Cull,
-// plane2Terms and Sum8 per point give them. Scratch arrays need 2 n + 32 floats.
+// The batch value (or phasor) path for k points (cell-local lx[q], ly[q]) sharing one
+// neighbourhood of n impulses: each point's passes 1-3 and Sum8 total into sums[q] (with
+// imag, the phasor's real part there and its imaginary part in imag[q]), as plane2Cull,
+// the term loop and Sum8 per point give them. Scratch arrays need 2 n + 32 floats.
 struct Plane2Run {
   std::size_t n;
   const float *x, *y, *fx, *fy, *am;  // the neighbourhood (8 floats of padding past n)
   float radius2, piA2, invRadius2;
   bool window;
-  float *allD2, *allPhase, *d2, *phase, *amp, *term;  // scratch
+  float *allD2, *allPhase, *d2, *phase, *amp, *term, *term2;  // scratch
 };
-void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums);
+void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums,
+                     float* imag = nullptr);
 // Rasterisation: out[q] += lanes::plane2Splat(re[q], im[q], cr, ci, dx2[q], dy2, ...), q < n.
 void plane2SplatRow(float* out, int n, const float* re, const float* im, const float* dx2, float cr, float ci,
                     float dy2, float r2, float invR2, bool window);
