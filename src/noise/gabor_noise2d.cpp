@@ -71,6 +71,9 @@ inline float kernelValue(const LayerFrame& F, float amp, float d2, float phase) 
 // for a whole cell, so a neighbourhood is still built once per cell a row enters.
 constexpr int kStrips = 4;
 
+// The strip of a point at cell-local height ly (which may round to 1).
+inline int32_t stripOf(float ly) { return std::min(int32_t(ly * kStrips), int32_t(kStrips - 1)); }
+
 // The impulses of the 3x3 cells around (ci, cj) that can reach a point of strip `strip`
 // of cell (ci, cj), struct-of-arrays, in generation order.
 struct Neighbourhood {
@@ -141,8 +144,8 @@ void fill(Neighbourhood& h, const Layer2D& L, const LayerFrame& F, int32_t ci, i
 }
 
 
-// Passes 1-2 (cull, compaction) and 3 (terms) of the gradient batch: kernel_loops.cpp.
-// Gradient path: also keeps the offsets and frequencies.
+// Passes 1-2 (cull, compaction) of the gradient batch, kernel_loops.cpp: the accepted
+// impulses' offsets and frequencies too.
 std::size_t cullWithOffsets(const Neighbourhood& h, const LayerFrame& F, float lx, float ly, Compact& c) {
   c.reserve(h.n + kLanes);
   return detail::plane2CullWithOffsets(h.n, lx, ly, F.radius2, h.x.data(), h.y.data(), h.fx.data(), h.fy.data(),
@@ -317,13 +320,13 @@ void evaluateValues(const std::vector<Layer2D>& layers, const float* xs, const f
     for (std::size_t p = 0; p < n;) {
       int32_t ci, cj;
       cellOf(L, xs[p], ys[p], ci, cj, lx[p], ly[p]);
-      const int32_t strip = std::min(int32_t(ly[p] * kStrips), int32_t(kStrips - 1));  // ly may round to 1
+      const int32_t strip = stripOf(ly[p]);
       if (!h.valid || h.ci != ci || h.cj != cj || h.strip != strip) fill(h, L, F, ci, cj, strip);
       std::size_t q = p + 1;  // the run: the following points in the same cell and strip
       for (; q < n; ++q) {
         int32_t cq, cr;
         cellOf(L, xs[q], ys[q], cq, cr, lx[q], ly[q]);
-        if (cq != ci || cr != cj || std::min(int32_t(ly[q] * kStrips), int32_t(kStrips - 1)) != strip) break;
+        if (cq != ci || cr != cj || stripOf(ly[q]) != strip) break;
       }
       c.reserve(2 * h.n + 2 * kLanes);
       const detail::Plane2Run run{h.n,           h.x.data(),     h.y.data(),       h.fx.data(),
@@ -359,7 +362,7 @@ void evaluateGrads(const std::vector<Layer2D>& layers, const float* xs, const fl
       float lx, ly;
       cellOf(L, xs[p], ys[p], ci, cj, lx, ly);
       Neighbourhood& h = hoods[k];
-      const int32_t strip = std::min(int32_t(ly * kStrips), int32_t(kStrips - 1));  // ly may round to 1
+      const int32_t strip = stripOf(ly);
       if (!h.valid || h.ci != ci || h.cj != cj || h.strip != strip) fill(h, L, F, ci, cj, strip);
       Sum8 sv, sx, sy;
       const std::size_t m = cullWithOffsets(h, F, lx, ly, c);
