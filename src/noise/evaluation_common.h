@@ -57,6 +57,11 @@ inline void setPlane(Frame& F, Vec3 n, Vec3 t, Vec3 b) {
   for (int a = 0; a < 3; ++a) dst[a][0] = frame[a].x, dst[a][1] = frame[a].y, dst[a][2] = frame[a].z;
 }
 
+// The footprint in the tangent frame (t, b): the Jacobian of Eq. 20-23.
+inline Jacobian2 footprintJacobian(Vec3 t, Vec3 b, const Footprint& f) {
+  return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
+}
+
 // A footprint that filters nothing: zero Jacobian (a camera ray without differentials)
 // or a zero filter width.
 inline bool noFiltering(const Jacobian2& J, float sigma) {

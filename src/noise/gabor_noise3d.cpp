@@ -210,14 +210,14 @@ double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f
     }
     groups.push_back(std::move(g));
   }
-  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  const Jacobian2 J = detail::footprintJacobian(t, b, f);  // in the frame above
   double missing = 0.0;  // the kernels beyond r that the footprint reaches, in expectation
   for (const Layer& L : layers_) missing += L.intensity.missing(J, sigma);
   return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma) + missing));
 }
 
 template <int kMode>
-float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma,
+float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Jacobian2* J, float sigma,
                                  Evaluator evaluator, float* imag) const {
   constexpr bool kSlice = kMode == lanes::kSolidSlice || kMode == lanes::kSolidSlicePhasor;
   constexpr bool kPhasor = kMode == lanes::kSolidPhasor || kMode == lanes::kSolidSlicePhasor;
@@ -226,18 +226,20 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, cons
     if (grad) *grad = Vec3{};
     return 0.0f;
   }
-  Vec3 n{}, t{}, b{};
-  if constexpr (kSlice) detail::tangentFrame(*s, n, t, b);
   float total = 0.0f, totalIm = 0.0f;
   Vec3 g{};
+  const Layer* previous = nullptr;  // the last layer whose filter was built, and its filter
+  PixelFilter filter = PixelFilter::identity(1.0);
   for (const Layer& L : layers_) {
     lanes::SolidFrame F = layerFrame(L, p);
     if constexpr (kSlice) {
-      // Slice filtering: the footprint-dependent part of Eq. 22-23 once per layer.
-      const PixelFilter filter(L.a, *J, sigma);
+      // Slice filtering: the footprint-dependent part of Eq. 22-23 once per point for each
+      // bandwidth (as surface noise does).
+      if (!previous || previous->a != L.a) filter = PixelFilter(L.a, *J, sigma);
+      previous = &L;
       if (filter.killsAll()) continue;
       F.filter = lanes::FloatFilter::from(filter);
-      detail::setPlane(F, n, t, b);
+      detail::setPlane(F, frame[0], frame[1], frame[2]);
     }
     const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
     Sum8 sv, sx, sy, sz;
@@ -298,9 +300,11 @@ float GaborNoise3D::evaluateGrad(Vec3 p, Vec3& gradient, Evaluator e) const {
 
 float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluate(s.p, e);
-  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  Vec3 frame[3];  // n, t, b: the slice's plane and the frame the footprint is taken in
+  detail::tangentFrame(s, frame[0], frame[1], frame[2]);
+  const Jacobian2 J = detail::footprintJacobian(frame[1], frame[2], f);
   if (detail::noFiltering(J, sigma)) return evaluate(s.p, e);
-  return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, &s, &J, sigma, e);
+  return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, frame, &J, sigma, e);
 }
 
 Phasor GaborNoise3D::evaluatePhasor(Vec3 p, Evaluator e) const {
@@ -311,10 +315,12 @@ Phasor GaborNoise3D::evaluatePhasor(Vec3 p, Evaluator e) const {
 
 Phasor GaborNoise3D::evaluatePhasorFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return evaluatePhasor(s.p, e);
-  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  Vec3 frame[3];
+  detail::tangentFrame(s, frame[0], frame[1], frame[2]);
+  const Jacobian2 J = detail::footprintJacobian(frame[1], frame[2], f);
   if (detail::noFiltering(J, sigma)) return evaluatePhasor(s.p, e);
   Phasor z;
-  z.re = evaluateImpl<lanes::kSolidSlicePhasor>(s.p, nullptr, &s, &J, sigma, e, &z.im);
+  z.re = evaluateImpl<lanes::kSolidSlicePhasor>(s.p, nullptr, frame, &J, sigma, e, &z.im);
   return z;
 }
 
@@ -335,7 +341,7 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
   Vec3 n, t, b;
   detail::tangentFrame(s, n, t, b);
-  const Jacobian2 J = SurfaceGaborNoise::jacobian(s, f);
+  const Jacobian2 J = detail::footprintJacobian(t, b, f);
   // 8-point Gauss-Legendre nodes on [-1, 1] (as integrateRadius).
   static constexpr double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
                                    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};

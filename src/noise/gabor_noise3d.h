@@ -70,8 +70,10 @@ class GaborNoise3D {
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
     IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
   };
-  template <int kMode>  // lanes::SolidMode: value, gradient, filtered slice
-  float evaluateImpl(Vec3 p, Vec3* grad, const SurfacePoint* s, const Jacobian2* J, float sigma, Evaluator e,
+  // kMode: lanes::SolidMode (value, gradient, filtered slice); frame: the slice's n, t, b
+  // (slice modes only).
+  template <int kMode>
+  float evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Jacobian2* J, float sigma, Evaluator e,
                      float* imag = nullptr) const;
 
   lanes::SolidFrame layerFrame(const Layer& L, Vec3 p) const;

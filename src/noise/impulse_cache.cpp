@@ -71,24 +71,36 @@ CellCache& threadCellCache() {
   return cache;
 }
 
+namespace {
+// The slot of set[0..ways) that matches (its last use set to clock), or nullptr; victim is
+// then the least recently used or an invalid slot.
+template <class Match>
+Neighbourhood* lruFind(Neighbourhood* set, unsigned ways, uint64_t clock, Match&& match, Neighbourhood*& victim) {
+  victim = set;
+  for (unsigned w = 0; w < ways; ++w) {
+    Neighbourhood& h = set[w];
+    if (h.valid && match(h)) {
+      h.used = clock;
+      return &h;
+    }
+    if (!h.valid || h.used < victim->used) victim = &h;
+  }
+  return nullptr;
+}
+}  // namespace
+
 Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3]) {
   // 64 layer groups x kWays: each slot grows to the largest box it held (a few hundred
   // impulses), so a layer's set stays small and warm in cache.
   constexpr unsigned kWays = 8;
   thread_local Neighbourhood slots[64 * kWays];
   thread_local uint64_t clock = 0;
-  Neighbourhood* set = slots + (id & 63u) * kWays;
-  Neighbourhood* victim = set;
-  ++clock;
-  for (unsigned w = 0; w < kWays; ++w) {
-    Neighbourhood& h = set[w];
-    if (h.valid && h.id == id && h.lo[0] == lo[0] && h.lo[1] == lo[1] && h.lo[2] == lo[2] && h.hi[0] == hi[0] &&
-        h.hi[1] == hi[1] && h.hi[2] == hi[2]) {
-      h.used = clock;
-      return h;
-    }
-    if (!h.valid || h.used < victim->used) victim = &h;
-  }
+  Neighbourhood* victim;
+  Neighbourhood* h = lruFind(slots + (id & 63u) * kWays, kWays, ++clock, [&](const Neighbourhood& n) {
+    return n.id == id && n.lo[0] == lo[0] && n.lo[1] == lo[1] && n.lo[2] == lo[2] && n.hi[0] == hi[0] &&
+           n.hi[1] == hi[1] && n.hi[2] == hi[2];
+  }, victim);
+  if (h) return *h;
   victim->valid = false;
   victim->used = clock;
   return *victim;
@@ -115,17 +127,8 @@ Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, int sub) {
   const bool sameBox = g.id == box.id && g.lo[0] == box.lo[0] && g.lo[1] == box.lo[1] && g.lo[2] == box.lo[2];
   g.id = box.id;
   for (int k = 0; k < 3; ++k) g.lo[k] = box.lo[k];
-  Neighbourhood* set = slots + group * kWays;
-  Neighbourhood* victim = set;
-  ++clock;
-  for (unsigned w = 0; w < kWays; ++w) {
-    Neighbourhood& h = set[w];
-    if (holds(h)) {
-      h.used = clock;
-      return g.last = &h;
-    }
-    if (!h.valid || h.used < victim->used) victim = &h;
-  }
+  Neighbourhood* victim;
+  if (Neighbourhood* h = lruFind(slots + group * kWays, kWays, ++clock, holds, victim)) return g.last = h;
   if (!sameBox) return g.last = nullptr;  // the first point in this box: maybe alone in it
   victim->valid = false;
   victim->used = clock;

@@ -234,12 +234,17 @@ void solidTermsDispatch(const SolidFrame& frame, int mode, std::size_t m, float*
 // ~4 in 5 are culled). The last block masks its lanes past n (they read padding).
 #define GT_AVX2 __attribute__((target("avx2,popcnt")))
 
+// The accepted lanes of the block of 8 at i as a bit mask, lanes past n (padding) dropped.
+GT_AVX2 GT_INLINE unsigned liveMask(__m256 accept, std::size_t i, std::size_t n) {
+  const unsigned mask = unsigned(_mm256_movemask_ps(accept));
+  return n - i < 8 ? mask & ((1u << (n - i)) - 1u) : mask;
+}
+
 template <unsigned kCopied>
 GT_AVX2 GT_INLINE std::size_t packBlockAvx2(std::size_t i, std::size_t n, std::size_t m, __m256 accept,
                                             const __m256 (&out)[4], const float* const (&copied)[kCopied],
                                             float* const (&dst)[4 + kCopied]) {
-  unsigned mask = unsigned(_mm256_movemask_ps(accept));
-  if (n - i < 8) mask &= (1u << (n - i)) - 1u;
+  const unsigned mask = liveMask(accept, i, n);
   const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
   for (unsigned a = 0; a < 4; ++a) _mm256_storeu_ps(dst[a] + m, _mm256_permutevar8x32_ps(out[a], perm));
   for (unsigned c = 0; c < kCopied; ++c)
@@ -332,8 +337,7 @@ GT_AVX2 std::size_t solidSubCullAvx2(const Neighbourhood& box, const float* lo, 
       const __m256 e = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(l[a], x), _mm256_sub_ps(x, h[a])), zero);
       d2 = _mm256_add_ps(d2, _mm256_mul_ps(e, e));
     }
-    unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, r2, _CMP_LT_OQ)));
-    if (n - i < 8) mask &= (1u << (n - i)) - 1u;
+    const unsigned mask = liveMask(_mm256_cmp_ps(d2, r2, _CMP_LT_OQ), i, n);
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
     for (unsigned k = 0; k < kFieldCount; ++k)
       _mm256_storeu_ps(out.f[k].data() + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(box.field(k) + i), perm));
@@ -368,8 +372,7 @@ std::size_t plane2CullAvx2(std::size_t n, float lx, float ly, float radius2, con
     const __m256 dy = _mm256_sub_ps(vly, _mm256_loadu_ps(y + i));
     const __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
     const __m256 ph = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(fx + i), dx), _mm256_mul_ps(_mm256_loadu_ps(fy + i), dy));
-    unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ)));
-    if (n - i < 8) mask &= (1u << (n - i)) - 1u;
+    const unsigned mask = liveMask(_mm256_cmp_ps(d2, vr2, _CMP_LT_OQ), i, n);
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
     _mm256_storeu_ps(d2o + m, _mm256_permutevar8x32_ps(d2, perm));
     _mm256_storeu_ps(pho + m, _mm256_permutevar8x32_ps(ph, perm));

@@ -78,7 +78,7 @@ std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood
 // Pass 0 of solid noise for the points of one sub-box [lo, hi] (cell units relative to
 // box.lo): box's impulses at squared distance below reach2 from it (lanes::boxDistance2 of
 // (ci - box.lo) + ux, ...), in order, every field, into out (n, fields, id and box set;
-// threadSubNeighbourhood sets sub and valid).
+// the caller, which had the slot from threadSubNeighbourhood, sets sub and valid).
 void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out);
 
 // 2D noise (GaborNoise2D's batch path and rasterisation), cell units; lanes::plane2*.

@@ -92,17 +92,10 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
   }
 }
 
-namespace {
-// The footprint in the tangent frame (t, b): the Jacobian of Eq. 20-23.
-Jacobian2 jacobianIn(Vec3 t, Vec3 b, const Footprint& f) {
-  return {dot(t, f.dpdx), dot(t, f.dpdy), dot(b, f.dpdx), dot(b, f.dpdy)};
-}
-}  // namespace
-
 Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f) {
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);
-  return jacobianIn(t, b, f);
+  return detail::footprintJacobian(t, b, f);
 }
 
 void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b,
@@ -159,14 +152,20 @@ struct KeptSums {
 };
 thread_local KeptSums keptSumsTable[8];
 
-template <class Layer>  // SurfaceGaborNoise::Layer
-void sumsKey(const SurfacePoint& s, const Jacobian2* J, float sigma, const Layer& L, uint32_t* key) {
+// The call's part of the key (point, footprint), once per call.
+SumsInputs callInputs(const SurfacePoint& s, const Jacobian2* J, float sigma) {
   SumsInputs in{};
   const Vec3 v[3] = {s.p, s.n, s.t};
   for (int k = 0; k < 3; ++k) in.point[3 * k] = v[k].x, in.point[3 * k + 1] = v[k].y, in.point[3 * k + 2] = v[k].z;
   in.filtered = J != nullptr;
   if (J) in.footprint[0] = J->j00, in.footprint[1] = J->j01, in.footprint[2] = J->j10, in.footprint[3] = J->j11;
   in.footprint[4] = sigma;
+  return in;
+}
+
+// The layer's part, then the whole key.
+template <class Layer>  // SurfaceGaborNoise::Layer
+void sumsKey(SumsInputs& in, const Layer& L, uint32_t* key) {
   const float layer[8] = {L.a, L.radius, L.cell, L.invCell, L.cosW0, L.sinW0, L.window ? 1.0f : 0.0f, float(L.orient)};
   std::memcpy(in.layer, layer, sizeof layer);
   in.id = L.id;
@@ -220,7 +219,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
   Jacobian2 footprint;
   const Jacobian2* J = nullptr;  // none: the kernels are not filtered
   if (f) {
-    footprint = jacobianIn(t, b, *f);
+    footprint = detail::footprintJacobian(t, b, *f);
     if (!noFiltering(footprint, sigma)) J = &footprint;
   }
   float gt = 0.0f, gb = 0.0f;
@@ -234,12 +233,15 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
   };
   const Layer* previous = nullptr;  // the last layer whose filter was built, and its filter
   PixelFilter filter = PixelFilter::identity(1.0);
+  SumsInputs inputs;
+  bool haveInputs = false;
   for (const Layer& L : layers_) {
     float sums[3];  // the layer's value and gradient (or imaginary part) sums
     const bool keep = evaluator == Evaluator::Cached && L.ref.shared();
     uint32_t key[kSumsKey];
     if (keep) {
-      sumsKey(s, J, sigma, L, key);
+      if (!haveInputs) inputs = callInputs(s, J, sigma), haveInputs = true;
+      sumsKey(inputs, L, key);
       if (keptSums(L.id, key, termOut, sums)) {
         accumulate(L, sums);
         continue;
@@ -355,7 +357,7 @@ double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footpri
     }
     groups.push_back(std::move(g));
   }
-  const Jacobian2 J = jacobian(s, f);
+  const Jacobian2 J = detail::footprintJacobian(t, b, f);  // in the frame above
   double missing = 0.0;  // the kernels beyond r that the footprint reaches, in expectation
   for (const Layer& L : layers_) missing += L.intensity.missing(J, sigma);
   return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma) + missing));
