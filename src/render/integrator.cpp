@@ -74,13 +74,16 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
       ensureValidShadingNormal(hit, wo);
     Bsdf bsdf(params, hit, wo);
     if (!bsdf.isDelta()) {
-      auto addDirect = [&](const LightSample& ls) {
+      auto addDirect = [&](LightSample& ls) {
         C3f f = bsdf.eval(wo, ls.wi) * std::abs(dot(ls.wi, hit.ns));
         if (isBlack(f)) return;
         V3f o = offsetOrigin(hit, ls.wi);
         float tFar = std::isinf(ls.distance) ? ls.distance
                                               : length(hit.p + ls.wi * ls.distance - o) * (1.0f - 1e-4f);
         if (embree_.occluded(o, ls.wi, tFar)) return;
+        // The emitter's textures only now: a sample that got here contributes unless they
+        // are black (where sample() without deferral would have dropped it).
+        if (!lights_.applyTextures(ls)) return;
         float w = ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, ls.wi));
         out.L += mul(mul(beta, f), ls.Li) * (w / ls.pdf);
       };
@@ -91,7 +94,7 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
       LightSample ls;
       float uSel = rng.uniform();
       V2f uLight = rng.uniform2();
-      if (lights_.sample(hit.p, uSel, uLight, ls)) addDirect(ls);
+      if (lights_.sample(hit.p, uSel, uLight, ls, true)) addDirect(ls);
     }
 
     BsdfSample bs;

@@ -111,14 +111,14 @@ LightSet::LightSet(const scene::Scene& scene, const EmbreeScene& embree, const P
   select_ = Distribution1D(std::move(power));
 }
 
-bool LightSet::sample(const V3f& p, float uSelect, const V2f& u, LightSample& out) const {
+bool LightSet::sample(const V3f& p, float uSelect, const V2f& u, LightSample& out, bool deferTextures) const {
   if (kinds_.empty()) return false;
   float prob;
   int i = select_.sampleDiscrete(uSelect, &prob);
   if (!(prob > 0.0f)) return false;
   bool ok = false;
   switch (kinds_[i]) {
-    case Kind::Area: ok = sampleArea(areas_[kindIndex_[i]], p, u, out); break;
+    case Kind::Area: ok = sampleArea(areas_[kindIndex_[i]], p, u, out, deferTextures); break;
     case Kind::Environment: ok = sampleEnvironment(u, out); break;
   }
   if (!ok) return false;
@@ -159,7 +159,7 @@ bool LightSet::sampleDelta(const scene::Light& l, const V3f& p, LightSample& out
   return true;
 }
 
-bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightSample& out) const {
+bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightSample& out, bool deferTextures) const {
   float triProb, uRemapped;
   int k = a.triangles.sampleDiscrete(u.x, &triProb, &uRemapped);
   int prim = a.prims[k];
@@ -178,24 +178,34 @@ bool LightSet::sampleArea(const AreaLight& a, const V3f& p, const V2f& u, LightS
   float cosLight = -dot(out.wi, n);
   if (cosLight <= 0.0f) return false;  // one-sided: the back emits nothing
   out.Li = a.radiance;
+  out.shape = a.shape, out.prim = prim, out.b1 = b1, out.b2 = b2, out.y = y, out.n = n;
   const scene::Material& m = scene_.materials[scene_.shapes[a.shape].material];
+  out.pendingTextures = m.emissiveMap.present() || (procedural_ && procedural_->hasEmissionSlot(m));
+  if (out.pendingTextures && !deferTextures) applyTextures(out);
+  out.pdf = d2 / (cosLight * a.area);  // uniform by area over the whole shape
+  out.delta = false;
+  return std::isfinite(out.pdf);
+}
+
+bool LightSet::applyTextures(LightSample& out) const {
+  if (!out.pendingTextures) return !isBlack(out.Li);
+  out.pendingTextures = false;
+  const scene::Material& m = scene_.materials[scene_.shapes[out.shape].material];
   if (m.emissiveMap.present()) {
     // A light sample has no footprint: bilinear (only the sampling estimate uses it).
-    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, embree_.uvAt(a.shape, prim, b1, b2));
+    const Imath::V4f c = sampleTexture(scene_, m.emissiveMap, embree_.uvAt(out.shape, out.prim, out.b1, out.b2));
     out.Li = mul(out.Li, C3f(c.x, c.y, c.z));
   }
   if (procedural_ && procedural_->hasEmissionSlot(m)) {
     // The emission texture at the sampled point; no footprint here, so unfiltered.
     SurfaceHit h;
-    h.p = y;
-    h.ns = h.ng = n;
-    h.shapeId = a.shape;
-    h.meshId = scene_.shapes[a.shape].mesh;
+    h.p = out.y;
+    h.ns = h.ng = out.n;
+    h.shapeId = out.shape;
+    h.meshId = scene_.shapes[out.shape].mesh;
     out.Li = mul(out.Li, procedural_->emissionScale(m, procedural_->shadingPoint(h)));
   }
-  out.pdf = d2 / (cosLight * a.area);  // uniform by area over the whole shape
-  out.delta = false;
-  return std::isfinite(out.pdf);
+  return !isBlack(out.Li);
 }
 
 bool LightSet::mayEmit(const SurfaceHit& hit) const {

@@ -27,6 +27,12 @@ struct LightSample {
   float distance = 0;    // to the sampled point; infinity for distant lights
   float pdf = 0;         // selection probability x solid-angle density (delta: selection only)
   bool delta = false;
+  // A deferred area-light sample (LightSet::sample with deferTextures): Li lacks the
+  // emission textures at the sampled point until LightSet::applyTextures.
+  bool pendingTextures = false;
+  int shape = -1, prim = -1;
+  float b1 = 0, b2 = 0;  // barycentrics of the sampled point on triangle prim
+  V3f y{0, 0, 0}, n{0, 0, 0};  // the sampled point and its emitting normal
 };
 
 class LightSet {
@@ -39,7 +45,16 @@ class LightSet {
   int deltaLightCount() const { return int(deltaLights_.size()); }
   bool sampleDeltaLight(int k, const V3f& p, LightSample& out) const;
   // One sample of the area lights and environment towards p; pdf includes the selection.
-  bool sample(const V3f& p, float uSelect, const V2f& u, LightSample& out) const;
+  // With deferTextures an area light's emission textures (a procedural emission slot is
+  // a noise evaluation at a point anywhere on the emitter, never cached) are left for
+  // applyTextures, which the caller runs only for a sample that reaches a non-black BSDF
+  // unoccluded: the same estimate, without the texture work of samples that add nothing
+  // (an emitter lit by itself, shadow rays that are blocked). Its false then means only
+  // that the light's base radiance is black.
+  bool sample(const V3f& p, float uSelect, const V2f& u, LightSample& out, bool deferTextures = false) const;
+  // Multiplies a deferred sample's Li by its emission textures; false when that is black
+  // (sample() without deferTextures would have returned false).
+  bool applyTextures(LightSample& s) const;
 
   // Emitted radiance of an area light at a hit, towards -ray direction (0 on the back).
   C3f emitted(const SurfaceHit& hit) const;
@@ -64,7 +79,7 @@ class LightSet {
     Distribution1D triangles;  // by area
   };
   bool sampleDelta(const scene::Light& light, const V3f& p, LightSample& out) const;
-  bool sampleArea(const AreaLight& light, const V3f& p, const V2f& u, LightSample& out) const;
+  bool sampleArea(const AreaLight& light, const V3f& p, const V2f& u, LightSample& out, bool deferTextures) const;
   bool sampleEnvironment(const V2f& u, LightSample& out) const;
   V2f directionToUv(const V3f& dir) const;
   V3f uvToDirection(const V2f& uv) const;

@@ -6,8 +6,14 @@
 
 #include <cmath>
 
+#include <cstring>
+#include <random>
+
+#include "noise/impulse_cache.h"
 #include "render/camera.h"
 #include "render/lights.h"
+#include "render/procedural_materials.h"
+#include "scene/scene_loader.h"
 #include "test_scenes.h"
 
 namespace gt::render::test {
@@ -137,6 +143,58 @@ TEST(DeltaLights, SpotConeFalloffAndDirectionalIrradiance) {
   EXPECT_TRUE(std::isinf(ls.distance));
   EXPECT_NEAR(dot(ls.wi, -sun.direction), 1.0f, 1e-6f);
   EXPECT_FLOAT_EQ(ls.Li.x, 3.0f);
+}
+
+// An area light with a procedural emission slot (Gabor surface noise) sampled with its
+// textures deferred: no noise is evaluated until applyTextures, which then gives the bits
+// the immediate sample gives (Li, pdf, direction, distance), and a sample that the
+// immediate path drops (its textured radiance black) is dropped by applyTextures.
+TEST(AreaLight, DeferredEmissionTexturesGiveTheImmediateSample) {
+  const scene::Scene s = scene::parseJsonScene(R"({
+    "camera": { "look_at": { "from": [0, 3, 3], "to": [0, 0, 0] } },
+    "textures": { "glow": { "noise": { "layers": [ { "type": "isotropic", "F0": 0.5, "a": 0.3, "impulses": 8 } ] },
+                            "domain": "surface", "scale": 4, "range": 1.0,
+                            "colormap": { "stops": [[0, [0, 0, 0]], [0.5, [0, 0, 0]], [1, [1, 0.8, 0.6]]] } } },
+    "materials": { "lamp": { "type": "diffuse", "color": 0, "emission": 2, "slots": { "emission": "glow" } } },
+    "shapes": [ { "type": "quad", "size": [4, 4], "material": "lamp",
+                  "transform": [ { "rotate": { "angle": 90, "axis": [1, 0, 0] } }, { "translate": [0, 2, 0] } ] } ]
+  })", "deferred.json", ".");
+  EmbreeScene embree(s);
+  ProceduralMaterials procedural(s);
+  LightSet lights(s, embree, &procedural);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> uni(0.0f, 1.0f);
+  int contributing = 0, dropped = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const V3f p(4 * uni(rng) - 2, 0, 4 * uni(rng) - 2);
+    const float uSel = uni(rng);
+    const V2f u(uni(rng), uni(rng));
+    LightSample now, later;
+    const bool okNow = lights.sample(p, uSel, u, now);
+    const uint64_t before = gabor::detail::threadCellCache().hits() + gabor::detail::threadCellCache().misses();
+    const bool okLater = lights.sample(p, uSel, u, later, true);
+    EXPECT_EQ(gabor::detail::threadCellCache().hits() + gabor::detail::threadCellCache().misses(), before)
+        << "a deferred sample evaluated its emission texture";
+    if (!okLater) {
+      EXPECT_FALSE(okNow);
+      continue;
+    }
+    EXPECT_TRUE(later.pendingTextures);
+    const bool lit = lights.applyTextures(later);
+    ASSERT_EQ(lit, okNow) << "sample " << i;
+    if (!lit) {
+      ++dropped;
+      continue;
+    }
+    ++contributing;
+    EXPECT_EQ(std::memcmp(&now.Li, &later.Li, sizeof now.Li), 0) << "sample " << i;
+    EXPECT_EQ(now.pdf, later.pdf);
+    EXPECT_EQ(now.distance, later.distance);
+    EXPECT_EQ(std::memcmp(&now.wi, &later.wi, sizeof now.wi), 0);
+  }
+  // The map is black below 0.5: both kinds of sample occur.
+  EXPECT_GT(contributing, 100);
+  EXPECT_GT(dropped, 100);
 }
 
 }  // namespace
