@@ -149,11 +149,13 @@ const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lane
     lo[a] = float(c[a] - box.lo[a]) + (upper ? 0.5f : 0.0f);
     hi[a] = lo[a] + 0.5f;
   }
-  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, sub);
+  detail::SubKey key;
+  key.at[3] = sub;
+  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, key);
   if (!s) return box;
   if (!s->valid) {
     detail::solidSubCull(box, lo, hi, F.r2 / (F.cell * F.cell) * (1.0f + 1e-4f), *s);
-    s->sub = sub;
+    s->sub = key;
     s->valid = true;
   }
   return *s;

@@ -106,30 +106,37 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
   return *victim;
 }
 
-Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, int sub) {
+bool SubKey::operator==(const SubKey& o) const {
+  return std::memcmp(at, o.at, sizeof at) == 0 && sameFrame(o);
+}
+bool SubKey::sameFrame(const SubKey& o) const { return std::memcmp(frame, o.frame, sizeof frame) == 0; }
+
+Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub) {
   constexpr unsigned kWays = 4;
   thread_local Neighbourhood slots[64 * kWays];
   struct Group {
     Neighbourhood* last = nullptr;  // the slot returned last (most points ask for it again)
-    uint64_t id = 0;                // the box asked for last
-    int32_t lo[3] = {0, 0, 0};
+    uint64_t id = 0;                // the box and frame asked for last
+    int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+    SubKey frame;
   };
   thread_local Group groups[64];
   thread_local uint64_t clock = 0;
   const unsigned group = unsigned(box.id & 63u);
   Group& g = groups[group];
-  // A solid box is its centre cell's 3x3x3 cells: lo fixes hi.
-  const auto holds = [&](const Neighbourhood& h) {
-    return h.valid && h.sub == sub && h.id == box.id && h.lo[0] == box.lo[0] && h.lo[1] == box.lo[1] &&
-           h.lo[2] == box.lo[2];
+  const auto sameBox = [&](const uint64_t id, const int32_t* lo, const int32_t* hi) {
+    return id == box.id && lo[0] == box.lo[0] && lo[1] == box.lo[1] && lo[2] == box.lo[2] && hi[0] == box.hi[0] &&
+           hi[1] == box.hi[1] && hi[2] == box.hi[2];
   };
+  const auto holds = [&](const Neighbourhood& h) { return h.valid && h.sub == sub && sameBox(h.id, h.lo, h.hi); };
   if (g.last && holds(*g.last)) return g.last;
-  const bool sameBox = g.id == box.id && g.lo[0] == box.lo[0] && g.lo[1] == box.lo[1] && g.lo[2] == box.lo[2];
+  const bool again = sameBox(g.id, g.lo, g.hi) && g.frame.sameFrame(sub);
   g.id = box.id;
-  for (int k = 0; k < 3; ++k) g.lo[k] = box.lo[k];
+  for (int k = 0; k < 3; ++k) g.lo[k] = box.lo[k], g.hi[k] = box.hi[k];
+  g.frame = sub;
   Neighbourhood* victim;
   if (Neighbourhood* h = lruFind(slots + group * kWays, kWays, ++clock, holds, victim)) return g.last = h;
-  if (!sameBox) return g.last = nullptr;  // the first point in this box: maybe alone in it
+  if (!again) return g.last = nullptr;  // the first point in this box and frame: maybe alone in it
   victim->valid = false;
   victim->used = clock;
   return g.last = victim;

@@ -164,12 +164,23 @@ CellCache& threadCellCache();
 
 // The candidates of a box of cells, visited z-major, then y, then x (the order of the
 // reference evaluators), each cell's impulses in draw order.
+// What a sub-box neighbourhood (threadSubNeighbourhood) is of, besides its box: where the
+// sub-box is (solid noise: {0, 0, 0, sub}; surface noise: the point's cell and the quarter-
+// cell sub-box in it) and, for surface noise, the tangent frame (n, t, b) as bits, which its
+// pre-cull assumed; zero for solid noise.
+struct SubKey {
+  int32_t at[4] = {0, 0, 0, 0};
+  uint32_t frame[9] = {};
+  bool operator==(const SubKey& o) const;
+  bool sameFrame(const SubKey& o) const;
+};
+
 struct Neighbourhood {
   static constexpr std::size_t kPad = 16;  // vector loops and chunk copies may touch this far past n
   uint64_t id = 0;
   int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   bool valid = false;
-  int sub = -1;       // a sub-box neighbourhood's sub-box (threadSubNeighbourhood), else -1
+  SubKey sub;         // a sub-box neighbourhood's sub-box (threadSubNeighbourhood)
   uint64_t used = 0;  // last use, for LRU replacement
   std::size_t n = 0;
   std::vector<float> f[kFieldCount];
@@ -182,14 +193,16 @@ struct Neighbourhood {
 // and bounce hits interleave with camera hits, so the same handful of boxes recur.
 Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3]);
 
-// Solid noise's sub-box neighbourhoods: of a box's impulses, those that can reach the
-// points of one of the eight half-cell sub-boxes (sub = 0..7) of its centre cell; a sphere
+// Sub-box neighbourhoods: of a box's impulses, those that can reach the points of one
+// sub-box. Solid noise: one of the eight half-cell sub-boxes of its centre cell; a sphere
 // of radius r around such a point reaches ~10.5 of the box's 27 cells of volume r^3 (the
-// sub-box grown by r), so its cull tests ~40 % of the candidates. The thread's slot for
-// (box, sub): valid when built; not valid (the caller builds it, solidSubCull) when the
-// layer's previous request was for the same box; nullptr otherwise, so scattered points
-// (one point per box) take the whole box and pay nothing for the pre-cull.
-Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, int sub);
+// sub-box grown by r), so its cull tests ~40 % of the candidates. Surface noise: a
+// quarter-cell sub-box and one tangent frame (a plane's points share it bit for bit), whose
+// cylinders reach a slab of the box (surfaceSubCull). The thread's slot for (box, sub):
+// valid when built; not valid (the caller builds it) when the layer's previous request
+// was for the same box and frame; nullptr otherwise, so scattered points (one point per
+// box, or a curved surface's frames) take the whole box and pay nothing for the pre-cull.
+Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub);
 
 // The neighbourhood of box [lo, hi] of layer `id`, rebuilt when the slot holds another
 // box; `gen(i, j, k, reserve)` generates a cell (see CellCache::get). Only the first `fields` cell fields

@@ -256,6 +256,19 @@ GT_LANE float boxDistance2(const float* lo, const float* hi, float x, float y, f
   return ex * ex + ey * ey + ez * ez;
 }
 
+// Surface noise's sub-box pre-cull: can a point of a sub-box, all of whose points have the
+// frame (n, t, b), accept the impulse at offset (x, y, z) from the sub-box's centre (cell
+// units)? Its cylinder (half-height r along n, radius r) is within the slab |n.x| <
+// hReach and the cylinder (x.t)^2 + (x.b)^2 < lReach2 around the centre's axis, the
+// reaches being r grown by the sub-box's extent along n and across it (surfaceSubCull).
+GT_LANE bool surfaceSubReach(const float* n, const float* t, const float* b, float hReach, float lReach2, float x,
+                            float y, float z) {
+  const float h = x * n[0] + y * n[1] + z * n[2];
+  const float u = x * t[0] + y * t[1] + z * t[2];
+  const float v = x * b[0] + y * b[1] + z * b[2];
+  return (std::abs(h) < hReach) & (u * u + v * v < lReach2);
+}
+
 // kSolidPhasor and kSolidSlicePhasor also write the imaginary part (gx), as kTermPhasor.
 enum SolidMode : int { kSolidValue = 0, kSolidGrad = 1, kSolidSlice = 2, kSolidPhasor = 3, kSolidSlicePhasor = 4 };
 

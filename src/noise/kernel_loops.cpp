@@ -318,32 +318,65 @@ GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhoo
   }
   return m;
 }
-// Scalar twin: solidSubCull's loop. Positions relative to the box's low corner, (ci - lo)
-// + ux: small exact integers plus the position in the cell, so the distance keeps its
-// precision however far the box is from the origin.
-GT_AVX2 std::size_t solidSubCullAvx2(const Neighbourhood& box, const float* lo, const float* hi, float reach2,
-                                     Neighbourhood& out) {
+// A sub-box pre-cull (scalar twin: subCullScalar): the box's impulses whose position
+// relative to the box's low corner, (ci - lo) + ux (small exact integers plus the position
+// in the cell, so tests keep their precision however far the box is from the origin),
+// passes reach(x, y, z) (a mask of 8 lanes), in order, every field, into out.
+template <class Reach>
+GT_AVX2 GT_INLINE std::size_t subCullAvx2(const Neighbourhood& box, Reach&& reach, Neighbourhood& out) {
   const std::size_t n = box.n;
-  const __m256 zero = _mm256_setzero_ps(), r2 = _mm256_set1_ps(reach2);
-  __m256 org[3], l[3], h[3];
-  for (int a = 0; a < 3; ++a)
-    org[a] = _mm256_set1_ps(float(box.lo[a])), l[a] = _mm256_set1_ps(lo[a]), h[a] = _mm256_set1_ps(hi[a]);
+  __m256 org[3];
+  for (int a = 0; a < 3; ++a) org[a] = _mm256_set1_ps(float(box.lo[a]));
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; i += 8) {
-    __m256 d2 = zero;
-    for (int a = 0; a < 3; ++a) {
-      const __m256 x = _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(box.field(kCi + a) + i), org[a]),
-                                     _mm256_loadu_ps(box.field(kUx + a) + i));
-      const __m256 e = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(l[a], x), _mm256_sub_ps(x, h[a])), zero);
-      d2 = _mm256_add_ps(d2, _mm256_mul_ps(e, e));
-    }
-    const unsigned mask = liveMask(_mm256_cmp_ps(d2, r2, _CMP_LT_OQ), i, n);
+    __m256 x[3];
+    for (int a = 0; a < 3; ++a)
+      x[a] = _mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(box.field(kCi + a) + i), org[a]),
+                           _mm256_loadu_ps(box.field(kUx + a) + i));
+    const unsigned mask = liveMask(reach(x), i, n);
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLeftPack.perm[mask]));
     for (unsigned k = 0; k < kFieldCount; ++k)
       _mm256_storeu_ps(out.f[k].data() + m, _mm256_permutevar8x32_ps(_mm256_loadu_ps(box.field(k) + i), perm));
     m += unsigned(__builtin_popcount(mask));
   }
   return m;
+}
+
+// lanes::boxDistance2(lo, hi, x) < reach2.
+GT_AVX2 std::size_t solidSubCullAvx2(const Neighbourhood& box, const float* lo, const float* hi, float reach2,
+                                     Neighbourhood& out) {
+  const __m256 zero = _mm256_setzero_ps(), r2 = _mm256_set1_ps(reach2);
+  __m256 l[3], h[3];
+  for (int a = 0; a < 3; ++a) l[a] = _mm256_set1_ps(lo[a]), h[a] = _mm256_set1_ps(hi[a]);
+  return subCullAvx2(box, [&](const __m256 (&x)[3]) GT_AVX2 {
+    __m256 d2 = zero;
+    for (int a = 0; a < 3; ++a) {
+      const __m256 e = _mm256_max_ps(_mm256_max_ps(_mm256_sub_ps(l[a], x[a]), _mm256_sub_ps(x[a], h[a])), zero);
+      d2 = _mm256_add_ps(d2, _mm256_mul_ps(e, e));
+    }
+    return _mm256_cmp_ps(d2, r2, _CMP_LT_OQ);
+  }, out);
+}
+
+// lanes::surfaceSubReach(n, t, b, hReach, lReach2, x - centre).
+GT_AVX2 std::size_t surfaceSubCullAvx2(const Neighbourhood& box, const SurfaceSubReach& R, Neighbourhood& out) {
+  __m256 c[3], n[3], t[3], b[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = _mm256_set1_ps(R.centre[a]);
+    n[a] = _mm256_set1_ps(R.n[a]), t[a] = _mm256_set1_ps(R.t[a]), b[a] = _mm256_set1_ps(R.b[a]);
+  }
+  const __m256 hReach = _mm256_set1_ps(R.hReach), lReach2 = _mm256_set1_ps(R.lReach2);
+  const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  return subCullAvx2(box, [&](const __m256 (&x)[3]) GT_AVX2 {
+    const __m256 d[3] = {_mm256_sub_ps(x[0], c[0]), _mm256_sub_ps(x[1], c[1]), _mm256_sub_ps(x[2], c[2])};
+    const auto dot = [&](const __m256 (&w)[3]) GT_AVX2 {
+      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(d[0], w[0]), _mm256_mul_ps(d[1], w[1])), _mm256_mul_ps(d[2], w[2]));
+    };
+    const __m256 h = dot(n), u = dot(t), v = dot(b);
+    const __m256 inSlab = _mm256_cmp_ps(_mm256_and_ps(h, absMask), hReach, _CMP_LT_OQ);
+    const __m256 l2 = _mm256_add_ps(_mm256_mul_ps(u, u), _mm256_mul_ps(v, v));
+    return _mm256_and_ps(inSlab, _mm256_cmp_ps(l2, lReach2, _CMP_LT_OQ));
+  }, out);
 }
 #undef GT_AVX2
 #endif
@@ -596,6 +629,7 @@ std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int o
                             int32_t(uint32_t(nb.id >> 32))};
     std::memcpy(key, in15, sizeof in15);
     std::memcpy(key + 15, box, sizeof box);
+    key[23] = uint32_t(orient);  // a sub-box with projected directions gives kRandomW0 arrays
     c = &s.culled[nb.id % LaneScratch::kCulled];
     while (same < LaneScratch::kKey && c->key[same] == key[same]) ++same;
   }
@@ -662,23 +696,51 @@ std::size_t plane2Cull(std::size_t n, float lx, float ly, float radius2, const f
   return m;
 }
 
-void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out) {
+namespace {
+// subCullAvx2's scalar twin: out's slots sized, the kept impulses copied, out's box set.
+template <class Reach>
+void subCullScalar(const Neighbourhood& box, Reach&& reach, Neighbourhood& out) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < box.n; ++i) {
+    for (unsigned k = 0; k < kFieldCount; ++k) out.f[k][m] = box.field(k)[i];
+    float x[3];
+    for (int a = 0; a < 3; ++a) x[a] = (box.field(kCi + a)[i] - float(box.lo[a])) + box.field(kUx + a)[i];
+    m += reach(x) ? 1 : 0;
+  }
+  out.n = m;
+}
+
+void prepareSub(const Neighbourhood& box, Neighbourhood& out) {
   for (auto& v : out.f)
     if (v.size() < box.n + Neighbourhood::kPad) v.resize(2 * (box.n + Neighbourhood::kPad), 0.0f);
-  std::size_t m = 0;
-#if GT_X86
-  if (kIsa != Isa::kSse2 && fusedCull) m = solidSubCullAvx2(box, lo, hi, reach2, out);
-  else
-#endif
-    for (std::size_t i = 0; i < box.n; ++i) {
-      for (unsigned k = 0; k < kFieldCount; ++k) out.f[k][m] = box.field(k)[i];
-      float x[3];
-      for (int a = 0; a < 3; ++a) x[a] = (box.field(kCi + a)[i] - float(box.lo[a])) + box.field(kUx + a)[i];
-      m += boxDistance2(lo, hi, x[0], x[1], x[2]) < reach2 ? 1 : 0;
-    }
-  out.n = m;
   out.id = box.id;
   for (int a = 0; a < 3; ++a) out.lo[a] = box.lo[a], out.hi[a] = box.hi[a];
+}
+}  // namespace
+
+void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out) {
+  prepareSub(box, out);
+#if GT_X86
+  if (kIsa != Isa::kSse2 && fusedCull) {
+    out.n = solidSubCullAvx2(box, lo, hi, reach2, out);
+    return;
+  }
+#endif
+  subCullScalar(box, [&](const float* x) { return boxDistance2(lo, hi, x[0], x[1], x[2]) < reach2; }, out);
+}
+
+void surfaceSubCull(const Neighbourhood& box, const SurfaceSubReach& R, Neighbourhood& out) {
+  prepareSub(box, out);
+#if GT_X86
+  if (kIsa != Isa::kSse2 && fusedCull) {
+    out.n = surfaceSubCullAvx2(box, R, out);
+    return;
+  }
+#endif
+  subCullScalar(box, [&](const float* x) {
+    return surfaceSubReach(R.n, R.t, R.b, R.hReach, R.lReach2, x[0] - R.centre[0], x[1] - R.centre[1],
+                           x[2] - R.centre[2]);
+  }, out);
 }
 
 std::size_t plane2GatherCell(std::size_t n, float ox, float oy, float y0, float y1, float reach2,

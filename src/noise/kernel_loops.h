@@ -31,7 +31,7 @@ struct LaneScratch {
   // neighbourhood (layer id and box: its contents) and the frame's cull inputs, so a
   // second texture slot evaluating the same layer at the same point (colour and bump,
   // colour and roughness: SharedLayer gives them one id) skips passes 1 and 2.
-  static constexpr unsigned kKey = 23;  // bits of pc, cell, r, r2, n, t, b; box; layer id
+  static constexpr unsigned kKey = 24;  // bits of pc, cell, r, r2, n, t, b; box; layer id; orient
   struct Culled {
     uint32_t key[kKey] = {};  // all zero: never a real key (cell > 0)
     std::size_t m = 0;
@@ -80,6 +80,16 @@ std::size_t solidTerms(const lanes::SolidFrame& F, int mode, const Neighbourhood
 // (ci - box.lo) + ux, ...), in order, every field, into out (n, fields, id and box set;
 // the caller, which had the slot from threadSubNeighbourhood, sets sub and valid).
 void solidSubCull(const Neighbourhood& box, const float* lo, const float* hi, float reach2, Neighbourhood& out);
+
+// Pass 0 of surface noise for the points of one sub-box that share one frame: box's
+// impulses that lanes::surfaceSubReach keeps at offset ((ci - box.lo) + ux) - centre, ...,
+// into out as solidSubCull does.
+struct SurfaceSubReach {
+  float centre[3];  // the sub-box's centre, cell units relative to box.lo
+  float n[3], t[3], b[3];
+  float hReach, lReach2;  // cell units
+};
+void surfaceSubCull(const Neighbourhood& box, const SurfaceSubReach& reach, Neighbourhood& out);
 
 // 2D noise (GaborNoise2D's batch path and rasterisation), cell units; lanes::plane2*.
 // Passes 1-2 over the n impulses (x, y, frequency fx, fy, amplitude amp) of a 3x3

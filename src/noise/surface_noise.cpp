@@ -188,6 +188,64 @@ void keepSums(uint64_t id, const uint32_t* key, int out, const float* sums) {
   std::memcpy(k.sums, sums, sizeof k.sums);
 }
 
+// The impulses of box that can reach the points of the quarter-cell sub-box holding pc
+// whose frame is F's, bit for bit (threadSubNeighbourhood: a plane's points, or a pixel's
+// samples on a flat triangle), or box itself. Each point's cylinder lies within the slab
+// and cylinder of lanes::surfaceSubReach around the sub-box's centre, grown by the sub-box's
+// extent along n (its support, sum |n_i| / 8) and across it (its largest corner offset
+// projected on (t, b)): exact for the float frame, orthonormal or not. The cull's float h
+// and d2 are within a few ulps of the exact values at pc (relative 1e-6 of r; pc - floor(pc)
+// is exact or off by 1e-7 cells); the reaches add 1e-4 relative. So the accepted impulses,
+// their order and their sums are the same bits as with the whole box.
+//
+// A layer of random 3D directions (kDir3) gets each kept impulse's direction projected on
+// the frame (lanes::surfaceDirection, the terms' own computation) into O1, O2 once, and
+// its points then take the kRandomW0 terms, which read them: the same bits, without a
+// square root and division per term. orient says which the neighbourhood returned holds.
+const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lanes::SurfaceFrame& F, int& orient) {
+  detail::SubKey key;
+  detail::SurfaceSubReach R;
+  for (int a = 0; a < 3; ++a) {
+    const float c = std::floor(F.pc[a]);
+    if (!(std::abs(c) < 4194304.0f)) return box;  // below 2^22 the centre's quarters are exact
+    const int q = std::min(3, int((F.pc[a] - c) * 4.0f));
+    key.at[a] = int32_t(c);
+    key.at[3] |= q << (2 * a);
+    R.centre[a] = (c - float(box.lo[a])) + (float(q) + 0.5f) * 0.25f;
+    R.n[a] = F.n[a], R.t[a] = F.t[a], R.b[a] = F.b[a];
+  }
+  std::memcpy(key.frame, F.n, sizeof F.n);
+  std::memcpy(key.frame + 3, F.t, sizeof F.t);
+  std::memcpy(key.frame + 6, F.b, sizeof F.b);
+  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, key);
+  if (!s) return box;
+  if (!s->valid) {
+    const float half = 0.125f;  // the sub-box's half side, cell units
+    const float along = half * (std::abs(F.n[0]) + std::abs(F.n[1]) + std::abs(F.n[2]));
+    float across2 = 0.0f;
+    for (int corner = 0; corner < 4; ++corner) {  // (+-1, +-1, 1) / 8: the others are their negatives
+      const float e[3] = {corner & 1 ? -half : half, corner & 2 ? -half : half, half};
+      const float u = e[0] * F.t[0] + e[1] * F.t[1] + e[2] * F.t[2];
+      const float v = e[0] * F.b[0] + e[1] * F.b[1] + e[2] * F.b[2];
+      across2 = std::max(across2, u * u + v * v);
+    }
+    const float r = F.r / F.cell;
+    R.hReach = (r + along) * (1.0f + 1e-4f);
+    const float l = (r + std::sqrt(across2)) * (1.0f + 1e-4f);
+    R.lReach2 = l * l;
+    detail::surfaceSubCull(box, R, *s);
+    if (orient == lanes::kDir3)
+      for (std::size_t i = 0; i < s->n; ++i) {
+        float* o[3] = {&s->f[detail::kO1][i], &s->f[detail::kO2][i], &s->f[detail::kO3][i]};
+        lanes::surfaceDirection<lanes::kDir3>(F, *o[0], *o[1], *o[2], *o[0], *o[1]);
+      }
+    s->sub = key;
+    s->valid = true;
+  }
+  if (orient == lanes::kDir3) orient = lanes::kRandomW0;
+  return *s;
+}
+
 // Calls f with the orientation, filtering and output (lanes::TermOut) as compile-time
 // constants.
 template <class F>
@@ -258,9 +316,10 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
     layerFrame(L, s, n, t, b, filter, F, lo, hi);
     Sum8 sv, sx, sy;
     if (evaluator == Evaluator::Cached) {
-      const detail::Neighbourhood& nb = layerNeighbourhood(L, lo, hi);
+      int orient = L.orient;  // kRandomW0 for a kDir3 layer's sub-box (projected directions)
+      const detail::Neighbourhood& nb = subBox(layerNeighbourhood(L, lo, hi), F, orient);
       detail::LaneScratch& ls = detail::threadLaneScratch();
-      const std::size_t m = detail::surfaceTerms(F, L.orient, filtered, termOut, nb, ls, keep);
+      const std::size_t m = detail::surfaceTerms(F, orient, filtered, termOut, nb, ls, keep);
       sv.addAll(ls.val.data(), m);
       if (phasor || grad) sx.addAll(ls.g0.data(), m);
       if (grad) sy.addAll(ls.g1.data(), m);

@@ -180,6 +180,70 @@ TEST(CachedEvaluator, SolidSubBoxesKeepEveryImpulse) {
   }
 }
 
+// Surface noise culls a run of points of one plane (the same frame, bit for bit) in one
+// quarter-cell sub-box against the impulses of its box that the plane's cylinders can
+// reach from that sub-box (surfaceSubCull), and an isotropic layer's terms there read
+// directions projected once. Runs along sub-box faces and edges, just below, on and just
+// above them, on an axis-aligned and two tilted planes, for each band (fixed, random and
+// 3D directions): value, gradient and filtered value get the reference's bits, with the
+// AVX2 pre-cull and its scalar twin.
+TEST(CachedEvaluator, SurfaceSubBoxesKeepEveryImpulse) {
+  struct Restore {
+    ~Restore() { detail::useFusedCull(true); }
+  } restore;
+  const Vec3 normals[] = {{0, 0, 1}, normalize(Vec3{1, 2, 3}), normalize(Vec3{0.6f, -0.05f, 0.8f})};
+  for (const Case& c : kCases) {
+    NoiseParams p = params(c);
+    p.layers.resize(1);
+    const SurfaceGaborNoise noise(p);
+    const float cell = float(truncationRadius(p.layers[0].a, p.cutoff));  // surface cells are r wide
+    std::vector<Point> pts;
+    for (const Vec3& n : normals) {
+      const Vec3 helper = std::abs(n.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+      const Vec3 t = normalize(helper - dot(helper, n) * n);
+      for (int axis = 0; axis < 3; ++axis) {
+        const Vec3 e{axis == 0 ? 1.0f : 0.0f, axis == 1 ? 1.0f : 0.0f, axis == 2 ? 1.0f : 0.0f};
+        const Vec3 d = e - dot(e, n) * n;  // in the plane, with a component along the axis
+        const Vec3 w = cross(n, e);         // in the plane, none along the axis (n = e: none)
+        if (!(length(w) > 0.1f)) continue;
+        const Vec3 along = normalize(w);
+        for (int face = 0; face < 8; ++face)         // faces at quarters of a cell
+          for (float nudge : {-2e-6f, 0.0f, 2e-6f})  // just below, on, just above
+            for (int run = 0; run < 3; ++run) {
+              Vec3 q = (0.37f + 0.61f * run) * cell * t;  // a point of the plane through 0
+              const float target = (float(face - 4) * 0.25f + nudge) * cell;
+              const float qa = axis == 0 ? q.x : axis == 1 ? q.y : q.z, da = axis == 0 ? d.x : axis == 1 ? d.y : d.z;
+              q = q + ((target - qa) / da) * d;
+              for (int k = 0; k < 24; ++k) {  // along the face, through other sub-boxes
+                Point pt;
+                pt.s = {q + (0.029f * float(k) * cell) * along, n, t};
+                pt.f = {0.3f * cell * t, 0.2f * cell * cross(n, t)};
+                pts.push_back(pt);
+              }
+            }
+      }
+    }
+    for (bool vector : {true, false}) {
+      detail::useFusedCull(vector);
+      int differ = 0, nonzero = 0;
+      std::thread([&] {  // fresh caches
+        for (const Point& q : pts) {
+          const float a = noise.evaluate(q.s, Evaluator::Cached), b = noise.evaluate(q.s, Evaluator::Reference);
+          const float fa = noise.evaluateFiltered(q.s, q.f, 0.5f, Evaluator::Cached);
+          const float fb = noise.evaluateFiltered(q.s, q.f, 0.5f, Evaluator::Reference);
+          const SurfaceValueGrad ga = noise.evaluateGrad(q.s, nullptr, 0.0f, Evaluator::Cached);
+          const SurfaceValueGrad gb = noise.evaluateGrad(q.s, nullptr, 0.0f, Evaluator::Reference);
+          differ += !(a == b) + !(fa == fb) + !(ga.value == gb.value && ga.gradient.x == gb.gradient.x &&
+                                                 ga.gradient.y == gb.gradient.y && ga.gradient.z == gb.gradient.z);
+          nonzero += b != 0.0f;
+        }
+      }).join();
+      EXPECT_EQ(differ, 0) << c.name << (vector ? ", AVX2" : ", scalar twin");
+      EXPECT_GT(nonzero, int(pts.size()) / 2) << c.name;
+    }
+  }
+}
+
 // Values never depend on what a thread's caches hold: a fresh thread (empty caches),
 // visiting the points backwards, gets the same bits.
 TEST_P(CachedEvaluator, ValuesDoNotDependOnCacheState) {
