@@ -241,6 +241,10 @@ bool Bsdf::opaque() const {
 
 bool Bsdf::isDelta() const { return p_.type == MaterialType::Mirror || p_.type == MaterialType::Glass; }
 
+bool Bsdf::reflectsNothing() const {
+  return p_.type == MaterialType::Diffuse && p_.baseColor.x == 0.0f && p_.baseColor.y == 0.0f && p_.baseColor.z == 0.0f;
+}
+
 V3f Bsdf::toLocal(const V3f& w) const {
   V3f l = frame_.toLocal(w);
   l.z *= flip_;

@@ -50,6 +50,10 @@ class Bsdf {
 
   // True if every lobe is a delta (no next-event estimation possible).
   bool isDelta() const;
+  // True when eval() is zero for every pair of directions and sample() gives f = 0: a
+  // black diffuse surface (an emitter that reflects nothing, the filtering study's
+  // plane). Other materials keep a Fresnel or specular part even when black.
+  bool reflectsNothing() const;
   const MaterialParams& params() const { return p_; }
 
  private:

@@ -87,14 +87,17 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
         float w = ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, ls.wi));
         out.L += mul(mul(beta, f), ls.Li) * (w / ls.pdf);
       };
-      for (int k = 0; k < lights_.deltaLightCount(); ++k) {
+      // A surface that reflects nothing adds nothing from the lights: its samples skip
+      // them (the same draws are made, so the path's later draws are unchanged).
+      const bool black = bsdf.reflectsNothing();
+      for (int k = 0; k < lights_.deltaLightCount() && !black; ++k) {
         LightSample ls;
         if (lights_.sampleDeltaLight(k, hit.p, ls)) addDirect(ls);
       }
       LightSample ls;
       float uSel = rng.uniform();
       V2f uLight = rng.uniform2();
-      if (lights_.sample(hit.p, uSel, uLight, ls, true)) addDirect(ls);
+      if (!black && lights_.sample(hit.p, uSel, uLight, ls, true)) addDirect(ls);
     }
 
     BsdfSample bs;
@@ -102,7 +105,9 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
     V2f uDir = rng.uniform2();
     if (!bsdf.sample(wo, uLobe, uDir, bs)) break;
     beta = mul(beta, bs.f) * (std::abs(dot(bs.wi, hit.ns)) / bs.pdf);
-    if (!isFinite(beta)) break;
+    // A zero throughput adds nothing more (finite radiance times 0): the path ends here,
+    // without tracing the bounce (each sample has its own draws, so none shift).
+    if (!isFinite(beta) || isBlack(beta)) break;
     if (bs.transmission) etaScale *= sqr(bs.eta);
     specularBounce = bs.specular;
     prevPdf = bs.pdf;
