@@ -103,6 +103,36 @@ TEST_P(BsdfSampling, ImportanceSamplingMatchesTheIntegral) {
   EXPECT_GT(sampled.mean, 0.3) << c.name;  // every lobe reflects something at these angles
 }
 
+// reflectsNothing lets the integrator skip a surface's lights and end its path: it must
+// hold only where eval and sample give exactly zero. Black materials other than diffuse
+// keep a Fresnel or specular part (over random directions some value is non-zero).
+TEST(Bsdf, ReflectsNothingOnlyWhereEveryValueIsZero) {
+  const scene::MaterialType types[] = {scene::MaterialType::Diffuse, scene::MaterialType::Conductor,
+                                       scene::MaterialType::Plastic, scene::MaterialType::PbrMetalRough,
+                                       scene::MaterialType::Dielectric};
+  for (const scene::MaterialType type : types)
+    for (const float colour : {0.0f, 0.5f}) {
+      MaterialParams p;
+      p.type = type;
+      p.baseColor = C3f(colour);
+      p.roughness = 0.4f;
+      p.metallic = 0.5f;
+      p.ior = 1.5f;
+      const V3f wo = normalize(V3f(0.3f, 0.1f, 0.9f));
+      const Bsdf bsdf(p, flatHit(), wo);
+      Pcg32 rng(7, 8);
+      bool anyValue = false;
+      for (int i = 0; i < 2000; ++i) {
+        const V3f wi = uniformSphere(rng.uniform2());
+        BsdfSample s;
+        const float uLobe = rng.uniform();
+        const V2f u = rng.uniform2();
+        anyValue |= !isBlack(bsdf.eval(wo, wi)) || (bsdf.sample(wo, uLobe, u, s) && !isBlack(s.f));
+      }
+      EXPECT_EQ(bsdf.reflectsNothing(), !anyValue) << int(type) << " colour " << colour;
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Materials, BsdfSampling,
     ::testing::Values(Case{"diffuse", scene::MaterialType::Diffuse, 0.5f, 0, 0.7f},
