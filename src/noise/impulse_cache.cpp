@@ -106,11 +106,6 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
   return *victim;
 }
 
-bool SubKey::operator==(const SubKey& o) const {
-  return std::memcmp(at, o.at, sizeof at) == 0 && sameFrame(o);
-}
-bool SubKey::sameFrame(const SubKey& o) const { return std::memcmp(frame, o.frame, sizeof frame) == 0; }
-
 Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub) {
   constexpr unsigned kWays = 4;
   thread_local Neighbourhood slots[64 * kWays];

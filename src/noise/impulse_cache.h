@@ -171,8 +171,16 @@ CellCache& threadCellCache();
 struct SubKey {
   int32_t at[4] = {0, 0, 0, 0};
   uint32_t frame[9] = {};
-  bool operator==(const SubKey& o) const;
-  bool sameFrame(const SubKey& o) const;
+  // Inline word compares: asked once per layer and point (a memcmp call cost ~3 % of a
+  // plane's render).
+  bool sameFrame(const SubKey& o) const {
+    bool same = true;
+    for (int k = 0; k < 9; ++k) same &= frame[k] == o.frame[k];
+    return same;
+  }
+  bool operator==(const SubKey& o) const {
+    return at[0] == o.at[0] && at[1] == o.at[1] && at[2] == o.at[2] && at[3] == o.at[3] && sameFrame(o);
+  }
 };
 
 struct Neighbourhood {

@@ -311,7 +311,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
     previous = &L;
     if (filter.killsAll()) continue;  // the layer averages to its mean, 0
     const bool filtered = !filter.nothing();
-    lanes::SurfaceFrame F{};
+    lanes::SurfaceFrame F;  // layerFrame sets every field (zeroing it first cost a rep stos per layer)
     int32_t lo[3], hi[3];
     layerFrame(L, s, n, t, b, filter, F, lo, hi);
     Sum8 sv, sx, sy;
