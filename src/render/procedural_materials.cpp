@@ -3,6 +3,8 @@
 
 #include "render/bsdf.h"
 
+#include <cstdint>
+
 namespace gt::render {
 namespace {
 
@@ -26,13 +28,30 @@ ProceduralMaterials::ProceduralMaterials(const scene::Scene& scene) : scene_(sce
   }
   if (!scene.textures.empty() && scene.settings.textureFilter == scene::TextureFilter::Anisotropic)
     images_ = std::make_unique<FilteredTextures>(scene);
+  slots_.resize(scene.materials.size());
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    for (unsigned k = 0; k < kSlots; ++k) slots_[i][k] = lookup(scene.materials[i], Slot(k));
 }
 
-const tex::ProceduralTexture* ProceduralMaterials::slot(const scene::Material& m, const char* param) const {
-  auto it = m.slots.find(param);
+namespace {
+const char* const kSlotNames[] = {"bump", "baseColor", "roughness", "metallic", "mask", "emission"};
+}  // namespace
+
+const tex::ProceduralTexture* ProceduralMaterials::lookup(const scene::Material& m, Slot which) const {
+  auto it = m.slots.find(kSlotNames[which]);
   if (it == m.slots.end()) return nullptr;
   auto t = textures_.find(it->second);
   return t == textures_.end() ? nullptr : t->second.get();
+}
+
+const tex::ProceduralTexture* ProceduralMaterials::slot(const scene::Material& m, Slot which) const {
+  // A scene material: its resolved slots; any other (a caller's copy): by name.
+  const auto at = reinterpret_cast<std::uintptr_t>(&m), first = reinterpret_cast<std::uintptr_t>(scene_.materials.data());
+  if (at >= first && at < first + scene_.materials.size() * sizeof(scene::Material)) {
+    const std::size_t i = (at - first) / sizeof(scene::Material);
+    if (i < slots_.size() && &scene_.materials[i] == &m) return slots_[i][which];
+  }
+  return lookup(m, which);
 }
 
 tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const {
@@ -87,24 +106,24 @@ tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const
 void ProceduralMaterials::apply(const scene::Material& m, SurfaceHit& hit, MaterialParams& p) const {
   if (m.slots.empty()) return;
   const tex::ShadingPoint sp = shadingPoint(hit);
-  if (const auto* t = slot(m, "bump")) {
+  if (const auto* t = slot(m, kBump)) {
     const V3f n = fromVec(t->bumpedNormal(sp));
     if (std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && dot(n, n) > 0.0f) {
       setShadingNormal(hit, n);
     }
   }
-  if (const auto* t = slot(m, "baseColor")) p.baseColor = fromRgb(t->color(sp));
-  if (const auto* t = slot(m, "roughness")) p.roughness = std::clamp(t->scalar(sp), 0.0f, 1.0f);
-  if (const auto* t = slot(m, "metallic")) p.metallic = std::clamp(t->scalar(sp), 0.0f, 1.0f);
+  if (const auto* t = slot(m, kBaseColor)) p.baseColor = fromRgb(t->color(sp));
+  if (const auto* t = slot(m, kRoughness)) p.roughness = std::clamp(t->scalar(sp), 0.0f, 1.0f);
+  if (const auto* t = slot(m, kMetallic)) p.metallic = std::clamp(t->scalar(sp), 0.0f, 1.0f);
 }
 
 float ProceduralMaterials::mask(const scene::Material& m, const SurfaceHit& hit) const {
-  const auto* t = slot(m, "mask");
+  const auto* t = slot(m, kMask);
   return t ? std::clamp(t->scalar(shadingPoint(hit)), 0.0f, 1.0f) : 0.5f;
 }
 
 C3f ProceduralMaterials::emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const {
-  const auto* t = slot(m, "emission");
+  const auto* t = slot(m, kEmission);
   return t ? fromRgb(t->color(sp)) : C3f(1.0f);
 }
 

@@ -4,6 +4,7 @@
 // emission and bump from the slots. Filtering and colour-map prefiltering happen in the
 // texture layer; this file only connects hits to it.
 #pragma once
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,7 +38,7 @@ class ProceduralMaterials {
   // The emission slot's colour at a point (multiplies Material::emission); (1,1,1) when
   // the material has none. `sp` may lack a footprint (light sampling: unfiltered).
   C3f emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const;
-  bool hasEmissionSlot(const scene::Material& m) const { return m.slots.count("emission") > 0; }
+  bool hasEmissionSlot(const scene::Material& m) const { return slot(m, kEmission) != nullptr; }
   // The mask of a mix material at the hit, in [0, 1] (0.5 without a mask slot).
   float mask(const scene::Material& m, const SurfaceHit& hit) const;
 
@@ -48,7 +49,11 @@ class ProceduralMaterials {
   const FilteredTextures* imageTextures() const { return images_.get(); }
 
  private:
-  const tex::ProceduralTexture* slot(const scene::Material& m, const char* param) const;
+  // The slots a material may have, and their textures per scene material, resolved once:
+  // looking them up by name (two string-keyed maps) per hit and slot cost ~3 % of a render.
+  enum Slot : unsigned { kBump, kBaseColor, kRoughness, kMetallic, kMask, kEmission, kSlots };
+  const tex::ProceduralTexture* slot(const scene::Material& m, Slot which) const;
+  const tex::ProceduralTexture* lookup(const scene::Material& m, Slot which) const;
 
   struct ObjectFrame {
     Imath::M44f worldToObject;   // points and directions (row-vector convention)
@@ -58,6 +63,7 @@ class ProceduralMaterials {
   const scene::Scene& scene_;
   std::map<std::string, std::unique_ptr<tex::ProceduralTexture>> textures_;
   std::vector<ObjectFrame> frames_;  // per shape
+  std::vector<std::array<const tex::ProceduralTexture*, kSlots>> slots_;  // per scene material
   std::unique_ptr<FilteredTextures> images_;
 };
 

@@ -193,6 +193,38 @@ TEST(ProceduralMaterials, MixOfTwoMaterialsByANoiseMask) {
   EXPECT_LT(worst, 5 * 0.031 + 0.05);
 }
 
+// Slots are resolved once per scene material; a copy of a material (not one of the
+// scene's) is looked up by name and gets the same textures: the same mask bits, and the
+// same answer for a slot it lacks.
+TEST(ProceduralMaterials, SlotsOfACopiedMaterialAreTheSceneMaterials) {
+  scene::Scene s;
+  tex::ProceduralTextureDesc mask = surfaceNoise(10.0f);
+  s.textureSlots["mask"] = mask;
+  const int plain = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f));
+  const int masked = addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f));
+  s.materials[masked].slots["mask"] = "mask";
+  addShape(s, geom::makeQuad(8, 8), masked, translate(V3f(0, 0, -3)));
+  s.camera.cameraToWorld = Imath::M44f();
+  const TexturedScene ts(s);
+  const Camera camera(s.camera, 16, 16);
+  const std::vector<scene::Material>& own = ts.scene.materials;  // the scene the textures were built for
+  const scene::Material copy = own[masked], plainCopy = own[plain];
+  int varied = 0;
+  for (int x = 0; x < 16; x += 3) {
+    RayDifferential ray = camera.generateRay(V2f(x + 0.5f, 8.5f), V2f(0.5f, 0.5f));
+    RayHit h;
+    ASSERT_TRUE(ts.embree.intersect(ray, h));
+    const SurfaceHit hit = ts.integrator.hitRecord(ray, h);
+    const float a = ts.procedural.mask(own[masked], hit), b = ts.procedural.mask(copy, hit);
+    EXPECT_EQ(a, b);
+    varied += a != 0.5f;
+    EXPECT_EQ(ts.procedural.mask(own[plain], hit), 0.5f);  // no mask slot
+    EXPECT_EQ(ts.procedural.mask(plainCopy, hit), 0.5f);
+  }
+  EXPECT_GT(varied, 0);
+  EXPECT_FALSE(ts.procedural.hasEmissionSlot(copy));
+}
+
 TEST(ProceduralMaterials, MixNeedsTwoMaterialsAndAMask) {
   auto error = [](const char* json) {
     try {
