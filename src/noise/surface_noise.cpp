@@ -204,22 +204,25 @@ void keepSums(uint64_t id, const uint32_t* key, int out, const float* sums) {
 // square root and division per term. orient says which the neighbourhood returned holds.
 const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lanes::SurfaceFrame& F, int& orient) {
   detail::SubKey key;
-  detail::SurfaceSubReach R;
+  int q[3];  // the quarter of its cell pc is in, per axis
   for (int a = 0; a < 3; ++a) {
     const float c = std::floor(F.pc[a]);
     if (!(std::abs(c) < 4194304.0f)) return box;  // below 2^22 the centre's quarters are exact
-    const int q = std::min(3, int((F.pc[a] - c) * 4.0f));
+    q[a] = std::min(3, int((F.pc[a] - c) * 4.0f));
     key.at[a] = int32_t(c);
-    key.at[3] |= q << (2 * a);
-    R.centre[a] = (c - float(box.lo[a])) + (float(q) + 0.5f) * 0.25f;
-    R.n[a] = F.n[a], R.t[a] = F.t[a], R.b[a] = F.b[a];
+    key.at[3] |= q[a] << (2 * a);
   }
   std::memcpy(key.frame, F.n, sizeof F.n);
   std::memcpy(key.frame + 3, F.t, sizeof F.t);
   std::memcpy(key.frame + 6, F.b, sizeof F.b);
   detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, key);
   if (!s) return box;
-  if (!s->valid) {
+  if (!s->valid) {  // the pre-cull, once per sub-box and frame
+    detail::SurfaceSubReach R;
+    for (int a = 0; a < 3; ++a) {
+      R.centre[a] = (float(key.at[a]) - float(box.lo[a])) + (float(q[a]) + 0.5f) * 0.25f;
+      R.n[a] = F.n[a], R.t[a] = F.t[a], R.b[a] = F.b[a];
+    }
     const float half = 0.125f;  // the sub-box's half side, cell units
     const float along = half * (std::abs(F.n[0]) + std::abs(F.n[1]) + std::abs(F.n[2]));
     float across2 = 0.0f;
