@@ -203,7 +203,7 @@ bool LightSet::applyTextures(LightSample& out) const {
     h.ns = h.ng = out.n;
     h.shapeId = out.shape;
     h.meshId = scene_.shapes[out.shape].mesh;
-    out.Li = mul(out.Li, procedural_->emissionScale(m, procedural_->shadingPoint(h)));
+    out.Li = mul(out.Li, procedural_->emissionScale(m, h));
   }
   return !isBlack(out.Li);
 }
@@ -230,7 +230,7 @@ C3f LightSet::emitted(const SurfaceHit& hit) const {
     L = mul(L, C3f(c.x, c.y, c.z));
   }
   if (procedural_ && procedural_->hasEmissionSlot(m))
-    L = mul(L, procedural_->emissionScale(m, procedural_->shadingPoint(hit)));  // filtered by the hit's footprint
+    L = mul(L, procedural_->emissionScale(m, hit));  // filtered by the hit's footprint
   return L;
 }
 

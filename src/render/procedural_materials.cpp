@@ -11,6 +11,8 @@ namespace {
 gabor::Vec3 toVec(const V3f& v) { return {v.x, v.y, v.z}; }
 V3f fromVec(const gabor::Vec3& v) { return {v.x, v.y, v.z}; }
 C3f fromRgb(const tex::Rgb& c) { return {c.r, c.g, c.b}; }
+// The ShadingPoint fields a texture reads: those of its noise's space.
+unsigned spaceBit(const tex::ProceduralTexture& t) { return 1u << unsigned(t.noise().desc().space); }
 
 }  // namespace
 
@@ -54,7 +56,7 @@ const tex::ProceduralTexture* ProceduralMaterials::slot(const scene::Material& m
   return lookup(m, which);
 }
 
-tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const {
+tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit, unsigned spaces) const {
   tex::ShadingPoint sp;
   sp.p = toVec(hit.p);
   sp.n = toVec(hit.ns);
@@ -66,65 +68,79 @@ tex::ShadingPoint ProceduralMaterials::shadingPoint(const SurfaceHit& hit) const
   if (hit.meshId >= 0 && hit.meshId < int(scene_.meshes.size()))
     meshTangent = scene_.meshes[hit.meshId].hasTangents() || scene_.meshes[hit.meshId].hasUvs();
   if (meshTangent) sp.tangent = toVec(hit.shading.s);
-  if (hit.shapeId >= 0 && hit.shapeId < int(frames_.size())) {
-    const ObjectFrame& f = frames_[hit.shapeId];
-    V3f po;
-    f.worldToObject.multVecMatrix(hit.p, po);
-    sp.pObject = toVec(po);
-    sp.nObject = toVec(normalize(xformDir(f.normalToObject, hit.ns)));
-    sp.dpdxObject = toVec(xformDir(f.worldToObject, hit.dpdx));
-    sp.dpdyObject = toVec(xformDir(f.worldToObject, hit.dpdy));
-    if (meshTangent) sp.tangentObject = toVec(xformDir(f.worldToObject, hit.shading.s));
-    std::copy(f.gradientToWorld, f.gradientToWorld + 9, sp.gradientToWorld);
-  } else {
-    sp.pObject = sp.p, sp.nObject = sp.n, sp.dpdxObject = sp.dpdx, sp.dpdyObject = sp.dpdy;
-    sp.tangentObject = sp.tangent;
+  const unsigned objectBit = 1u << unsigned(tex::NoiseSpace::Object), restBit = 1u << unsigned(tex::NoiseSpace::Rest);
+  // Rest fields without a rest pose are the object ones.
+  if ((spaces & objectBit) || ((spaces & restBit) && !hit.hasRest)) {
+    if (hit.shapeId >= 0 && hit.shapeId < int(frames_.size())) {
+      const ObjectFrame& f = frames_[hit.shapeId];
+      V3f po;
+      f.worldToObject.multVecMatrix(hit.p, po);
+      sp.pObject = toVec(po);
+      sp.nObject = toVec(normalize(xformDir(f.normalToObject, hit.ns)));
+      sp.dpdxObject = toVec(xformDir(f.worldToObject, hit.dpdx));
+      sp.dpdyObject = toVec(xformDir(f.worldToObject, hit.dpdy));
+      if (meshTangent) sp.tangentObject = toVec(xformDir(f.worldToObject, hit.shading.s));
+      std::copy(f.gradientToWorld, f.gradientToWorld + 9, sp.gradientToWorld);
+    } else {
+      sp.pObject = sp.p, sp.nObject = sp.n, sp.dpdxObject = sp.dpdx, sp.dpdyObject = sp.dpdy;
+      sp.tangentObject = sp.tangent;
+    }
   }
-  if (hit.hasRest) {
-    // The hit triangle's world-to-rest map M carries the footprint and the tangent to the
-    // undeformed mesh; gradients come back by its transpose (f_world(x) = f_rest(M x)).
-    const float* M = hit.restFromWorld;
-    auto toRest = [M](const V3f& w) {
-      return gabor::Vec3{M[0] * w.x + M[1] * w.y + M[2] * w.z, M[3] * w.x + M[4] * w.y + M[5] * w.z,
-                         M[6] * w.x + M[7] * w.y + M[8] * w.z};
-    };
-    sp.pRest = toVec(hit.pRest);
-    sp.nRest = toVec(normalize(hit.nRest));
-    sp.dpdxRest = toRest(hit.dpdx);
-    sp.dpdyRest = toRest(hit.dpdy);
-    if (meshTangent) sp.tangentRest = toRest(hit.shading.s);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) sp.restGradientToWorld[3 * r + c] = M[3 * c + r];
-  } else {
-    sp.pRest = sp.pObject, sp.nRest = sp.nObject, sp.dpdxRest = sp.dpdxObject, sp.dpdyRest = sp.dpdyObject;
-    sp.tangentRest = sp.tangentObject;
-    std::copy(sp.gradientToWorld, sp.gradientToWorld + 9, sp.restGradientToWorld);
+  if (spaces & restBit) {
+    if (hit.hasRest) {
+      // The hit triangle's world-to-rest map M carries the footprint and the tangent to the
+      // undeformed mesh; gradients come back by its transpose (f_world(x) = f_rest(M x)).
+      const float* M = hit.restFromWorld;
+      auto toRest = [M](const V3f& w) {
+        return gabor::Vec3{M[0] * w.x + M[1] * w.y + M[2] * w.z, M[3] * w.x + M[4] * w.y + M[5] * w.z,
+                           M[6] * w.x + M[7] * w.y + M[8] * w.z};
+      };
+      sp.pRest = toVec(hit.pRest);
+      sp.nRest = toVec(normalize(hit.nRest));
+      sp.dpdxRest = toRest(hit.dpdx);
+      sp.dpdyRest = toRest(hit.dpdy);
+      if (meshTangent) sp.tangentRest = toRest(hit.shading.s);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) sp.restGradientToWorld[3 * r + c] = M[3 * c + r];
+    } else {
+      sp.pRest = sp.pObject, sp.nRest = sp.nObject, sp.dpdxRest = sp.dpdxObject, sp.dpdyRest = sp.dpdyObject;
+      sp.tangentRest = sp.tangentObject;
+      std::copy(sp.gradientToWorld, sp.gradientToWorld + 9, sp.restGradientToWorld);
+    }
   }
   return sp;
 }
 
 void ProceduralMaterials::apply(const scene::Material& m, SurfaceHit& hit, MaterialParams& p) const {
   if (m.slots.empty()) return;
-  const tex::ShadingPoint sp = shadingPoint(hit);
-  if (const auto* t = slot(m, kBump)) {
-    const V3f n = fromVec(t->bumpedNormal(sp));
+  const tex::ProceduralTexture *bump = slot(m, kBump), *base = slot(m, kBaseColor), *rough = slot(m, kRoughness),
+                               *metal = slot(m, kMetallic);
+  // An emitter whose only slot is its emission (the study's plane) needs no shading point
+  // here: building one (world, object and rest frames) was ~3 % of the study's reference.
+  if (!bump && !base && !rough && !metal) return;
+  unsigned spaces = 0;
+  for (const tex::ProceduralTexture* t : {bump, base, rough, metal})
+    if (t) spaces |= spaceBit(*t);
+  const tex::ShadingPoint sp = shadingPoint(hit, spaces);
+  if (bump) {
+    const V3f n = fromVec(bump->bumpedNormal(sp));
     if (std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && dot(n, n) > 0.0f) {
       setShadingNormal(hit, n);
     }
   }
-  if (const auto* t = slot(m, kBaseColor)) p.baseColor = fromRgb(t->color(sp));
-  if (const auto* t = slot(m, kRoughness)) p.roughness = std::clamp(t->scalar(sp), 0.0f, 1.0f);
-  if (const auto* t = slot(m, kMetallic)) p.metallic = std::clamp(t->scalar(sp), 0.0f, 1.0f);
+  if (base) p.baseColor = fromRgb(base->color(sp));
+  if (rough) p.roughness = std::clamp(rough->scalar(sp), 0.0f, 1.0f);
+  if (metal) p.metallic = std::clamp(metal->scalar(sp), 0.0f, 1.0f);
 }
 
 float ProceduralMaterials::mask(const scene::Material& m, const SurfaceHit& hit) const {
   const auto* t = slot(m, kMask);
-  return t ? std::clamp(t->scalar(shadingPoint(hit)), 0.0f, 1.0f) : 0.5f;
+  return t ? std::clamp(t->scalar(shadingPoint(hit, spaceBit(*t))), 0.0f, 1.0f) : 0.5f;
 }
 
-C3f ProceduralMaterials::emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const {
+C3f ProceduralMaterials::emissionScale(const scene::Material& m, const SurfaceHit& hit) const {
   const auto* t = slot(m, kEmission);
-  return t ? fromRgb(t->color(sp)) : C3f(1.0f);
+  return t ? fromRgb(t->color(shadingPoint(hit, spaceBit(*t)))) : C3f(1.0f);
 }
 
 }  // namespace gt::render

@@ -28,8 +28,11 @@ class ProceduralMaterials {
 
   bool empty() const { return textures_.empty(); }
 
-  // The texture layer's view of a hit.
-  tex::ShadingPoint shadingPoint(const SurfaceHit& hit) const;
+  // The texture layer's view of a hit. `spaces` (bits 1 << NoiseSpace) says which of the
+  // object and rest fields to fill: the world ones always are, the others stay zero
+  // (a world-space emitter's hit skips the object and rest transforms, ~2 % of a render).
+  static constexpr unsigned kEverySpace = 7u;
+  tex::ShadingPoint shadingPoint(const SurfaceHit& hit, unsigned spaces = kEverySpace) const;
 
   // Colour, roughness and metallic from the material's slots; a bump slot tilts the
   // shading normal (and frame) of `hit`.
@@ -37,7 +40,7 @@ class ProceduralMaterials {
 
   // The emission slot's colour at a point (multiplies Material::emission); (1,1,1) when
   // the material has none. `sp` may lack a footprint (light sampling: unfiltered).
-  C3f emissionScale(const scene::Material& m, const tex::ShadingPoint& sp) const;
+  C3f emissionScale(const scene::Material& m, const SurfaceHit& hit) const;
   bool hasEmissionSlot(const scene::Material& m) const { return slot(m, kEmission) != nullptr; }
   // The mask of a mix material at the hit, in [0, 1] (0.5 without a mask slot).
   float mask(const scene::Material& m, const SurfaceHit& hit) const;

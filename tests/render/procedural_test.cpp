@@ -276,5 +276,43 @@ TEST(ProceduralMaterials, RestFieldsComeFromTheHitsRestPose) {
   EXPECT_EQ(sp.pObject.x, 1.0f);  // the object fields still describe the deformed pose
 }
 
+
+// A shading point asked for one space holds that space's fields exactly as the full one
+// does (the textures of that space read nothing else), and skips the others' transforms.
+TEST(ProceduralMaterials, ShadingPointFillsTheSpacesAskedFor) {
+  scene::Scene s;
+  s.shapes.push_back(scene::Shape{});
+  s.shapes[0].objectToWorld.setScale(Imath::V3f(2, 3, 4));
+  s.shapes[0].objectToWorld[3][0] = 5;  // and a translation
+  ProceduralMaterials procedural(s);
+  SurfaceHit hit;
+  hit.shapeId = 0;
+  hit.p = V3f(1, 2, 3);
+  hit.ns = normalize(V3f(1, 1, 1));
+  hit.dpdx = V3f(0.5f, 0, 0.1f);
+  hit.dpdy = V3f(0, 0.25f, 0.2f);
+  const auto bit = [](tex::NoiseSpace k) { return 1u << unsigned(k); };
+  const auto same = [](const gabor::Vec3& a, const gabor::Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  for (bool rest : {false, true}) {
+    hit.hasRest = rest;
+    hit.pRest = V3f(-4, 5, 6);
+    hit.nRest = V3f(0, 2, 0);
+    const tex::ShadingPoint all = procedural.shadingPoint(hit);
+    const tex::ShadingPoint world = procedural.shadingPoint(hit, bit(tex::NoiseSpace::World));
+    EXPECT_TRUE(same(world.p, all.p) && same(world.n, all.n) && same(world.dpdx, all.dpdx) && same(world.dpdy, all.dpdy));
+    EXPECT_TRUE(same(world.pObject, gabor::Vec3{0, 0, 0}));  // not transformed
+    EXPECT_TRUE(same(world.pRest, gabor::Vec3{0, 0, 0}));
+    const tex::ShadingPoint object = procedural.shadingPoint(hit, bit(tex::NoiseSpace::Object));
+    EXPECT_TRUE(same(object.pObject, all.pObject) && same(object.nObject, all.nObject) &&
+                same(object.dpdxObject, all.dpdxObject) && same(object.dpdyObject, all.dpdyObject));
+    EXPECT_EQ(object.pObject.x, -2.0f);  // (1 - 5) / 2
+    for (int k = 0; k < 9; ++k) EXPECT_EQ(object.gradientToWorld[k], all.gradientToWorld[k]);
+    const tex::ShadingPoint restOnly = procedural.shadingPoint(hit, bit(tex::NoiseSpace::Rest));
+    EXPECT_TRUE(same(restOnly.pRest, all.pRest) && same(restOnly.nRest, all.nRest) &&
+                same(restOnly.dpdxRest, all.dpdxRest) && same(restOnly.dpdyRest, all.dpdyRest));
+    for (int k = 0; k < 9; ++k) EXPECT_EQ(restOnly.restGradientToWorld[k], all.restGradientToWorld[k]);
+  }
+}
+
 }  // namespace
 }  // namespace gt::render::test
