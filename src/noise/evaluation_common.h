@@ -30,6 +30,14 @@ struct Sum8 {
   float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
 };
 
+// int32_t(std::floor(x)) without the baseline x86-64's floorf expansion (a branch and
+// ten instructions: no SSE4.1 round): truncate, then step down where that rounded up.
+// Equal for every float in int32 range (outside it and for NaN both give x86's INT32_MIN).
+inline int32_t floorToInt(float x) {
+  const int32_t i = int32_t(x);
+  return i - int32_t(float(i) > x && i != INT32_MIN);
+}
+
 // Layer offsets o (Sec. 4) derived from the user's seed by a bijective mixer rather than
 // used as given: with Eq. 16, offsets o and o + 1 make the same tile shifted by one
 // cell (and Morton seeds the same cells permuted), so seeds 1, 2, 3 would not be

@@ -187,7 +187,7 @@ double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f
   for (const Layer& L : layers_) {
     lanes::SolidFrame F = layerFrame(L, s.p);
     detail::setPlane(F, n, t, b);
-    const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
+    const int32_t ci = detail::floorToInt(F.pc[0]), cj = detail::floorToInt(F.pc[1]), ck = detail::floorToInt(F.pc[2]);
     detail::LaneScratch& ls = detail::threadLaneScratch();
     // The value path's cull; its accepted impulses stay in ls.dense.
     const std::size_t m = detail::solidTerms(F, lanes::kSolidValue, layerNeighbourhood(L, ci, cj, ck), ls);
@@ -243,7 +243,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
       F.filter = lanes::FloatFilter::from(filter);
       detail::setPlane(F, frame[0], frame[1], frame[2]);
     }
-    const int32_t ci = int32_t(std::floor(F.pc[0])), cj = int32_t(std::floor(F.pc[1])), ck = int32_t(std::floor(F.pc[2]));
+    const int32_t ci = detail::floorToInt(F.pc[0]), cj = detail::floorToInt(F.pc[1]), ck = detail::floorToInt(F.pc[2]);
     Sum8 sv, sx, sy, sz;
     if (evaluator == Evaluator::Cached) {
       detail::LaneScratch& ls = detail::threadLaneScratch();

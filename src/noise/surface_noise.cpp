@@ -113,8 +113,8 @@ void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n
   for (int axis = 0; axis < 3; ++axis) {
     const float na = F.n[axis];
     const float ext = (std::abs(na) + std::sqrt(std::max(0.0f, 1.0f - na * na))) * L.radius * L.invCell;
-    lo[axis] = int32_t(std::floor(F.pc[axis] - ext));
-    hi[axis] = int32_t(std::floor(F.pc[axis] + ext));
+    lo[axis] = detail::floorToInt(F.pc[axis] - ext);
+    hi[axis] = detail::floorToInt(F.pc[axis] + ext);
   }
 }
 
@@ -206,7 +206,7 @@ const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lane
   detail::SubKey key;
   int q[3];  // the quarter of its cell pc is in, per axis
   for (int a = 0; a < 3; ++a) {
-    const float c = std::floor(F.pc[a]);
+    const float c = float(detail::floorToInt(F.pc[a]));  // std::floor's bits below 2^31
     if (!(std::abs(c) < 4194304.0f)) return box;  // below 2^22 the centre's quarters are exact
     q[a] = std::min(3, int((F.pc[a] - c) * 4.0f));
     key.at[a] = int32_t(c);

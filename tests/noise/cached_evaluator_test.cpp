@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "noise/evaluation_common.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/impulse_cache.h"
 #include "noise/kernel_loops.h"
@@ -98,6 +99,21 @@ void expectSame(const std::vector<Point>& pts, F&& eval, const char* what) {
   }
   EXPECT_EQ(differ, 0) << what;
   EXPECT_GT(nonzero, int(pts.size()) / 2) << what << ": the points must see impulses";
+}
+
+// The cell indices of every evaluator: floorToInt is int32_t(std::floor(x)) for floats in
+// range: integers and their float neighbours, halves, signed zeros, and random magnitudes
+// from 1e-8 to 2e9 of both signs.
+TEST(CachedEvaluator, FloorToIntIsFloor) {
+  std::vector<float> xs = {0.0f, -0.0f, 0.5f, -0.5f, 1e-30f, -1e-30f, 2147483520.0f, -2147483648.0f};
+  for (int k = -70000; k <= 70000; k += 7) {
+    const float x = float(k) * 0.25f;
+    xs.insert(xs.end(), {x, std::nextafter(x, 1e9f), std::nextafter(x, -1e9f)});
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> e(-8.0f, 9.3f), sign(-1.0f, 1.0f);
+  for (int k = 0; k < 200000; ++k) xs.push_back(std::copysign(std::pow(10.0f, e(rng)), sign(rng)));
+  for (const float x : xs) ASSERT_EQ(gabor::detail::floorToInt(x), int32_t(std::floor(x))) << x;
 }
 
 TEST_P(CachedEvaluator, SurfaceNoiseEqualsReference) {
