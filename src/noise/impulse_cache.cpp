@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <unordered_map>
 
@@ -107,34 +108,50 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
 }
 
 Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub) {
-  constexpr unsigned kWays = 4;
-  thread_local Neighbourhood slots[64 * kWays];
+  // Per layer group, kSlots sub-boxes direct-mapped by a hash of (box, sub-box, frame),
+  // and a doorkeeper of recent misses' tags: a sub-box is built on its second request. A
+  // far pixel's samples rotate over more sub-boxes than a few LRU ways held (and its box
+  // changes between samples, which the older "same box as the last request" rule took
+  // for a lone point: 16 % of the study's calls culled the whole box); a curved surface's
+  // every sample has its own frame, is never seen twice and pays a hash and a compare.
+  // 128 slots hold a 512-px row of the bench plane's sub-boxes (~88) for the next rows.
+  constexpr unsigned kSlots = 128, kSeen = 256;
   struct Group {
-    Neighbourhood* last = nullptr;  // the slot returned last (most points ask for it again)
-    uint64_t id = 0;                // the box and frame asked for last
-    int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
-    SubKey frame;
+    std::unique_ptr<Neighbourhood[]> slots;  // allocated by a layer's first build
+    Neighbourhood* last = nullptr;           // the slot returned last (most points ask for it again)
+    uint32_t seen[kSeen] = {};
   };
   thread_local Group groups[64];
-  thread_local uint64_t clock = 0;
-  const unsigned group = unsigned(box.id & 63u);
-  Group& g = groups[group];
-  const auto sameBox = [&](const uint64_t id, const int32_t* lo, const int32_t* hi) {
-    return id == box.id && lo[0] == box.lo[0] && lo[1] == box.lo[1] && lo[2] == box.lo[2] && hi[0] == box.hi[0] &&
-           hi[1] == box.hi[1] && hi[2] == box.hi[2];
+  Group& g = groups[box.id & 63u];
+  const auto holds = [&](const Neighbourhood& s) {
+    return s.valid && s.sub == sub && s.id == box.id && s.lo[0] == box.lo[0] && s.lo[1] == box.lo[1] &&
+           s.lo[2] == box.lo[2] && s.hi[0] == box.hi[0] && s.hi[1] == box.hi[1] && s.hi[2] == box.hi[2];
   };
-  const auto holds = [&](const Neighbourhood& h) { return h.valid && h.sub == sub && sameBox(h.id, h.lo, h.hi); };
   if (g.last && holds(*g.last)) return g.last;
-  const bool again = sameBox(g.id, g.lo, g.hi) && g.frame.sameFrame(sub);
-  g.id = box.id;
-  for (int k = 0; k < 3; ++k) g.lo[k] = box.lo[k], g.hi[k] = box.hi[k];
-  g.frame = sub;
-  Neighbourhood* victim;
-  if (Neighbourhood* h = lruFind(slots + group * kWays, kWays, ++clock, holds, victim)) return g.last = h;
-  if (!again) return g.last = nullptr;  // the first point in this box and frame: maybe alone in it
-  victim->valid = false;
-  victim->used = clock;
-  return g.last = victim;
+  // Independent multiplies (no chain): a cache index and tag, not a checksum.
+  const auto pair = [](int32_t x, int32_t y) { return uint64_t(uint32_t(x)) | uint64_t(uint32_t(y)) << 32; };
+  const auto fpair = [&](int k) { return uint64_t(sub.frame[k]) | uint64_t(sub.frame[k + 1]) << 32; };
+  uint64_t h = box.id * 0x9E3779B97F4A7C15ull + pair(sub.at[0], sub.at[1]) * 0xC2B2AE3D27D4EB4Full +
+               pair(sub.at[2], sub.at[3]) * 0x165667B19E3779F9ull + pair(box.lo[0], box.lo[1]) * 0xD6E8FEB86659FD93ull +
+               pair(box.lo[2], box.hi[0]) * 0xFF51AFD7ED558CCDull + pair(box.hi[1], box.hi[2]) * 0xC4CEB9FE1A85EC53ull +
+               fpair(0) * 0xA0761D6478BD642Full + fpair(2) * 0xE7037ED1A0B428DBull +
+               fpair(4) * 0x8EBC6AF09C88C6E3ull + fpair(6) * 0x589965CC75374CC3ull +
+               uint64_t(sub.frame[8]) * 0x1D8E4E27C47D124Full;
+  h ^= h >> 31;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 29;
+  const unsigned slot = unsigned(h) % kSlots;
+  if (g.slots && holds(g.slots[slot])) return g.last = &g.slots[slot];
+  const uint32_t tag = uint32_t(h >> 32) | 1u;  // never 0, an empty entry
+  uint32_t& seen = g.seen[unsigned(h >> 8) % kSeen];
+  if (seen != tag) {  // the first request: maybe alone in its sub-box
+    seen = tag;
+    return nullptr;
+  }
+  if (!g.slots) g.slots = std::make_unique<Neighbourhood[]>(kSlots);
+  g.last = &g.slots[slot];
+  g.last->valid = false;
+  return g.last;
 }
 
 }  // namespace gabor::detail

@@ -207,8 +207,8 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
 // sub-box grown by r), so its cull tests ~40 % of the candidates. Surface noise: a
 // quarter-cell sub-box and one tangent frame (a plane's points share it bit for bit), whose
 // cylinders reach a slab of the box (surfaceSubCull). The thread's slot for (box, sub):
-// valid when built; not valid (the caller builds it) when the layer's previous request
-// was for the same box and frame; nullptr otherwise, so scattered points (one point per
+// valid when built; not valid (the caller builds it) on the second request for it (a
+// doorkeeper of recent misses); nullptr on the first, so scattered points (one point per
 // box, or a curved surface's frames) take the whole box and pay nothing for the pre-cull.
 Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub);
 
