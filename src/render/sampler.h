@@ -13,6 +13,8 @@
 #pragma once
 #include <Imath/ImathVec.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace gt::render {
@@ -116,14 +118,17 @@ class PixelSampler {
       : sample_(uint32_t(sampleIndex)),
         count_(uint32_t(samplesPerPixel > 0 ? samplesPerPixel : 1)),
         pixelHash_(uint32_t(mix64((uint64_t(uint32_t(y)) << 32 | uint32_t(x)) ^ mix64(uint64_t(seed) + 0x9e3779b97f4a7c15ull)))),
-        fallback_(pixelSampleRng(x, y, sampleIndex, seed)) {
-    m_ = 1;
+        x_(x), y_(y), seed_(seed) {
+    // m = max(1, floor(sqrt(count))), exactly (a counting loop was ~6 % of the render
+    // loop's own time at 1024 spp).
+    m_ = std::max(1u, uint32_t(std::sqrt(double(count_))));
     while ((m_ + 1) * (m_ + 1) <= count_) ++m_;
+    while (m_ > 1 && m_ * m_ > count_) --m_;
     n_ = (count_ + m_ - 1) / m_;
   }
 
   float uniform() {
-    if (dimension_ >= kStratifiedDimensions) return fallback_.uniform();
+    if (dimension_ >= kStratifiedDimensions) return fallback().uniform();
     uint32_t p = dimensionHash();
     uint32_t s = permute(sample_, count_, p * 0x51633e2du);
     float v = (float(s) + hashFloat(sample_, p * 0x68bc21ebu)) / float(count_);
@@ -131,7 +136,7 @@ class PixelSampler {
   }
 
   Imath::V2f uniform2() {
-    if (dimension_ >= kStratifiedDimensions) return fallback_.uniform2();
+    if (dimension_ >= kStratifiedDimensions) return fallback().uniform2();
     uint32_t p = dimensionHash();
     // Jittered m x n grid (m n >= count) on a permuted sample index. The sample takes a
     // hashed cell of all m x n cells, not one of the first `count`: when count < m n,
@@ -147,8 +152,17 @@ class PixelSampler {
 
   uint32_t sample_, count_, m_ = 1, n_ = 1;
   uint32_t pixelHash_;
+  // The stream past the stratified dimensions, seeded on first use: most samples (camera
+  // rays that end at their first hit) never reach it.
+  Pcg32& fallback() {
+    if (!seeded_) fallback_ = pixelSampleRng(x_, y_, int(sample_), seed_), seeded_ = true;
+    return fallback_;
+  }
   int dimension_ = 0;
-  Pcg32 fallback_;
+  int x_, y_;
+  uint32_t seed_;
+  bool seeded_ = false;
+  Pcg32 fallback_{0, 0};
 };
 
 }  // namespace gt::render
