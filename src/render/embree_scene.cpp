@@ -312,6 +312,14 @@ void EmbreeScene::worldTriangle(int shape, int prim, V3f& p0, V3f& p1, V3f& p2) 
 
 namespace {
 
+// Equal vertex normals (a flat face's) interpolate to themselves: the weighted sum would
+// only add rounding that differs from hit to hit, and the noise's sub-boxes and frame
+// memos need a plane's points to share their frame bit for bit.
+V3f interpolateNormal(const V3f& n0, const V3f& n1, const V3f& n2, float b0, float b1, float b2) {
+  const bool flat = n0.x == n1.x && n0.y == n1.y && n0.z == n1.z && n0.x == n2.x && n0.y == n2.y && n0.z == n2.z;
+  return flat ? n0 : n0 * b0 + n1 * b1 + n2 * b2;
+}
+
 uint64_t mixBits(uint64_t h, uint64_t x) {
   h ^= x + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
   return h * 0xBF58476D1CE4E5B9ull;
@@ -410,7 +418,7 @@ void restAttributesImpl(const geom::TriangleMesh& mesh, bool faceted, const uint
   s.nRest = rn;
   if (!mesh.restNormals.empty() && !faceted) {
     const auto& n = mesh.restNormals;
-    const V3f ni = n[tri[0]] * b0 + n[tri[1]] * b1 + n[tri[2]] * b2;
+    const V3f ni = interpolateNormal(n[tri[0]], n[tri[1]], n[tri[2]], b0, b1, b2);
     if (dot(ni, ni) > 1e-20f) s.nRest = normalize(ni);
   }
   const V3f we1 = p1 - p0, we2 = p2 - p0;
@@ -499,7 +507,7 @@ SurfaceHit EmbreeScene::surfaceHit(const Ray& ray, const RayHit& h) const {
     V3f n0 = xformDir(pl.normalToWorld, mesh.normals[tri[0]]);
     V3f n1 = xformDir(pl.normalToWorld, mesh.normals[tri[1]]);
     V3f n2 = xformDir(pl.normalToWorld, mesh.normals[tri[2]]);
-    V3f ni = n0 * b0 + n1 * b1 + n2 * b2;
+    V3f ni = interpolateNormal(n0, n1, n2, b0, b1, b2);
     if (dot(ni, ni) > 1e-20f) {
       ns = normalize(ni);
       // pbrt convention: the geometric normal follows the vertex normals' side, so a

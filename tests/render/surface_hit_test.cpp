@@ -98,6 +98,32 @@ TEST(SurfaceHit, MeshWithoutUvsGetsAnArbitraryOrthonormalFrame) {
   EXPECT_FALSE(h.frontFace);
 }
 
+// A flat face's equal vertex normals give every hit on it the same shading normal and
+// frame, bit for bit (the barycentric sum of three equal normals rounds differently from
+// hit to hit; the noise's sub-boxes and frame memos need a plane's points to share them).
+// Unequal normals are still interpolated.
+TEST(SurfaceHit, EqualVertexNormalsGiveOneShadingFrame) {
+  scene::Scene s;
+  geom::TriangleMesh quad = geom::makeQuad(4.0f, 4.0f);
+  ASSERT_TRUE(quad.hasNormals());
+  Imath::M44f tilt;
+  tilt.setAxisAngle(V3f(1, 0, 0), -1.1f);  // normals with no exact components
+  addShape(s, quad, addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f)), tilt);
+  Tracer t(s, 16, 16);
+  SurfaceHit first, h;
+  ASSERT_TRUE(t.trace(V3f(0.0f, 3.0f, 3.0f), normalize(V3f(0.0f, -1.0f, -1.0f)), first));
+  int traced = 0;
+  for (int k = 0; k < 200; ++k) {
+    const V3f o(-1.5f + 0.0153f * float(k), 3.0f + 0.0071f * float(k % 17), 3.0f);
+    if (!t.trace(o, normalize(V3f(0.01f * float(k % 7), -1.0f, -1.0f)), h)) continue;
+    ++traced;
+    EXPECT_TRUE(h.ns.x == first.ns.x && h.ns.y == first.ns.y && h.ns.z == first.ns.z) << k;
+    EXPECT_TRUE(h.shading.s.x == first.shading.s.x && h.shading.s.y == first.shading.s.y &&
+                h.shading.s.z == first.shading.s.z) << k;
+  }
+  EXPECT_GT(traced, 150);
+}
+
 TEST(Camera, ThinLensRaysThroughOnePixelMeetOnTheFocalPlane) {
   scene::Camera desc;
   desc.fovY = 40;
