@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "noise/impulse_cache.h"
 #include "noise/kernel_lanes.h"
@@ -46,7 +47,7 @@ inline uint32_t layerOffset(uint32_t seed, std::size_t k) { return scrambleSeed(
 
 // An orthonormal frame (t, b = n x t) of the tangent plane at s, with t as close to s.t
 // as possible; any frame when s.t is unusable (parallel to n, zero, NaN).
-inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
+inline void tangentFrameOf(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
   n = normalize(s.n);
   t = s.t - dot(s.t, n) * n;
   if (!(length(t) > 1e-6f) || !isFinite(t)) {
@@ -55,6 +56,29 @@ inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
   }
   t = normalize(t);
   b = cross(n, t);
+}
+
+// tangentFrameOf, with each thread's last frame kept: a plane's samples, and a hit's
+// several slots and layers, ask again for the same normal and tangent bits (two square
+// roots and six divisions each time).
+inline void tangentFrame(const SurfacePoint& s, Vec3& n, Vec3& t, Vec3& b) {
+  struct Last {
+    uint32_t in[6] = {};
+    Vec3 n, t, b;
+    bool valid = false;
+  };
+  thread_local Last last;
+  uint32_t in[6];
+  std::memcpy(in, &s.n, sizeof s.n);
+  std::memcpy(in + 3, &s.t, sizeof s.t);
+  if (last.valid && in[0] == last.in[0] && in[1] == last.in[1] && in[2] == last.in[2] && in[3] == last.in[3] &&
+      in[4] == last.in[4] && in[5] == last.in[5]) {
+    n = last.n, t = last.t, b = last.b;
+    return;
+  }
+  tangentFrameOf(s, n, t, b);
+  std::memcpy(last.in, in, sizeof in);
+  last.n = n, last.t = t, last.b = b, last.valid = true;
 }
 
 // Copies the tangent frame into a lane frame (lanes::SurfaceFrame or SolidFrame).

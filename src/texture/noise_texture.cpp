@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gt::tex {
 namespace {
@@ -80,11 +81,32 @@ NoiseTexture::Where NoiseTexture::where(const ShadingPoint& sp) const {
   auto pick = [&](const Vec3& w, const Vec3& o, const Vec3& r) { return rest ? r : object ? o : w; };
   const float s = desc_.scale;
   const Vec3 p = s * pick(sp.p, sp.pObject, sp.pRest);
-  const Vec3 n = gabor::normalize(pick(sp.n, sp.nObject, sp.nRest));
+  // The unit normal and the field's tangent are a pure function of the normal, the mesh
+  // tangent and the field (kind, direction), as bits: each thread keeps its last (a
+  // plane's samples ask for the same again; a normalise and a projection per sample were
+  // ~2 % of the study's reference).
+  struct Last {
+    uint32_t in[10] = {};
+    bool valid = false;
+    Vec3 n, t;
+  };
+  thread_local Last last;
+  const Vec3 nIn = pick(sp.n, sp.nObject, sp.nRest), tIn = pick(sp.tangent, sp.tangentObject, sp.tangentRest);
+  uint32_t in[10];
+  std::memcpy(in, &nIn, sizeof nIn);
+  std::memcpy(in + 3, &tIn, sizeof tIn);
+  std::memcpy(in + 6, &desc_.direction, sizeof desc_.direction);
+  in[9] = uint32_t(desc_.field);
+  if (!last.valid || std::memcmp(in, last.in, sizeof in) != 0) {
+    last.n = gabor::normalize(nIn);
+    last.t = fieldTangent(desc_, last.n, tIn);
+    last.valid = true;
+    std::memcpy(last.in, in, sizeof in);
+  }
   Where w;
   w.fp = {s * pick(sp.dpdx, sp.dpdxObject, sp.dpdxRest), s * pick(sp.dpdy, sp.dpdyObject, sp.dpdyRest)};
   w.sigma = desc_.filter ? desc_.filterWidth : 0.0f;
-  w.q = {p, n, fieldTangent(desc_, n, pick(sp.tangent, sp.tangentObject, sp.tangentRest))};
+  w.q = {p, last.n, last.t};
   return w;
 }
 
