@@ -29,8 +29,8 @@ using namespace lanes;
 constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
-// AVX2 runs passes 1 and 2 as one loop unless a test asks for the two passes (useFusedCull),
-// and the 2D culls and the solid sub-box pre-cull with AVX2 (on AVX-512 machines too)
+// AVX2 and AVX-512 run passes 1 and 2 as one loop unless a test asks for the two passes
+// (useFusedCull; fusedLanes below), and the 2D culls and the solid sub-box pre-cull with AVX2 (on AVX-512 machines too)
 // unless it asks for their scalar twins.
 bool fusedCull = true;
 
@@ -83,12 +83,22 @@ const bool kWideBlocks = kIsa == Isa::kAvx512;
 #else
 constexpr bool kWideBlocks = false;
 #endif
+// Surface and solid noise fuse passes 1 and 2 in one loop of this many lanes: 16 where
+// AVX-512 runs, 8 with AVX2, 0 (the two passes) on SSE2 machines or when a test asks
+// (useFusedCullLanes: an AVX-512 machine checks the AVX2 loops too).
+#if GT_X86
+const int kHostFusedLanes = kIsa == Isa::kAvx512 ? 16 : kIsa == Isa::kAvx2 ? 8 : 0;
+#else
+constexpr int kHostFusedLanes = 0;
+#endif
+int fusedLanes = kHostFusedLanes;
+
 #define GT_BLOCKED(loop, targs, args) (kWideBlocks ? loop<16, targs> args : loop<8, targs> args)
 
 std::size_t compact(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
                     float* const* dst) {
 #if GT_X86
-  if (kIsa == Isa::kAvx512) return compactAvx512(n, keep, arrays, src, dst);  // (AVX2 fuses passes 1 and 2)
+  if (kIsa == Isa::kAvx512) return compactAvx512(n, keep, arrays, src, dst);  // (the unfused passes: useFusedCull(false))
 #endif
   return compactScalar(n, keep, arrays, src, dst);
 }
@@ -318,6 +328,81 @@ GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhoo
   }
   return m;
 }
+// ---- passes 1 and 2 in one (AVX-512) ------------------------------------------------------
+// The AVX2 loops above on 16 lanes: the same operations in the same order (no FMA), the
+// accepted lanes compressed in a register and stored whole (dst has kPad floats of room
+// past m; vcompressps to memory is microcoded on Intel cores). On the study's reference
+// the separate cull and compact passes were 13 % of the process (AVX-512 host).
+#define GT_AVX512 __attribute__((target("avx512f,popcnt")))
+
+GT_AVX512 GT_INLINE __mmask16 liveMask16(std::size_t i, std::size_t n) {
+  return n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+}
+
+template <unsigned kCopied>
+GT_AVX512 GT_INLINE std::size_t packBlockAvx512(std::size_t i, std::size_t m, __mmask16 mask, const __m512 (&out)[4],
+                                                const float* const (&copied)[kCopied],
+                                                float* const (&dst)[4 + kCopied]) {
+  for (unsigned a = 0; a < 4; ++a) _mm512_storeu_ps(dst[a] + m, _mm512_maskz_compress_ps(mask, out[a]));
+  for (unsigned c = 0; c < kCopied; ++c)
+    _mm512_storeu_ps(dst[4 + c] + m, _mm512_maskz_compress_ps(mask, _mm512_loadu_ps(copied[c] + i)));
+  return m + unsigned(__builtin_popcount(unsigned(mask)));
+}
+
+// Scalar twin: lanes::surfaceOffsets, then compactScalar.
+template <unsigned kCopied>
+GT_AVX512 std::size_t surfaceCullCompactAvx512(const SurfaceFrame& F, const Neighbourhood& nb, float* const* to) {
+  const std::size_t n = nb.n;
+  const PackStreams<kCopied> S(nb, to);
+  const float *ci = S.in[0], *cj = S.in[1], *ck = S.in[2], *ux = S.in[3], *uy = S.in[4], *uz = S.in[5];
+  const __m512 cell = _mm512_set1_ps(F.cell), p0 = _mm512_set1_ps(F.pc[0]), p1 = _mm512_set1_ps(F.pc[1]),
+               p2 = _mm512_set1_ps(F.pc[2]);
+  const __m512 n0 = _mm512_set1_ps(F.n[0]), n1 = _mm512_set1_ps(F.n[1]), n2 = _mm512_set1_ps(F.n[2]);
+  const __m512 t0 = _mm512_set1_ps(F.t[0]), t1 = _mm512_set1_ps(F.t[1]), t2 = _mm512_set1_ps(F.t[2]);
+  const __m512 b0 = _mm512_set1_ps(F.b[0]), b1 = _mm512_set1_ps(F.b[1]), b2 = _mm512_set1_ps(F.b[2]);
+  const __m512 r = _mm512_set1_ps(F.r), r2 = _mm512_set1_ps(F.r2);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __m512 dx =
+        _mm512_mul_ps(cell, _mm512_add_ps(_mm512_sub_ps(_mm512_loadu_ps(ci + i), p0), _mm512_loadu_ps(ux + i)));
+    const __m512 dy =
+        _mm512_mul_ps(cell, _mm512_add_ps(_mm512_sub_ps(_mm512_loadu_ps(cj + i), p1), _mm512_loadu_ps(uy + i)));
+    const __m512 dz =
+        _mm512_mul_ps(cell, _mm512_add_ps(_mm512_sub_ps(_mm512_loadu_ps(ck + i), p2), _mm512_loadu_ps(uz + i)));
+    __m512 out[4];
+    out[0] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, n0), _mm512_mul_ps(dy, n1)), _mm512_mul_ps(dz, n2));
+    out[1] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, t0), _mm512_mul_ps(dy, t1)), _mm512_mul_ps(dz, t2));
+    out[2] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, b0), _mm512_mul_ps(dy, b1)), _mm512_mul_ps(dz, b2));
+    out[3] = _mm512_add_ps(_mm512_mul_ps(out[1], out[1]), _mm512_mul_ps(out[2], out[2]));
+    const __mmask16 inSlab = _mm512_mask_cmp_ps_mask(liveMask16(i, n), _mm512_abs_ps(out[0]), r, _CMP_LT_OQ);
+    m = packBlockAvx512<kCopied>(i, m, _mm512_mask_cmp_ps_mask(inSlab, out[3], r2, _CMP_LT_OQ), out, S.copied, S.dst);
+  }
+  return m;
+}
+
+// Scalar twin: lanes::solidOffsets, then compactScalar.
+GT_AVX512 std::size_t solidCullCompactAvx512(const SolidFrame& F, const Neighbourhood& nb, float* const* to) {
+  constexpr unsigned kCopied = 5;
+  const std::size_t n = nb.n;
+  const PackStreams<kCopied> S(nb, to);
+  const float *ci = S.in[0], *cj = S.in[1], *ck = S.in[2], *ux = S.in[3], *uy = S.in[4], *uz = S.in[5];
+  const __m512 cell = _mm512_set1_ps(F.cell), p0 = _mm512_set1_ps(F.pc[0]), p1 = _mm512_set1_ps(F.pc[1]),
+               p2 = _mm512_set1_ps(F.pc[2]), r2 = _mm512_set1_ps(F.r2);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 16) {
+    __m512 out[4];
+    out[0] = _mm512_mul_ps(cell, _mm512_sub_ps(_mm512_sub_ps(p0, _mm512_loadu_ps(ci + i)), _mm512_loadu_ps(ux + i)));
+    out[1] = _mm512_mul_ps(cell, _mm512_sub_ps(_mm512_sub_ps(p1, _mm512_loadu_ps(cj + i)), _mm512_loadu_ps(uy + i)));
+    out[2] = _mm512_mul_ps(cell, _mm512_sub_ps(_mm512_sub_ps(p2, _mm512_loadu_ps(ck + i)), _mm512_loadu_ps(uz + i)));
+    out[3] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(out[0], out[0]), _mm512_mul_ps(out[1], out[1])),
+                           _mm512_mul_ps(out[2], out[2]));
+    m = packBlockAvx512<kCopied>(i, m, _mm512_mask_cmp_ps_mask(liveMask16(i, n), out[3], r2, _CMP_LT_OQ), out,
+                                 S.copied, S.dst);
+  }
+  return m;
+}
+#undef GT_AVX512
+
 // A sub-box pre-cull (scalar twin: subCullScalar): the box's impulses whose position
 // relative to the box's low corner, (ci - lo) + ux (small exact integers plus the position
 // in the cell, so tests keep their precision however far the box is from the origin),
@@ -597,7 +682,15 @@ LaneScratch& threadLaneScratch() {
   return s;
 }
 
-void useFusedCull(bool on) { fusedCull = on; }
+void useFusedCull(bool on) {
+  fusedCull = on;
+  fusedLanes = on ? kHostFusedLanes : 0;
+}
+
+int useFusedCullLanes(int lanes) {
+  fusedLanes = lanes >= 16 && kHostFusedLanes >= 16 ? 16 : lanes >= 8 && kHostFusedLanes >= 8 ? 8 : 0;
+  return fusedLanes;
+}
 
 const char* simdTarget() {
 #if GT_X86
@@ -645,7 +738,11 @@ std::size_t surfaceTerms(const SurfaceFrame& F, int orient, bool filtered, int o
     float* dst[LaneScratch::kArrays];
     for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = dense[a].data();
 #if GT_X86
-    if (kIsa == Isa::kAvx2 && fusedCull)
+    if (fusedLanes == 16)
+      m = arrays == 6u   ? surfaceCullCompactAvx512<2>(F, nb, dst)
+          : arrays == 8u ? surfaceCullCompactAvx512<4>(F, nb, dst)
+                         : surfaceCullCompactAvx512<5>(F, nb, dst);
+    else if (fusedLanes == 8)
       m = arrays == 6u   ? surfaceCullCompactAvx2<2>(F, nb, dst)
           : arrays == 8u ? surfaceCullCompactAvx2<4>(F, nb, dst)
                          : surfaceCullCompactAvx2<5>(F, nb, dst);
@@ -671,7 +768,8 @@ std::size_t solidTerms(const SolidFrame& F, int mode, const Neighbourhood& nb, L
   for (unsigned a = 0; a < LaneScratch::kArrays; ++a) dst[a] = s.dense[a].data();
   std::size_t m;
 #if GT_X86
-  if (kIsa == Isa::kAvx2 && fusedCull) m = solidCullCompactAvx2(F, nb, dst);
+  if (fusedLanes == 16) m = solidCullCompactAvx512(F, nb, dst);
+  else if (fusedLanes == 8) m = solidCullCompactAvx2(F, nb, dst);
   else
 #endif
     m = solidCullThenCompact(F, nb, s, dst);

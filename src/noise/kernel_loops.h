@@ -53,11 +53,15 @@ extern const LeftPackTable kLeftPack;
 
 // Which instruction set the loops run with ("avx512", "avx2" or "sse2"), for reports.
 const char* simdTarget();
-// Tests: with false, AVX2 runs the two separate passes (cull loop, scalar compaction) that
-// the other instruction sets take, and the 2D culls and gathering and the solid sub-box
+// Tests: with false, AVX2 and AVX-512 run the two separate passes (cull loop, compaction)
+// that SSE2 machines take, and the 2D culls and gathering and the solid sub-box
 // pre-cull their scalar twins (as SSE2 machines do), so this machine checks them too. Not
 // thread-safe.
 void useFusedCull(bool on);
+// Tests: surface and solid noise's fused cull at most this wide (16: AVX-512, 8: AVX2, 0:
+// the two passes), as far as this machine runs them; returns the width it will use. Not
+// thread-safe; useFusedCull(true) restores the machine's own.
+int useFusedCullLanes(int lanes);
 
 // Generates impulses [0, count) of a cell whose generator is at state x0 after the count
 // (stride >= count rounded up to 16): field f of impulse m at data[f * stride + m].

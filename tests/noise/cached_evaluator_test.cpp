@@ -141,17 +141,32 @@ TEST_P(CachedEvaluator, SolidNoiseEqualsReference) {
              "gradient.z");
 }
 
-// The two-pass cull and compaction that AVX-512 and SSE2 machines run (AVX2 fuses them).
-TEST_P(CachedEvaluator, TwoPassCullEqualsReference) {
-  detail::useFusedCull(false);
+// Every width of the cull this machine runs: the fused AVX-512 loop (16 lanes), the fused
+// AVX2 loop (8), and the two passes (cull loop, compaction) that SSE2 machines take. The
+// default run above checks only the machine's own.
+TEST_P(CachedEvaluator, EveryCullWidthEqualsReference) {
+  struct Restore {
+    ~Restore() { detail::useFusedCull(true); }
+  } restore;
   const SurfaceGaborNoise surface(params(GetParam()));
   const GaborNoise3D solid(params(GetParam()));
   const std::vector<Point> pts = points(4000);
-  expectSame(pts, [&](const Point& p, Evaluator e) { return surface.evaluateFiltered(p.s, p.f, 0.5f, e); },
-             "surface filtered");
-  expectSame(pts, [&](const Point& p, Evaluator e) { return solid.evaluateFiltered(p.s, p.f, 0.5f, e); },
-             "solid filtered");
-  detail::useFusedCull(true);
+  std::vector<int> widths;
+  for (int lanes : {16, 8, 0}) {
+    const int w = detail::useFusedCullLanes(lanes);
+    if (!widths.empty() && widths.back() == w) continue;  // not on this machine
+    widths.push_back(w);
+    std::thread([&] {  // fresh caches and kept culls
+      const std::string at = " (" + std::to_string(w) + " lanes)";
+      expectSame(pts, [&](const Point& p, Evaluator e) { return surface.evaluate(p.s, e); },
+                 ("surface" + at).c_str());
+      expectSame(pts, [&](const Point& p, Evaluator e) { return surface.evaluateFiltered(p.s, p.f, 0.5f, e); },
+                 ("surface filtered" + at).c_str());
+      expectSame(pts, [&](const Point& p, Evaluator e) { return solid.evaluateFiltered(p.s, p.f, 0.5f, e); },
+                 ("solid filtered" + at).c_str());
+    }).join();
+  }
+  EXPECT_EQ(widths.back(), 0);  // the two passes always run
 }
 
 // Solid noise culls a run of points in one half-cell sub-box against only the impulses
