@@ -4,7 +4,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <new>
+#include <type_traits>
+#include <utility>
 
+#include "noise/filter.h"
 #include "noise/impulse_cache.h"
 #include "noise/kernel_lanes.h"
 #include "noise/kernel_loops.h"
@@ -29,6 +33,27 @@ struct Sum8 {
     for (unsigned k = 0; i < n; ++i, ++k) p[k] += v[i];
   }
   float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
+};
+
+// A PixelFilter built in place when a layer first needs one, with no placeholder before
+// it: a default value or a std::optional was cleared by a rep stos on every call (GCC 12;
+// ~4 % of a bench evaluation). Read it only after build().
+class FilterSlot {
+ public:
+  FilterSlot() {}
+  template <class... Args>
+  void build(Args&&... args) {
+    new (&u_.f) PixelFilter(std::forward<Args>(args)...);
+  }
+  const PixelFilter& operator*() const { return u_.f; }
+  const PixelFilter* operator->() const { return &u_.f; }
+
+ private:
+  static_assert(std::is_trivially_destructible_v<PixelFilter>, "rebuilt in place, never destroyed");
+  union Storage {
+    Storage() {}
+    PixelFilter f;
+  } u_;
 };
 
 // int32_t(std::floor(x)) without the baseline x86-64's floorf expansion (a branch and

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <string>
 
 #include "noise/evaluation_common.h"
@@ -231,16 +230,16 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
   float total = 0.0f, totalIm = 0.0f;
   Vec3 g{};
   const Layer* previous = nullptr;  // the last layer whose filter was built, and its filter
-  PixelFilter filter = PixelFilter::identity(1.0);
+  detail::FilterSlot filter;
   for (const Layer& L : layers_) {
     lanes::SolidFrame F = layerFrame(L, p);
     if constexpr (kSlice) {
       // Slice filtering: the footprint-dependent part of Eq. 22-23 once per point for each
       // bandwidth (as surface noise does).
-      if (!previous || previous->a != L.a) filter = PixelFilter(L.a, *J, sigma);
+      if (!previous || previous->a != L.a) filter.build(L.a, *J, sigma);
       previous = &L;
-      if (filter.killsAll()) continue;
-      F.filter = lanes::FloatFilter::from(filter);
+      if (filter->killsAll()) continue;
+      F.filter = lanes::FloatFilter::from(*filter);
       detail::setPlane(F, frame[0], frame[1], frame[2]);
     }
     const int32_t ci = detail::floorToInt(F.pc[0]), cj = detail::floorToInt(F.pc[1]), ck = detail::floorToInt(F.pc[2]);

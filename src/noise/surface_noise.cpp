@@ -98,7 +98,7 @@ Jacobian2 SurfaceGaborNoise::jacobian(const SurfacePoint& s, const Footprint& f)
   return detail::footprintJacobian(t, b, f);
 }
 
-void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b,
+void SurfaceGaborNoise::layerFrame(const Layer& L, const SurfacePoint& s, const Vec3& n, const Vec3& t, const Vec3& b,
                                    const PixelFilter& filter, lanes::SurfaceFrame& F, int32_t lo[3],
                                    int32_t hi[3]) const {
   F.pc[0] = s.p.x * L.invCell, F.pc[1] = s.p.y * L.invCell, F.pc[2] = s.p.z * L.invCell;
@@ -293,7 +293,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
     if (phasor) gt += L.weight * sums[1];
   };
   const Layer* previous = nullptr;  // the last layer whose filter was built, and its filter
-  PixelFilter filter = PixelFilter::identity(1.0);
+  detail::FilterSlot filter;
   SumsInputs inputs;
   bool haveInputs = false;
   for (const Layer& L : layers_) {
@@ -310,13 +310,16 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
     }
     // Filtering: the footprint-dependent part of Eq. 22-23, once per point for each
     // bandwidth (layers of one bandwidth share it: the snake's three directions).
-    if (!previous || previous->a != L.a) filter = J ? PixelFilter(L.a, *J, sigma) : PixelFilter::identity(L.a);
+    if (!previous || previous->a != L.a) {
+      if (J) filter.build(L.a, *J, sigma);
+      else filter.build(PixelFilter::identity(L.a));
+    }
     previous = &L;
-    if (filter.killsAll()) continue;  // the layer averages to its mean, 0
-    const bool filtered = !filter.nothing();
+    if (filter->killsAll()) continue;  // the layer averages to its mean, 0
+    const bool filtered = !filter->nothing();
     lanes::SurfaceFrame F;  // layerFrame sets every field (zeroing it first cost a rep stos per layer)
     int32_t lo[3], hi[3];
-    layerFrame(L, s, n, t, b, filter, F, lo, hi);
+    layerFrame(L, s, n, t, b, *filter, F, lo, hi);
     Sum8 sv, sx, sy;
     if (evaluator == Evaluator::Cached) {
       int orient = L.orient;  // kRandomW0 for a kDir3 layer's sub-box (projected directions)

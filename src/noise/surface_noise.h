@@ -103,8 +103,10 @@ class SurfaceGaborNoise {
   SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
                                 float* imag = nullptr) const;
 
-  void layerFrame(const Layer& L, const SurfacePoint& s, Vec3 n, Vec3 t, Vec3 b, const PixelFilter& filter,
-                  lanes::SurfaceFrame& F, int32_t lo[3], int32_t hi[3]) const;
+  // The frame by reference: by value, its floats were stored one by one and reloaded as
+  // pairs for the call (a store-forwarding stall per layer).
+  void layerFrame(const Layer& L, const SurfacePoint& s, const Vec3& n, const Vec3& t, const Vec3& b,
+                  const PixelFilter& filter, lanes::SurfaceFrame& F, int32_t lo[3], int32_t hi[3]) const;
   const detail::Neighbourhood& layerNeighbourhood(const Layer& L, const int32_t lo[3], const int32_t hi[3]) const;
 
   NoiseParams params_;
