@@ -269,12 +269,13 @@ void withVariant(int orient, bool filtered, int out, F&& f) {
 
 }  // namespace
 
-SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut,
-                                                 Evaluator evaluator, float* imag) const {
-  SurfaceValueGrad out;
+float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut,
+                                      Evaluator evaluator, Vec3* gradient, float* imag) const {
+  float value = 0.0f;
   const bool grad = termOut == lanes::kTermGrad, phasor = termOut == lanes::kTermPhasor;
+  if (gradient) *gradient = Vec3{};
   if (imag) *imag = 0.0f;
-  if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return out;
+  if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) return value;
   Vec3 n, t, b;
   tangentFrame(s, n, t, b);  // once: the footprint's Jacobian is taken in the same frame
   Jacobian2 footprint;
@@ -285,7 +286,7 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
   }
   float gt = 0.0f, gb = 0.0f;
   const auto accumulate = [&](const Layer& L, const float* sums) {
-    out.value += L.weight * sums[0];
+    value += L.weight * sums[0];
     if (grad) {
       gt += L.weight * sums[1];
       gb += L.weight * sums[2];
@@ -364,27 +365,29 @@ SurfaceValueGrad SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Fo
     }
     accumulate(L, sums);
   }
-  if (grad) out.gradient = gt * t + gb * b;
+  if (grad && gradient) *gradient = gt * t + gb * b;
   if (phasor && imag) *imag = gt;
-  return out;
+  return value;
 }
 
 float SurfaceGaborNoise::evaluate(const SurfacePoint& s, Evaluator e) const {
-  return evaluateImpl(s, nullptr, 0.0f, lanes::kTermValue, e).value;
+  return evaluateImpl(s, nullptr, 0.0f, lanes::kTermValue, e);
 }
 
 float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e) const {
-  return evaluateImpl(s, &f, sigma, lanes::kTermValue, e).value;
+  return evaluateImpl(s, &f, sigma, lanes::kTermValue, e);
 }
 
 SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma,
                                                  Evaluator e) const {
-  return evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermGrad, e);
+  SurfaceValueGrad r;
+  r.value = evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermGrad, e, &r.gradient);
+  return r;
 }
 
 Phasor SurfaceGaborNoise::evaluatePhasor(const SurfacePoint& s, const Footprint* f, float sigma, Evaluator e) const {
   Phasor z;
-  z.re = evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermPhasor, e, &z.im).value;
+  z.re = evaluateImpl(s, f, f ? sigma : 0.0f, lanes::kTermPhasor, e, nullptr, &z.im);
   return z;
 }
 

@@ -99,9 +99,11 @@ class SurfaceGaborNoise {
     IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
   };
   // f: the pixel footprint, nullptr for none (then, or when noFiltering, unfiltered).
-  // termOut: lanes::TermOut; with kTermPhasor the imaginary part goes to *imag.
-  SurfaceValueGrad evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
-                                float* imag = nullptr) const;
+  // termOut: lanes::TermOut; with kTermGrad the gradient goes to *gradient, with
+  // kTermPhasor the imaginary part to *imag. Returns the value as a float: a returned
+  // SurfaceValueGrad was packed through the stack (a store-forwarding stall per call).
+  float evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
+                     Vec3* gradient = nullptr, float* imag = nullptr) const;
 
   // The frame by reference: by value, its floats were stored one by one and reloaded as
   // pairs for the call (a store-forwarding stall per layer).
