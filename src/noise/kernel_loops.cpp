@@ -30,8 +30,8 @@ constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
 // AVX2 and AVX-512 run passes 1 and 2 as one loop unless a test asks for the two passes
-// (useFusedCull; fusedLanes below), and the 2D culls and the solid sub-box pre-cull with AVX2 (on AVX-512 machines too)
-// unless it asks for their scalar twins.
+// (useFusedCull; fusedLanes below), and the 2D culls and the sub-box pre-culls with AVX2
+// (on AVX-512 machines too) unless it asks for their scalar twins.
 bool fusedCull = true;
 
 // ---- pass 2: compaction ---------------------------------------------------------------
