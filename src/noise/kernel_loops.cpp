@@ -30,8 +30,9 @@ constexpr std::size_t kLanes = 16;
 static_assert(kLanes <= Neighbourhood::kPad, "padding must cover a block");
 
 // AVX2 and AVX-512 run passes 1 and 2 as one loop unless a test asks for the two passes
-// (useFusedCull; fusedLanes below), and the 2D culls and the sub-box pre-culls with AVX2
-// (on AVX-512 machines too) unless it asks for their scalar twins.
+// (useFusedCull; fusedLanes below), the 2D batch runs in pairs of points (16 or 8 lanes,
+// as fusedLanes), and the 2D point culls and the sub-box pre-culls with AVX2 (on AVX-512
+// machines too) unless it asks for their scalar twins.
 bool fusedCull = true;
 
 // ---- pass 2: compaction ---------------------------------------------------------------
@@ -561,37 +562,102 @@ void plane2PhasorDispatch(float piA2, float invRadius2, bool window, std::size_t
 }
 
 #if GT_X86
+// plane2CullAvx2 on 16 lanes (the same operations in the same order: the same bits), the
+// accepted lanes compressed in a register and stored whole (the scratch has 16 floats of
+// room past m). Masked loads: the neighbourhood is padded by 8 floats only.
+__attribute__((target("avx512f,popcnt")))
+std::size_t plane2CullAvx512(std::size_t n, float lx, float ly, float radius2, const float* x, const float* y,
+                             const float* fx, const float* fy, const float* am, float* d2o, float* pho, float* ampo) {
+  const __m512 vlx = _mm512_set1_ps(lx), vly = _mm512_set1_ps(ly), vr2 = _mm512_set1_ps(radius2);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+    const __m512 dx = _mm512_sub_ps(vlx, _mm512_maskz_loadu_ps(live, x + i));
+    const __m512 dy = _mm512_sub_ps(vly, _mm512_maskz_loadu_ps(live, y + i));
+    const __m512 d2 = _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy));
+    const __m512 ph = _mm512_add_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(live, fx + i), dx),
+                                    _mm512_mul_ps(_mm512_maskz_loadu_ps(live, fy + i), dy));
+    const __mmask16 mask = _mm512_mask_cmp_ps_mask(live, d2, vr2, _CMP_LT_OQ);
+    _mm512_storeu_ps(d2o + m, _mm512_maskz_compress_ps(mask, d2));
+    _mm512_storeu_ps(pho + m, _mm512_maskz_compress_ps(mask, ph));
+    _mm512_storeu_ps(ampo + m, _mm512_maskz_compress_ps(mask, _mm512_maskz_loadu_ps(live, am + i)));
+    m += unsigned(__builtin_popcount(unsigned(mask)));
+  }
+  return m;
+}
+
+// Sum8{}.addAll(v, n).total(), the eight partial sums in one register (GCC vector type,
+// the caller's ISA) rather than in memory: the 2D pair runs' sums were a chain of
+// store-forwarded scalar adds (2D batch, AVX-512 host: 75 -> 53 ns with the pair run).
+// The last block adds +0 in its lanes past n: a partial sum is never -0 (it starts at +0,
+// and x + y is -0 only if both are), so x + 0 is x, bit for bit. v needs 8 readable
+// floats past n (the term loops' padding; never summed).
+GT_INLINE float sum8Register(const float* v, std::size_t n) {
+  using V8 = float __attribute__((vector_size(32)));
+  using I8 = int32_t __attribute__((vector_size(32)));
+  V8 acc{}, x;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::memcpy(&x, v + i, sizeof x);
+    acc += x;
+  }
+  if (i < n) {
+    std::memcpy(&x, v + i, sizeof x);
+    const I8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    acc += lane < int32_t(n - i) ? x : V8{};
+  }
+  return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+}
+
+using Plane2CullFn = std::size_t (*)(std::size_t, float, float, float, const float*, const float*, const float*,
+                                     const float*, const float*, float*, float*, float*);
+
 // The 2D batch path's values (or phasors) for a run of points sharing one neighbourhood,
-// two points at a time: each point's cull (plane2CullAvx2), the second point's accepted
-// kernels right after the first's, one term pass over both (16-lane blocks: a pair
-// computes ~8 lanes of padding where two points alone compute ~16), then each point's
-// Sum8 over its own terms. A term's bits do not depend on its lane, and Sum8 numbers a
-// point's terms from its first, so every sum is the one point by point gives. No calls
-// per point. (Scalar twin: plane2Cull, the term loop and Sum8 per point.)
-template <bool kPhasor, bool kWindow>
-__attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, std::size_t k, const float* lx,
-                                                         const float* ly, float* sums, float* imag) {
+// two points at a time: each point's cull (kCull), the second point's accepted kernels
+// right after the first's, one term pass over both (16-lane blocks: a pair computes ~8
+// lanes of padding where two points alone compute ~16), then each point's Sum8 over its
+// own terms (sum8Register). A term's bits do not depend on its lane, and Sum8 numbers a
+// point's terms from its first, so every sum is the one point by point gives. No calls per point but
+// the culls. Inlined into one function per ISA below, whose target the term loop takes.
+// (Scalar twin: plane2Cull, the term loop and Sum8 per point.)
+template <bool kPhasor, bool kWindow, Plane2CullFn kCull>
+GT_INLINE void plane2RunPairs(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums,
+                              float* imag) {
   float *d2 = r.d2, *ph = r.phase, *am = r.amp, *term = r.term, *im = r.term2;
   for (std::size_t q = 0; q < k; q += 2) {
-    const std::size_t mA = plane2CullAvx2(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2, ph, am);
+    const std::size_t mA = kCull(r.n, lx[q], ly[q], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2, ph, am);
     const bool pair = q + 1 < k;
-    const std::size_t mB = pair ? plane2CullAvx2(r.n, lx[q + 1], ly[q + 1], r.radius2, r.x, r.y, r.fx, r.fy, r.am,
-                                                 d2 + mA, ph + mA, am + mA)
-                                : 0;
+    const std::size_t mB =
+        pair ? kCull(r.n, lx[q + 1], ly[q + 1], r.radius2, r.x, r.y, r.fx, r.fy, r.am, d2 + mA, ph + mA, am + mA)
+             : 0;
     if constexpr (kPhasor) plane2PhasorLoop<kWindow>(r.piA2, r.invRadius2, mA + mB, d2, ph, am, term, im);
     else plane2TermsLoop<kWindow>(r.piA2, r.invRadius2, mA + mB, d2, ph, am, term);
     for (unsigned s = 0; s < (pair ? 2u : 1u); ++s) {
       const std::size_t at = s ? mA : 0, m = s ? mB : mA;
-      Sum8 re;
-      re.addAll(term + at, m);
-      sums[q + s] = re.total();
-      if constexpr (kPhasor) {
-        Sum8 i;
-        i.addAll(im + at, m);
-        imag[q + s] = i.total();
-      }
+      sums[q + s] = sum8Register(term + at, m);
+      if constexpr (kPhasor) imag[q + s] = sum8Register(im + at, m);
     }
   }
+}
+
+// On AVX2 machines, or AVX-512 ones a test has asked for 8 lanes (useFusedCullLanes).
+template <bool kPhasor, bool kWindow>
+__attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, std::size_t k, const float* lx,
+                                                         const float* ly, float* sums, float* imag) {
+  plane2RunPairs<kPhasor, kWindow, plane2CullAvx2>(r, k, lx, ly, sums, imag);
+}
+// On AVX-512 machines: the 16-lane culls and 16-lane terms. (The AVX2 function measured
+// slower here than the point-by-point path's 16-lane terms: 80-82 -> 86-87 ns.)
+template <bool kPhasor, bool kWindow>
+__attribute__((target("arch=x86-64-v4"))) void plane2RunAvx512(const Plane2Run& r, std::size_t k,
+                                                              const float* lx, const float* ly, float* sums,
+                                                              float* imag) {
+  plane2RunPairs<kPhasor, kWindow, plane2CullAvx512>(r, k, lx, ly, sums, imag);
+}
+template <bool kPhasor, bool kWindow>
+void plane2RunFused(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums, float* imag) {
+  if (fusedLanes == 16) plane2RunAvx512<kPhasor, kWindow>(r, k, lx, ly, sums, imag);
+  else plane2RunAvx2<kPhasor, kWindow>(r, k, lx, ly, sums, imag);
 }
 #endif
 
@@ -873,11 +939,11 @@ std::size_t plane2CullWithOffsets(std::size_t n, float lx, float ly, float radiu
 
 void plane2RunValues(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums, float* imag) {
 #if GT_X86
-  if (kIsa == Isa::kAvx2 && fusedCull) {
-    if (imag && r.window) plane2RunAvx2<true, true>(r, k, lx, ly, sums, imag);
-    else if (imag) plane2RunAvx2<true, false>(r, k, lx, ly, sums, imag);
-    else if (r.window) plane2RunAvx2<false, true>(r, k, lx, ly, sums, imag);
-    else plane2RunAvx2<false, false>(r, k, lx, ly, sums, imag);
+  if (fusedLanes != 0) {
+    if (imag && r.window) plane2RunFused<true, true>(r, k, lx, ly, sums, imag);
+    else if (imag) plane2RunFused<true, false>(r, k, lx, ly, sums, imag);
+    else if (r.window) plane2RunFused<false, true>(r, k, lx, ly, sums, imag);
+    else plane2RunFused<false, false>(r, k, lx, ly, sums, imag);
     return;
   }
 #endif

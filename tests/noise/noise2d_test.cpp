@@ -106,16 +106,19 @@ TEST(GaborNoise2D, SamePointSameValueAndBatchEqualsSingle) {
 // The batch path keeps, per row of points, only the impulses within r of the strip of the
 // cell the row lies in (a quarter of the cell's height). Rows on and next to the strips'
 // edges, and rows crossing them point by point, must still see every impulse the single-
-// point path sums: the same bits, value, gradient and phasor; with the AVX2 loops and with
-// their scalar twins (what SSE2 machines run).
+// point path sums: the same bits, value, gradient and phasor; with the 16-lane (AVX-512)
+// and 8-lane (AVX2) pair runs where the machine has them, and with the scalar twins (what
+// SSE2 machines run).
 TEST(GaborNoise2D, BatchEqualsSingleOnStripEdges) {
   struct Restore {
     ~Restore() { detail::useFusedCull(true); }
   } restore;
-  for (int run = 0; run < 4; ++run) {
-    const bool vector = run < 2;
+  for (int run = 0; run < 6; ++run) {
+    const int lanes = run < 2 ? 16 : run < 4 ? 8 : 0;
     const EvalMode mode = run % 2 ? EvalMode::Fast : EvalMode::Classic;
-    detail::useFusedCull(vector);
+    detail::useFusedCull(lanes != 0);
+    if (lanes != 0 && detail::useFusedCullLanes(lanes) != lanes) continue;  // the machine lacks the ISA
+    const char* vector = lanes == 16 ? "16 lanes" : lanes == 8 ? "8 lanes" : "scalar";
     NoiseParams p = defaults(BandType::Isotropic);
     p.mode = mode;
     p.window = mode == EvalMode::Fast;
@@ -144,7 +147,7 @@ TEST(GaborNoise2D, BatchEqualsSingleOnStripEdges) {
     noise.evaluatePhasor(xs.data(), ys.data(), phasor.data(), n);
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_EQ(value[i], noise.evaluate(xs[i], ys[i])) << i << " at " << xs[i] << ", " << ys[i] << ", "
-                                                        << (vector ? "vector" : "scalar");
+                                                        << vector;
       const ValueGrad2 g = noise.evaluateGrad(xs[i], ys[i]);
       ASSERT_EQ(grad[i].value, g.value) << i;
       ASSERT_EQ(grad[i].dx, g.dx) << i;
