@@ -647,11 +647,12 @@ __attribute__((target("avx2,popcnt"))) void plane2RunAvx2(const Plane2Run& r, st
   plane2RunPairs<kPhasor, kWindow, plane2CullAvx2>(r, k, lx, ly, sums, imag);
 }
 // On AVX-512 machines: the 16-lane culls and 16-lane terms. (The AVX2 function measured
-// slower here than the point-by-point path's 16-lane terms: 80-82 -> 86-87 ns.)
+// slower here than the point-by-point path's 16-lane terms: 80-82 -> 86-87 ns.) The ISA
+// kIsa checks, plus FMA (as the x86-64-v4 clones): with avx512f alone GCC left the term
+// loop half scalar (93-95 ns).
 template <bool kPhasor, bool kWindow>
-__attribute__((target("arch=x86-64-v4"))) void plane2RunAvx512(const Plane2Run& r, std::size_t k,
-                                                              const float* lx, const float* ly, float* sums,
-                                                              float* imag) {
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,fma,popcnt"))) void plane2RunAvx512(
+    const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums, float* imag) {
   plane2RunPairs<kPhasor, kWindow, plane2CullAvx512>(r, k, lx, ly, sums, imag);
 }
 template <bool kPhasor, bool kWindow>
