@@ -49,12 +49,17 @@ std::size_t compactScalar(std::size_t n, const int32_t* keep, unsigned arrays, c
 }
 
 #if GT_X86
+// The lanes of the 16-lane block at i that lie below n.
+__attribute__((target("avx512f"))) GT_INLINE __mmask16 liveMask16(std::size_t i, std::size_t n) {
+  return n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+}
+
 __attribute__((target("avx512f")))
 std::size_t compactAvx512(std::size_t n, const int32_t* keep, unsigned arrays, const float* const* src,
                           float* const* dst) {
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+    const __mmask16 live = liveMask16(i, n);
     const __m512i k = _mm512_maskz_loadu_epi32(live, keep + i);
     const __mmask16 mask = _mm512_mask_cmpneq_epi32_mask(live, k, _mm512_setzero_si512());
     // Compress in a register, then a plain store: vcompressps to memory is microcoded
@@ -336,10 +341,6 @@ GT_AVX2 std::size_t solidCullCompactAvx2(const SolidFrame& F, const Neighbourhoo
 // the separate cull and compact passes were 13 % of the process (AVX-512 host).
 #define GT_AVX512 __attribute__((target("avx512f,popcnt")))
 
-GT_AVX512 GT_INLINE __mmask16 liveMask16(std::size_t i, std::size_t n) {
-  return n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
-}
-
 template <unsigned kCopied>
 GT_AVX512 GT_INLINE std::size_t packBlockAvx512(std::size_t i, std::size_t m, __mmask16 mask, const __m512 (&out)[4],
                                                 const float* const (&copied)[kCopied],
@@ -571,7 +572,7 @@ std::size_t plane2CullAvx512(std::size_t n, float lx, float ly, float radius2, c
   const __m512 vlx = _mm512_set1_ps(lx), vly = _mm512_set1_ps(ly), vr2 = _mm512_set1_ps(radius2);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 live = n - i >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - i)) - 1u);
+    const __mmask16 live = liveMask16(i, n);
     const __m512 dx = _mm512_sub_ps(vlx, _mm512_maskz_loadu_ps(live, x + i));
     const __m512 dy = _mm512_sub_ps(vly, _mm512_maskz_loadu_ps(live, y + i));
     const __m512 d2 = _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy));
@@ -617,8 +618,9 @@ using Plane2CullFn = std::size_t (*)(std::size_t, float, float, float, const flo
 // right after the first's, one term pass over both (16-lane blocks: a pair computes ~8
 // lanes of padding where two points alone compute ~16), then each point's Sum8 over its
 // own terms (sum8Register). A term's bits do not depend on its lane, and Sum8 numbers a
-// point's terms from its first, so every sum is the one point by point gives. No calls per point but
-// the culls. Inlined into one function per ISA below, whose target the term loop takes.
+// point's terms from its first, so every sum is the one point by point gives. No calls
+// per point but the culls. Inlined into one function per ISA below, whose target the term
+// loop takes.
 // (Scalar twin: plane2Cull, the term loop and Sum8 per point.)
 template <bool kPhasor, bool kWindow, Plane2CullFn kCull>
 GT_INLINE void plane2RunPairs(const Plane2Run& r, std::size_t k, const float* lx, const float* ly, float* sums,
