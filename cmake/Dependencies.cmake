@@ -4,7 +4,9 @@
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenImageIO REQUIRED)
+find_package(OpenImageIO REQUIRED)     # only in the module gabortrace_oiio.so (imageio/oiio_module.h)
+find_package(OpenEXR 3 REQUIRED)       # target OpenEXR::OpenEXR: render outputs, without OpenImageIO
+find_package(PNG REQUIRED)             # target PNG::PNG (libpng): PNG previews, without OpenImageIO
 find_package(TBB REQUIRED)
 find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
 find_package(OpenMesh REQUIRED)         # target `OpenMeshCore` (no namespace)

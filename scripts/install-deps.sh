@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev
-  libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
+  libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libpng-dev
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libdraco-dev  # glTF KHR_draco_mesh_compression
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev

@@ -1,4 +1,5 @@
-// Float images and their files, through OpenImageIO. Writes are atomic: the image goes
+// Float images and their files: EXR and PNG written through OpenEXR and libpng, other
+// formats and every read through OpenImageIO's module (oiio_module.h). Writes are atomic: the image goes
 // to a temporary file beside the target and is renamed over it only when complete, so a
 // failure never leaves a half-written output.
 #pragma once

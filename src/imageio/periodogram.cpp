@@ -1,12 +1,10 @@
 #include "imageio/periodogram.h"
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "imageio/imagebuf_convert.h"
+#include "imageio/oiio_module.h"
 
 namespace gt::io {
 
@@ -15,16 +13,10 @@ Image periodogram(const Image& mono, double spacing) {
     throw std::invalid_argument("periodogram: empty image");
   if (!(spacing > 0.0) || !std::isfinite(spacing))
     throw std::invalid_argument("periodogram: spacing must be positive and finite");
-  const OIIO::ImageBuf src = toImageBuf(mono);
   // OIIO's fft transforms channel 0 and returns the unitary DFT (scaled by 1/sqrt(W H)),
   // so |U|^2 = |DFT|^2 / (W H) and S_hat = spacing^2 |U|^2.
-  OIIO::ImageBuf spectrum = OIIO::ImageBufAlgo::fft(src);
-  if (spectrum.has_error()) throw std::runtime_error("periodogram: OIIO fft failed: " + spectrum.geterror());
-  OIIO::ImageBuf centred =
-      OIIO::ImageBufAlgo::circular_shift(spectrum, mono.width / 2, mono.height / 2);
-  if (centred.has_error())
-    throw std::runtime_error("periodogram: OIIO circular_shift failed: " + centred.geterror());
-  const Image complex = fromImageBuf(centred);
+  const OiioImageio& oiio = oiioImageio("for a periodogram (its FFT)");
+  const Image complex = oiio.circularShift(oiio.fft(mono), mono.width / 2, mono.height / 2);
   Image psd(mono.width, mono.height, {"Y"});
   const double scale = spacing * spacing;
   for (std::size_t i = 0; i < psd.pixels.size(); ++i) {

@@ -1,12 +1,10 @@
 #include "imageio/spectral_synthesis.h"
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "imageio/imagebuf_convert.h"
+#include "imageio/oiio_module.h"
 
 namespace gt::io {
 
@@ -77,18 +75,15 @@ Image SpectralSynthesis::realise(uint64_t seed) const {
     if (i + 1 < white.pixels.size()) white.pixels[i + 1] = float(r * std::sin(t));
   }
   // OIIO's fft and ifft are unitary, so a unit white noise has E|W_k|^2 = 1 at every k.
-  OIIO::ImageBuf spectrum = OIIO::ImageBufAlgo::fft(toImageBuf(white));
-  if (spectrum.has_error()) throw std::runtime_error("spectral synthesis: OIIO fft failed: " + spectrum.geterror());
-  Image complex = fromImageBuf(spectrum);  // channels re, im; DC at (0, 0)
+  const OiioImageio& oiio = oiioImageio("for spectral synthesis (its FFT)");
+  Image complex = oiio.fft(white);  // channels re, im; DC at (0, 0)
   for (std::size_t i = 0; i < filter_.size(); ++i) {
     complex.pixels[2 * i] *= filter_[i];
     complex.pixels[2 * i + 1] *= filter_[i];
   }
   // The filtered spectrum is Hermitian (even filter), so the inverse is real; ifft keeps
   // the real part and drops the rounding-level imaginary part.
-  OIIO::ImageBuf real = OIIO::ImageBufAlgo::ifft(toImageBuf(complex));
-  if (real.has_error()) throw std::runtime_error("spectral synthesis: OIIO ifft failed: " + real.geterror());
-  Image out = fromImageBuf(real);
+  Image out = oiio.ifft(complex);
   out.channelNames = {"Y"};
   return out;
 }

@@ -24,4 +24,3 @@ add_library(gt_render STATIC
 set_source_files_properties(part_metadata.cpp PROPERTIES COMPILE_DEFINITIONS GABORTRACE_VERSION="${PROJECT_VERSION}")
 target_include_directories(gt_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_render PUBLIC embree TBB::tbb Imath::Imath gt_scene gt_geometry gt_imageio gt_texture)
-target_link_libraries(gt_render PRIVATE OpenImageIO::OpenImageIO)  # filtered_textures.cpp: TextureSystem

@@ -15,5 +15,6 @@ add_library(gt_scene STATIC
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gt_scene
   PUBLIC gt_geometry gt_texture Imath::Imath
+  PRIVATE gt_imageio  # image decoding through the OpenImageIO module
   PRIVATE gt_config
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO draco::draco)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF draco::draco)

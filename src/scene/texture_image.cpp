@@ -1,8 +1,5 @@
 #include "scene/texture_image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,7 +7,9 @@
 #include <limits>
 
 #include "geometry/srgb.h"
+#include "imageio/oiio_module.h"
 #include "scene/scene_error.h"
+#include "scene/texture_decode_module.h"
 
 namespace gt::scene {
 
@@ -69,15 +68,13 @@ void checkPngChunks(const std::string& name, Read&& read) {
   }
 }
 
-// PNG and glTF alpha is straight (unassociated); OIIO premultiplies colour by it
-// unless asked not to, which would darken every translucent texel's colour.
-const OIIO::ImageSpec& straightAlpha() {
-  static const OIIO::ImageSpec config = [] {
-    OIIO::ImageSpec c;
-    c.attribute("oiio:UnassociatedAlpha", 1);
-    return c;
-  }();
-  return config;
+// OpenImageIO's decoders, in its module; a missing module is the scene's error.
+const OiioTextureDecode& decoders(const std::string& name) {
+  try {
+    return io::oiioModuleTable<OiioTextureDecode>("gabortrace_oiio_scene", "to read the image '" + name + "'");
+  } catch (const io::IoError& e) {
+    throw SceneError(name + ": " + e.what());
+  }
 }
 
 }  // namespace
@@ -93,24 +90,11 @@ Texture loadTextureFile(const std::string& path) {
         return bool(file.read(reinterpret_cast<char*>(out), std::streamsize(n)));
       });
   }
-  auto in = OIIO::ImageInput::open(path, &straightAlpha());
-  if (!in) {
-    std::string err = OIIO::geterror();
-    throw SceneError(path + ": cannot read image" + (err.empty() ? "" : " (" + err + ")"));
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  const int channels = std::min(spec.nchannels, 4);
-  checkSize(path, spec.width, spec.height, channels);
-  std::vector<float> data(size_t(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data())) {
-    std::string err = in->geterror();
-    throw SceneError(path + ": cannot read image pixels" + (err.empty() ? "" : " (" + err + ")"));
-  }
-  in->close();
-  const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
-  const std::string space = spec.get_string_attribute("oiio:ColorSpace");
-  const bool srgb = integer && space != "Linear" && space != "linear";
-  return toRgb(path, spec.width, spec.height, channels, data.data(), srgb);
+  DecodeHeader spec;
+  const std::vector<float> data = decoders(path).readFile(
+      path, [&](const DecodeHeader& h) { checkSize(path, h.width, h.height, h.channels); }, &spec);
+  const bool srgb = spec.bits != 32 && spec.colorSpace != "Linear" && spec.colorSpace != "linear";
+  return toRgb(path, spec.width, spec.height, spec.channels, data.data(), srgb);
 }
 
 Texture textureFromPixels(const std::string& name, int width, int height, int channels, int bits,
@@ -147,43 +131,28 @@ DecodedImage decodeImageBytes(const std::string& name, const unsigned char* byte
     std::memcpy(out, bytes + at, n);
     return true;
   });
-  OIIO::Filesystem::IOMemReader reader(bytes, size);
-  // With a configuration, OIIO takes the proxy from it ("oiio:ioproxy"), not from the
-  // separate argument.
-  OIIO::ImageSpec config = straightAlpha();
-  OIIO::Filesystem::IOProxy* proxy = &reader;
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  auto in = OIIO::ImageInput::open(ext, &config, &reader);
-  if (!in) {
-    std::string err = OIIO::geterror();
-    throw SceneError(name + ": cannot decode image" + (err.empty() ? "" : " (" + err + ")"));
-  }
-  const OIIO::ImageSpec& spec = in->spec();
   DecodedImage out;
-  out.channels = std::min(spec.nchannels, 4);
-  checkSize(name, spec.width, spec.height, out.channels);
-  const long long texels = (long long)spec.width * spec.height;
-  if (texels > maxTexels)
-    throw SceneError(name + ": image of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                     " texels exceeds what is left of the texture budget (" + std::to_string(maxTexels) +
-                     " texels)");
+  DecodeHeader spec;
+  out.data = decoders(name).decodeMemory(name, ext, bytes, size, [&](const DecodeHeader& h) {
+    checkSize(name, h.width, h.height, h.channels);
+    const long long texels = (long long)h.width * h.height;
+    if (texels > maxTexels)
+      throw SceneError(name + ": image of " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+                       " texels exceeds what is left of the texture budget (" + std::to_string(maxTexels) +
+                       " texels)");
+    // Against the encoded size: deflate expands at most 1032:1 and a flat JPEG about
+    // 300:1, so a header promising more than 2048 bytes per encoded byte is a lie (a
+    // 100-byte file claiming 16384x16384 RGBA16 would otherwise take 2 GiB first).
+    const double decodedBytes = double(texels) * h.channels * (h.bits / 8);
+    if (decodedBytes > 2048.0 * double(size) + 65536.0)
+      throw SceneError(name + ": its header claims " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+                       " texels (" + std::to_string((long long)(decodedBytes / 1048576)) + " MiB decoded) from " +
+                       std::to_string(size) + " encoded bytes, more than any PNG or JPEG can hold (corrupt header?)");
+  }, &spec);
   out.width = spec.width;
   out.height = spec.height;
-  out.bits = spec.format.basetype == OIIO::TypeDesc::UINT8 ? 8 : 16;
-  // Against the encoded size: deflate expands at most 1032:1 and a flat JPEG about
-  // 300:1, so a header promising more than 2048 bytes per encoded byte is a lie (a
-  // 100-byte file claiming 16384x16384 RGBA16 would otherwise take 2 GiB first).
-  const double decodedBytes = double(texels) * out.channels * (out.bits / 8);
-  if (decodedBytes > 2048.0 * double(size) + 65536.0)
-    throw SceneError(name + ": its header claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                     " texels (" + std::to_string((long long)(decodedBytes / 1048576)) + " MiB decoded) from " +
-                     std::to_string(size) + " encoded bytes, more than any PNG or JPEG can hold (corrupt header?)");
-  out.data.resize(size_t(texels) * out.channels * (out.bits / 8));
-  const OIIO::TypeDesc type = out.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
-  if (!in->read_image(0, 0, 0, out.channels, type, out.data.data())) {
-    std::string err = in->geterror();
-    throw SceneError(name + ": cannot decode image pixels" + (err.empty() ? "" : " (" + err + ")"));
-  }
+  out.channels = spec.channels;
+  out.bits = spec.bits;
   return out;
 }
 

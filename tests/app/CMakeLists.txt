@@ -10,6 +10,7 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
   interrupt_test.cpp
   point_files_render_test.cpp
   skinned_gltf_render_test.cpp
+  oiio_module_test.cpp
 )
 target_link_libraries(gt_app_tests PRIVATE gt_imageio gt_config gt_noise TinyGLTF::TinyGLTF)
 target_link_libraries(gt_app_tests PRIVATE nlohmann_json::nlohmann_json)
@@ -38,3 +39,8 @@ gt_add_test_suite(gt_mtl_render_tests NEEDS_APP
   mtl_render_test.cpp
 )
 target_link_libraries(gt_mtl_render_tests PRIVATE gt_imageio)
+
+# The executable must not load OpenImageIO at start-up (imageio/oiio_module.h): only its
+# small utility library, for SHA-1.
+add_test(NAME app.no_openimageio_at_startup
+  COMMAND sh -c "! ldd '$<TARGET_FILE:gabortrace>' | grep -E 'libOpenImageIO\\.so'")

@@ -1,5 +1,6 @@
 gt_add_test_suite(gt_imageio_tests
   image_test.cpp
+  image_files_test.cpp
   periodogram_test.cpp
   compare_test.cpp
   assemble_test.cpp

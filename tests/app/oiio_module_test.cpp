@@ -1,0 +1,39 @@
+// OpenImageIO is a module loaded on first use (imageio/oiio_module.h): a render of
+// procedural textures must not need it, and what does need it must say so clearly when it
+// cannot be loaded.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "run_gabortrace.h"
+
+namespace {
+
+// Points the module search at a file that does not exist, for one test.
+struct MissingModule {
+  MissingModule() { setenv("GABORTRACE_OIIO_MODULE", "/nonexistent/gabortrace_oiio.so", 1); }
+  ~MissingModule() { unsetenv("GABORTRACE_OIIO_MODULE"); }
+};
+
+}  // namespace
+
+TEST(OiioModule, RenderWritesExrAndPngWithoutIt) {
+  gt::test::ScratchDir dir;
+  MissingModule missing;
+  const auto r = gt::test::runGabortrace(dir, "render --res 32x24 --spp 1 --quiet -o '" + dir.file("r.exr") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"r.exr", "r.png"}));
+}
+
+TEST(OiioModule, WhatNeedsItSaysWhereItLookedAndFails) {
+  gt::test::ScratchDir dir;
+  MissingModule missing;
+  // The spectrum's FFT is OpenImageIO's.
+  const auto r = gt::test::runGabortrace(dir, "noise --size 32 --spectrum --quiet -o '" + dir.file("n.exr") + "'");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("gabortrace_oiio.so"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/gabortrace_oiio.so: no such file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("GABORTRACE_OIIO_MODULE"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("std::"), std::string::npos) << r.err;
+  for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp"), std::string::npos) << e;
+}
