@@ -43,5 +43,6 @@ set_source_files_properties(design_command.cpp PROPERTIES
   COMPILE_DEFINITIONS "GABORTRACE_DESIGN_WEB_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/design_web\"")
 
 add_executable(gabortrace main.cpp)
+set_source_files_properties(main.cpp PROPERTIES COMPILE_DEFINITIONS GABORTRACE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gabortrace PRIVATE gt_app)
 add_dependencies(gabortrace gt_design_web)

@@ -6,9 +6,14 @@
 
 #include "app/commands.h"
 
+#ifndef GABORTRACE_VERSION
+#error "GABORTRACE_VERSION is set by src/app/CMakeLists.txt"
+#endif
+
 int main(int argc, char** argv) {
   CLI::App app{"gabortrace - an offline path tracer for procedural Gabor noise"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "gabortrace " GABORTRACE_VERSION);
   gt::app::addNoiseCommand(app);
   gt::app::addRenderCommand(app);
   gt::app::addStudyCommand(app);

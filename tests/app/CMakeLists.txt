@@ -14,6 +14,7 @@ gt_add_test_suite(gt_app_tests NEEDS_APP
 )
 target_link_libraries(gt_app_tests PRIVATE gt_imageio gt_config gt_noise TinyGLTF::TinyGLTF)
 target_link_libraries(gt_app_tests PRIVATE nlohmann_json::nlohmann_json)
+set_source_files_properties(oiio_module_test.cpp PROPERTIES COMPILE_DEFINITIONS GABORTRACE_TEST_VERSION="${PROJECT_VERSION}")
 
 # The design tool's request handling and HTTP server, in process (no browser).
 gt_add_test_suite(gt_design_tests

@@ -37,3 +37,12 @@ TEST(OiioModule, WhatNeedsItSaysWhereItLookedAndFails) {
   EXPECT_EQ(r.err.find("std::"), std::string::npos) << r.err;
   for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp"), std::string::npos) << e;
 }
+
+// The quickest start: nothing but the version (and no OpenImageIO to load for it).
+TEST(OiioModule, VersionPrintsWithoutIt) {
+  gt::test::ScratchDir dir;
+  MissingModule missing;
+  const auto r = gt::test::runGabortrace(dir, "--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "gabortrace " GABORTRACE_TEST_VERSION "\n");
+}
