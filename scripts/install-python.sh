@@ -13,4 +13,6 @@ fi
 site="$(/usr/bin/python3 -m site --user-site)"
 mkdir -p "$site"
 cp "${modules[0]}" "$site/"
+# Its OpenImageIO module (image reads, FFTs, ...), found beside it (src/imageio/oiio_module.h).
+cp build/src/app/gabortrace_oiio.so "$site/"
 /usr/bin/python3 -c "import gabortrace; print('installed', gabortrace.__file__)"
