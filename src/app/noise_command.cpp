@@ -387,6 +387,10 @@ void runNoise(const NoiseOptions& o) {
 
   std::vector<std::string> written;
   try {
+    // The spectrum before any file: if it cannot be had (no OpenImageIO module for its
+    // FFT), the command fails having written nothing.
+    io::Image psd;
+    if (o.spectrum) psd = io::periodogram(image, o.scale);
     if (!exrPath.empty()) {
       io::writeImage(exrPath, image);
       written.push_back(exrPath);
@@ -394,7 +398,6 @@ void runNoise(const NoiseOptions& o) {
     io::writeImage(pngPath, displayImage(image, sigma, gaborNoise ? params.output : gabor::NoiseOutput::Value));
     written.push_back(pngPath);
     if (o.spectrum) {
-      const io::Image psd = io::periodogram(image, o.scale);
       io::writeImage(stem + "_spectrum.exr", psd);
       io::writeImage(stem + "_spectrum.png", spectrumDisplay(psd));
       // Perlin and wavelet noise have no closed-form spectrum here: their analytic

@@ -35,7 +35,7 @@ TEST(OiioModule, WhatNeedsItSaysWhereItLookedAndFails) {
   EXPECT_NE(r.err.find("/nonexistent/gabortrace_oiio.so: no such file"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("GABORTRACE_OIIO_MODULE"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("std::"), std::string::npos) << r.err;
-  for (const std::string& e : dir.entries()) EXPECT_EQ(e.find(".tmp"), std::string::npos) << e;
+  EXPECT_TRUE(dir.entries().empty());  // not even the noise image: the command failed
 }
 
 // The quickest start: nothing but the version (and no OpenImageIO to load for it).
