@@ -1,10 +1,8 @@
 #include "imageio/image.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdint>
+#include <cctype>
 #include <filesystem>
-#include <memory>
 
 #include "imageio/atomic_file.h"
 #include "imageio/exr_file.h"

@@ -4,7 +4,6 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <mutex>
 
 namespace gt::io {
 namespace {
@@ -32,10 +31,11 @@ void tryOpen(Loaded& l, const std::filesystem::path& path) {
     return;
   }
   using Abi = int (*)();
-  auto abi = reinterpret_cast<Abi>(dlsym(h, "gabortrace_oiio_abi"));
-  if (!abi || abi() != kOiioModuleAbi) {
+  const auto abi = reinterpret_cast<Abi>(dlsym(h, "gabortrace_oiio_abi"));
+  const int version = abi ? abi() : -1;
+  if (version != kOiioModuleAbi) {
     l.tried += "\n  " + path.string() + ": from another gabortrace build (module interface " +
-               (abi ? std::to_string(abi()) : std::string("unknown")) + ", this one is " +
+               (abi ? std::to_string(version) : std::string("unknown")) + ", this one is " +
                std::to_string(kOiioModuleAbi) + ")";
     return;
   }

@@ -4,14 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "run_gabortrace.h"
 
 namespace {
 
-// Points the module search at a file that does not exist, for one test.
+// Points the module search at `path` (by default a file that does not exist), for one test.
 struct MissingModule {
-  MissingModule() { setenv("GABORTRACE_OIIO_MODULE", "/nonexistent/gabortrace_oiio.so", 1); }
+  explicit MissingModule(const char* path = "/nonexistent/gabortrace_oiio.so") {
+    setenv("GABORTRACE_OIIO_MODULE", path, 1);
+  }
   ~MissingModule() { unsetenv("GABORTRACE_OIIO_MODULE"); }
 };
 
@@ -36,6 +39,21 @@ TEST(OiioModule, WhatNeedsItSaysWhereItLookedAndFails) {
   EXPECT_NE(r.err.find("GABORTRACE_OIIO_MODULE"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("std::"), std::string::npos) << r.err;
   EXPECT_TRUE(dir.entries().empty());  // not even the noise image: the command failed
+}
+
+// A shared object that is not gabortrace's module (no interface number) is refused by
+// name, not called into.
+TEST(OiioModule, ASharedObjectOfAnotherKindIsRefused) {
+  const char* other = "/lib/x86_64-linux-gnu/libz.so.1";  // zlib: loadable, no entry points of ours
+  if (!std::filesystem::exists(other)) GTEST_SKIP() << other << " is not on this machine";
+  gt::test::ScratchDir dir;
+  MissingModule missing(other);
+  const auto r = gt::test::runGabortrace(dir, "noise --size 32 --spectrum --quiet -o '" + dir.file("n.exr") + "'");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find(std::string(other) + ": from another gabortrace build (module interface unknown"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 // The quickest start: nothing but the version (and no OpenImageIO to load for it).
