@@ -55,8 +55,10 @@ void writeImage(const std::string& path, const Image& image, bool half) {
   // disk, so an unknown extension is a clear error.
   const std::string ext = lowerExtension(path);
   const bool exr = ext == ".exr", png = ext == ".png";
+  const OiioImageio* oiio = nullptr;
   if (!exr && !png) {
-    const std::string why = oiioImageio("to write '" + path + "'").probeWrite(path);
+    oiio = &oiioImageio("to write '" + path + "'");
+    const std::string why = oiio->probeWrite(path);
     if (!why.empty())
       throw IoError("cannot write '" + path + "': no image format for extension '" + ext + "' (" + why + ")");
   }
@@ -66,7 +68,7 @@ void writeImage(const std::string& path, const Image& image, bool half) {
   writeAtomically(path, [&](const std::string& temp) {
     if (exr) writeExr(temp, path, image, half);
     else if (png) writePng(temp, path, image);
-    else oiioImageio("to write '" + path + "'").writeImage(temp, path, image, half);
+    else oiio->writeImage(temp, path, image, half);
   });
 }
 

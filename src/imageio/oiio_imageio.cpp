@@ -165,13 +165,7 @@ Image ifft(const Image& complex) {
   return fromImageBuf(real);
 }
 
-Image circularShift(const Image& image, int dx, int dy) {
-  OIIO::ImageBuf shifted = OIIO::ImageBufAlgo::circular_shift(toImageBuf(image), dx, dy);
-  if (shifted.has_error()) throw std::runtime_error("OIIO circular_shift failed: " + shifted.geterror());
-  return fromImageBuf(shifted);
-}
-
-const OiioImageio kTable{probeWrite, writeImage, readImage, readImageSize, compare, montage, fft, ifft, circularShift};
+const OiioImageio kTable{probeWrite, writeImage, readImage, readImageSize, compare, montage, fft, ifft};
 
 }  // namespace
 }  // namespace gt::io

@@ -18,7 +18,7 @@
 namespace gt::io {
 
 // Bumped whenever a table changes, so a module from another build is refused by name.
-inline constexpr int kOiioModuleAbi = 1;
+inline constexpr int kOiioModuleAbi = 2;
 
 // The module's entry point `name`, loading the module on the first call. Throws IoError
 // naming every path tried and `purpose` ("to read 'x.jpg'") if it cannot be loaded.
@@ -48,8 +48,6 @@ struct OiioImageio {
   // Unitary DFT of channel 0 (channels re, im; DC at (0, 0)); its inverse's real part.
   Image (*fft)(const Image& real);
   Image (*ifft)(const Image& complex);
-  // Pixel (x, y) moved to ((x + dx) mod W, (y + dy) mod H).
-  Image (*circularShift)(const Image& image, int dx, int dy);
 };
 inline const OiioImageio& oiioImageio(const std::string& purpose) {
   return oiioModuleTable<OiioImageio>("gabortrace_oiio_imageio", purpose);

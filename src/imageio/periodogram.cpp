@@ -15,14 +15,17 @@ Image periodogram(const Image& mono, double spacing) {
     throw std::invalid_argument("periodogram: spacing must be positive and finite");
   // OIIO's fft transforms channel 0 and returns the unitary DFT (scaled by 1/sqrt(W H)),
   // so |U|^2 = |DFT|^2 / (W H) and S_hat = spacing^2 |U|^2.
-  const OiioImageio& oiio = oiioImageio("for a periodogram (its FFT)");
-  const Image complex = oiio.circularShift(oiio.fft(mono), mono.width / 2, mono.height / 2);
-  Image psd(mono.width, mono.height, {"Y"});
+  const Image complex = oiioImageio("for a periodogram (its FFT)").fft(mono);  // DC at (0, 0)
+  const int W = mono.width, H = mono.height;
+  Image psd(W, H, {"Y"});
   const double scale = spacing * spacing;
-  for (std::size_t i = 0; i < psd.pixels.size(); ++i) {
-    const double re = complex.pixels[2 * i], im = complex.pixels[2 * i + 1];
-    psd.pixels[i] = float(scale * (re * re + im * im));
-  }
+  // Centred: DC at (W/2, H/2), so pixel (px, py) is frequency bin ((px - W/2) mod W, ...).
+  for (int py = 0; py < H; ++py)
+    for (int px = 0; px < W; ++px) {
+      const std::size_t k = std::size_t((py - H / 2 + H) % H) * std::size_t(W) + std::size_t((px - W / 2 + W) % W);
+      const double re = complex.pixels[2 * k], im = complex.pixels[2 * k + 1];
+      psd.at(px, py, 0) = float(scale * (re * re + im * im));
+    }
   return psd;
 }
 

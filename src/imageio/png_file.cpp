@@ -60,9 +60,6 @@ bool writeRows(FILE* f, const Image& image, const std::vector<uint8_t>& bytes, P
 }  // namespace
 
 void writePng(const std::string& temp, const std::string& path, const Image& image) {
-  if (image.channels > 4)
-    throw IoError("cannot write '" + path + "': " + std::to_string(image.channels) +
-                  " channels do not fit an 8-bit png file (at most 4)");
   std::vector<uint8_t> bytes = quantise8(image.pixels);
   int alpha = -1;  // the last channel named "A", as OpenImageIO took it
   for (int c = 0; c < image.channels; ++c)
