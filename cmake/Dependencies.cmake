@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenImageIO REQUIRED)     # only in the module gabortrace_oiio.so (imageio/oiio_module.h)
-find_package(OpenEXR 3 REQUIRED)       # target OpenEXR::OpenEXR: render outputs, without OpenImageIO
+find_package(OpenEXR 3 REQUIRED)       # target OpenEXR::OpenEXRCore: render outputs, without OpenImageIO
 find_package(PNG REQUIRED)             # target PNG::PNG (libpng): PNG previews, without OpenImageIO
 find_package(TBB REQUIRED)
 find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
@@ -38,3 +38,5 @@ endif()
 # library with a pkg-config file only (no CMake config).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
+# libdeflate: the EXR writer's ZIP chunks (imageio/exr_file.cpp), twice zlib's speed.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate>=1.14)

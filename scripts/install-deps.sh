@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev
   libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libpng-dev
+  libdeflate-dev  # the EXR writer's ZIP chunks (src/imageio/exr_file.cpp)
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libdraco-dev  # glTF KHR_draco_mesh_compression
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev

@@ -1,4 +1,5 @@
-# Image files and image analysis. EXR and PNG writes go through OpenEXR and libpng; the
+# Image files and image analysis. EXR and PNG writes go through OpenEXR's core library
+# (with libdeflate for its ZIP chunks) and libpng; the
 # rest of OpenImageIO is in the module gabortrace_oiio.so, loaded on first use
 # (oiio_module.h), so that a process not needing it does not pay for its ~250 libraries.
 add_library(gt_imageio STATIC
@@ -18,7 +19,7 @@ add_library(gt_imageio STATIC
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # content_hash.cpp: SHA-1 from OpenImageIO_Util, a small library of its own (10 shared
 # objects), not OpenImageIO.
-target_link_libraries(gt_imageio PUBLIC OpenEXR::OpenEXR PNG::PNG OpenImageIO::OpenImageIO_Util ${CMAKE_DL_LIBS})
+target_link_libraries(gt_imageio PUBLIC OpenEXR::OpenEXRCore Imath::Imath PkgConfig::LIBDEFLATE TBB::tbb PNG::PNG OpenImageIO::OpenImageIO_Util ${CMAKE_DL_LIBS})
 # The build tree's module, the last place oiio_module.cpp looks (tests, the Python module).
 target_compile_definitions(gt_imageio PRIVATE GT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:gabortrace_oiio>")
 add_dependencies(gt_imageio gabortrace_oiio)

@@ -47,6 +47,9 @@ bool writeRows(FILE* f, const Image& image, const std::vector<uint8_t>& bytes, P
   static const int kColourType[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                     PNG_COLOR_TYPE_RGB_ALPHA};
   png_init_io(png, f);
+  // zlib level 3, not its default 6: on rendered previews (320x240, adaptive row filters)
+  // 2.5x faster for files no larger (115.6 against 116.1 KB; docs/PERFORMANCE.md).
+  png_set_compression_level(png, 3);
   png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, kColourType[image.channels - 1],
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -59,6 +60,29 @@ TEST(ImageFiles, ExrMatchesOpenImageIOsWriter) {
   img.attributes = {{"gabortrace:scene", "a \"quoted\" name"}, {"gabortrace:spp", "16"}};
   expectSameAsOpenImageIO(img, "multi.exr");
   expectSameAsOpenImageIO(img, "half.exr", /*half=*/true);  // Imath's rounding both ways
+}
+
+TEST(ImageFiles, ExrZipChunksMatchOpenImageIOsWriter) {
+  // Random values do not compress, so the images above are stored chunk by chunk as
+  // packed. This one has chunks (16 scanlines each) of smooth gradients, which libdeflate
+  // compresses, one of random values, which it cannot, and a short last chunk; its
+  // channels are not in name order, in which they are packed.
+  const int w = 70, h = 53;
+  Image img(w, h, {"R", "G", "B", "A", "depth.Z"});
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < img.channels; ++c) {
+        const float smooth = c == 3 ? 1.0f : 0.01f * float(x) + 0.02f * float(y) + 0.1f * float(c);
+        img.pixels[(std::size_t(y) * w + x) * img.channels + c] = (y >= 16 && y < 32) ? u(rng) : smooth;
+      }
+  expectSameAsOpenImageIO(img, "zip.exr");
+  expectSameAsOpenImageIO(img, "zip_half.exr", /*half=*/true);
+  gt::test::ScratchDir dir;
+  gt::io::writeImage(dir.file("size.exr"), img);
+  // Three of four chunks compressed: well under the packed pixels' 70 x 53 x 5 x 4 bytes.
+  EXPECT_LT(std::filesystem::file_size(dir.file("size.exr")), std::uintmax_t(w) * h * 5 * 4 / 2);
 }
 
 TEST(ImageFiles, ExrPartKeepsItsWindowsAsOpenImageIODid) {
