@@ -1,9 +1,12 @@
 #include "noise/impulse_cache.h"
 
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <new>
+#include <type_traits>
 #include <unordered_map>
 
 namespace gabor::detail {
@@ -47,7 +50,12 @@ SharedLayer::~SharedLayer() {
   if (users_) users_->fetch_sub(1, std::memory_order_relaxed);
 }
 
-CellCache::CellCache() : table_(kSlots), arena_(kArenaFloats) {}
+CellCache::CellCache()
+    : table_(static_cast<Entry*>(std::calloc(kSlots, sizeof(Entry)))), arena_(new float[kArenaFloats]) {
+  static_assert(std::is_trivially_copyable_v<Entry> && std::is_trivially_destructible_v<Entry>,
+                "entries live in calloc'd memory");
+  if (!table_) throw std::bad_alloc();
+}
 
 CellImpulses CellCache::store(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n) {
   const std::size_t stride = strideOf(n), need = stride * kCellFields;
@@ -59,7 +67,7 @@ CellImpulses CellCache::store(Entry& e, uint64_t id, int32_t i, int32_t j, int32
     used_ = 0;
   }
   e = Entry{id, i, j, k, epoch_, uint32_t(used_), uint32_t(n)};
-  float* dst = arena_.data() + used_;
+  float* dst = arena_.get() + used_;
   const std::size_t from = chunkStride(n);
   for (unsigned f = 0; f < kCellFields; ++f)
     std::memcpy(dst + f * stride, scratch_.data() + f * from, stride * sizeof(float));

@@ -15,7 +15,10 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -103,7 +106,7 @@ class CellCache {
     Entry& e = table_[slot(id, i, j, k)];
     if (e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k) {
       ++hits_;
-      return {arena_.data() + e.begin, e.count, strideOf(e.count)};
+      return {arena_.get() + e.begin, e.count, strideOf(e.count)};
     }
     ++misses_;
     std::size_t n = 0;
@@ -124,7 +127,7 @@ class CellCache {
   void prefetchRecords(uint64_t id, int32_t i, int32_t j, int32_t k) const {
     const Entry& e = table_[slot(id, i, j, k)];
     if (!(e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k)) return;
-    const char* p = reinterpret_cast<const char*>(arena_.data() + e.begin);
+    const char* p = reinterpret_cast<const char*>(arena_.get() + e.begin);
     const std::size_t bytes = strideOf(e.count) * kCellFields * sizeof(float);
     for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
   }
@@ -153,8 +156,16 @@ class CellCache {
   // Packs the n impulses generated in scratch_ into the arena (or leaves them there).
   CellImpulses store(Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k, std::size_t n);
 
-  std::vector<Entry> table_;
-  std::vector<float> arena_, scratch_;
+  // Both from the allocator untouched (calloc and new[] of this size map fresh pages):
+  // zero-filling 10 MiB per thread cost a short render ~7 ms in page faults, and most
+  // pages of a small render's caches are never used. Zero bytes are an Entry that is
+  // never valid (epoch 0).
+  struct Free {
+    void operator()(void* p) const { std::free(p); }
+  };
+  std::unique_ptr<Entry[], Free> table_;
+  std::unique_ptr<float[]> arena_;
+  std::vector<float> scratch_;
   std::size_t used_ = 0;
   uint32_t epoch_ = 1;
   uint64_t hits_ = 0, misses_ = 0;
