@@ -62,16 +62,16 @@ CellImpulses CellCache::store(Entry& e, uint64_t id, int32_t i, int32_t j, int32
   // A cell this dense (thousands of impulses) is not cached, it would crowd out the rest:
   // its records stay in scratch until the next miss.
   if (need > kArenaFloats / 16) return {scratch_.data(), n, chunkStride(n)};
-  if (used_ + need > kArenaFloats) {  // full: forget everything at once (O(1))
-    ++epoch_;
-    used_ = 0;
-  }
-  e = Entry{id, i, j, k, epoch_, uint32_t(used_), uint32_t(n)};
-  float* dst = arena_.get() + used_;
+  // A record is contiguous: one that would run past the arena's end starts the next lap.
+  const uint64_t offset = head_ & (kArenaFloats - 1);
+  if (offset + need > kArenaFloats) head_ += kArenaFloats - offset;
+  const uint64_t start = head_;
+  head_ += need;
+  e = Entry{id, i, j, k, uint32_t(n), start + 1};
+  float* dst = records(e);
   const std::size_t from = chunkStride(n);
   for (unsigned f = 0; f < kCellFields; ++f)
     std::memcpy(dst + f * stride, scratch_.data() + f * from, stride * sizeof(float));
-  used_ += need;
   return {dst, n, stride};
 }
 

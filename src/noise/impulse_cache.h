@@ -4,7 +4,7 @@
 //
 // Two thread-local levels, both bounded:
 //   CellCache      (layer, cell) -> the cell's impulses; direct-mapped table over a fixed
-//                  arena, emptied whole when the arena fills.
+//                  arena, a ring whose oldest records are overwritten when it fills.
 //   Neighbourhood  the impulses of a box of cells concatenated (four slots per
 //                  layer, picked by box), so a point's candidates sit in
 //                  contiguous arrays for the vector loops. Rebuilt from CellCache only
@@ -97,6 +97,7 @@ class CellCache {
   // regenerates a cell, which costs far more than a trip to L3.
   static constexpr unsigned kSlots = 1u << 16;           // direct-mapped entries (2.5 MiB)
   static constexpr std::size_t kArenaFloats = 1u << 21;  // 8 MiB of records, ~260k impulses
+  static_assert((kArenaFloats & (kArenaFloats - 1)) == 0, "a power of two: ring positions by mask");
 
   CellCache();
   // The impulses of cell (i, j, k) of layer `id`. On a miss `gen(reserve)` generates
@@ -104,9 +105,9 @@ class CellCache {
   template <class Gen>
   CellImpulses get(uint64_t id, int32_t i, int32_t j, int32_t k, Gen&& gen) {
     Entry& e = table_[slot(id, i, j, k)];
-    if (e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k) {
+    if (holds(e, id, i, j, k)) {
       ++hits_;
-      return {arena_.get() + e.begin, e.count, strideOf(e.count)};
+      return {records(e), e.count, strideOf(e.count)};
     }
     ++misses_;
     std::size_t n = 0;
@@ -126,8 +127,8 @@ class CellCache {
   }
   void prefetchRecords(uint64_t id, int32_t i, int32_t j, int32_t k) const {
     const Entry& e = table_[slot(id, i, j, k)];
-    if (!(e.epoch == epoch_ && e.id == id && e.i == i && e.j == j && e.k == k)) return;
-    const char* p = reinterpret_cast<const char*>(arena_.get() + e.begin);
+    if (!holds(e, id, i, j, k)) return;
+    const char* p = reinterpret_cast<const char*>(records(e));
     const std::size_t bytes = strideOf(e.count) * kCellFields * sizeof(float);
     for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
   }
@@ -135,12 +136,20 @@ class CellCache {
   uint64_t misses() const { return misses_; }
 
  private:
+  // The arena is a ring: records are written at an ever-growing position head_, at
+  // head_ mod kArenaFloats, and one written at `start` is whole while head_ <= start +
+  // kArenaFloats. So when it fills, the oldest cells are the ones overwritten, not every
+  // cell at once (which made granite regenerate its whole working set six times a render).
   struct Entry {
     uint64_t id = 0;
     int32_t i = 0, j = 0, k = 0;
-    uint32_t epoch = 0;  // valid only when equal to the cache's epoch
-    uint32_t begin = 0, count = 0;
+    uint32_t count = 0;
+    uint64_t stamp = 0;  // start + 1; 0: never stored
   };
+  bool holds(const Entry& e, uint64_t id, int32_t i, int32_t j, int32_t k) const {
+    return e.stamp != 0 && head_ <= e.stamp - 1 + kArenaFloats && e.id == id && e.i == i && e.j == j && e.k == k;
+  }
+  float* records(const Entry& e) const { return arena_.get() + ((e.stamp - 1) & (kArenaFloats - 1)); }
   static std::size_t strideOf(std::size_t n) { return (n + kCopy - 1) / kCopy * kCopy; }
   static std::size_t chunkStride(std::size_t n) { return (n + kChunk - 1) / kChunk * kChunk; }
   // Neighbouring cells get neighbouring entries (8x8x8 blocks of cells in 512 consecutive
@@ -159,15 +168,14 @@ class CellCache {
   // Both from the allocator untouched (calloc and new[] of this size map fresh pages):
   // zero-filling 10 MiB per thread cost a short render ~7 ms in page faults, and most
   // pages of a small render's caches are never used. Zero bytes are an Entry that is
-  // never valid (epoch 0).
+  // never valid (stamp 0).
   struct Free {
     void operator()(void* p) const { std::free(p); }
   };
   std::unique_ptr<Entry[], Free> table_;
   std::unique_ptr<float[]> arena_;
   std::vector<float> scratch_;
-  std::size_t used_ = 0;
-  uint32_t epoch_ = 1;
+  uint64_t head_ = 0;
   uint64_t hits_ = 0, misses_ = 0;
 };
 

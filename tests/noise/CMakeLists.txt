@@ -7,6 +7,7 @@ gt_add_test_suite(gt_noise_tests
   surface_noise_test.cpp
   solid_noise_test.cpp
   cached_evaluator_test.cpp
+  impulse_cache_test.cpp
   perlin_noise_test.cpp
   sparse_convolution_noise_test.cpp
   wavelet_noise_test.cpp
