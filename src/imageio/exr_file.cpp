@@ -28,10 +28,17 @@ constexpr int kDeflateLevel = 4;
 thread_local std::string lastExrError;
 void keepError(exr_const_context_t, exr_result_t, const char* message) { lastExrError = message ? message : ""; }
 
-struct ContextCloser {
-  void operator()(exr_context_t* c) const {
-    if (*c) exr_finish(c);
-    delete c;
+// A write context, finished (and freed) on every path; finish() reports the result of the
+// last step, which writes the chunk offsets.
+struct WriteContext {
+  exr_context_t c = nullptr;
+  ~WriteContext() {
+    if (c) exr_finish(&c);
+  }
+  exr_result_t finish() {
+    exr_context_t done = c;
+    c = nullptr;
+    return exr_finish(&done);
   }
 };
 
@@ -118,9 +125,9 @@ void writeExr(const std::string& temp, const std::string& path, const Image& ima
 
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = keepError;
-  std::unique_ptr<exr_context_t, ContextCloser> ctx(new exr_context_t{});
-  check(exr_start_write(ctx.get(), temp.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), path, "cannot create the file");
-  const exr_context_t c = *ctx;
+  WriteContext ctx;
+  check(exr_start_write(&ctx.c, temp.c_str(), EXR_WRITE_FILE_DIRECTLY, &init), path, "cannot create the file");
+  const exr_context_t c = ctx.c;
   int part = 0;
   check(exr_add_part(c, nullptr, EXR_STORAGE_SCANLINE, &part), path, "header");
   const int x0 = image.isPart() ? image.originX : 0, y0 = image.isPart() ? image.originY : 0;
@@ -143,10 +150,7 @@ void writeExr(const std::string& temp, const std::string& path, const Image& ima
     const auto& d = data[std::size_t(i)];
     check(exr_write_scanline_chunk(c, part, y0 + i * kZipLines, d.data(), d.size()), path, "pixels");
   }
-  exr_context_t* raw = ctx.release();
-  const exr_result_t r = exr_finish(raw);
-  delete raw;
-  check(r, path, "finishing");
+  check(ctx.finish(), path, "finishing");
 }
 
 }  // namespace gt::io
