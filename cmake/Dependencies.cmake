@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenImageIO REQUIRED)     # only in the module gabortrace_oiio.so (imageio/oiio_module.h)
 find_package(OpenEXR 3 REQUIRED)       # target OpenEXR::OpenEXRCore: render outputs, without OpenImageIO
 find_package(PNG REQUIRED)             # target PNG::PNG (libpng): PNG previews, without OpenImageIO
+find_package(OpenSSL 3 REQUIRED)       # target OpenSSL::Crypto: SHA-1 of a scene's files (imageio/content_hash.cpp)
 find_package(TBB REQUIRED)
 find_package(embree 3.13 REQUIRED)      # target `embree` (no namespace)
 find_package(OpenMesh REQUIRED)         # target `OpenMeshCore` (no namespace)

@@ -8,6 +8,7 @@ packages=(
   libembree-dev
   libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libpng-dev
   libdeflate-dev  # the EXR writer's ZIP chunks (src/imageio/exr_file.cpp)
+  libssl-dev  # SHA-1 of a scene's files (src/imageio/content_hash.cpp)
   libopenmesh-dev libnanoflann-dev libtinygltf-dev nlohmann-json3-dev
   libdraco-dev  # glTF KHR_draco_mesh_compression
   libtbb-dev libgtest-dev libbenchmark-dev libcli11-dev

@@ -17,9 +17,9 @@ add_library(gt_imageio STATIC
   spectral_synthesis.cpp
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# content_hash.cpp: SHA-1 from OpenImageIO_Util, a small library of its own (10 shared
-# objects), not OpenImageIO.
-target_link_libraries(gt_imageio PUBLIC OpenEXR::OpenEXRCore Imath::Imath PkgConfig::LIBDEFLATE TBB::tbb PNG::PNG OpenImageIO::OpenImageIO_Util ${CMAKE_DL_LIBS})
+# content_hash.cpp: SHA-1 from OpenSSL's libcrypto, which the design server's cpp-httplib
+# loads anyway (OpenImageIO_Util's SHA-1 cost every process ~17 ms of static start-up).
+target_link_libraries(gt_imageio PUBLIC OpenEXR::OpenEXRCore Imath::Imath PkgConfig::LIBDEFLATE TBB::tbb PNG::PNG OpenSSL::Crypto ${CMAKE_DL_LIBS})
 # The build tree's module, the last place oiio_module.cpp looks (tests, the Python module).
 target_compile_definitions(gt_imageio PRIVATE GT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:gabortrace_oiio>")
 add_dependencies(gt_imageio gabortrace_oiio)

@@ -1,4 +1,4 @@
-// A content hash of files (SHA-1 through OpenImageIO), so render parts made on
+// A content hash of files (SHA-1 through OpenSSL's libcrypto), so render parts made on
 // different machines, from copies at different paths, can tell they show the same scene.
 #pragma once
 #include <string>
