@@ -120,8 +120,20 @@ const std::vector<Builtin>& builtins() {
 }
 
 // Standard normal CDF and density, in double: the table is built once, accuracy first.
-double normalCdf(double x) { return 0.5 * std::erfc(-x * 0.70710678118654752440); }
-double normalPdf(double x) { return 0.39894228040143267794 * std::exp(-0.5 * x * x); }
+// Past |x| = 40 both are exactly what the library calls give there (the CDF 0 or 1,
+// the density 0: erfc(28.3) and exp(-800) underflow, 2 - erfc(28.3) rounds to 2), so
+// the table's narrow columns, whose stops are mostly hundreds of widths from the node,
+// skip the calls and keep every bit (a table took ~8 ms of each scene load).
+constexpr double kNormalTail = 40.0;
+double normalCdf(double x) {
+  if (x < -kNormalTail) return 0.0;
+  if (x > kNormalTail) return 1.0;
+  return 0.5 * std::erfc(-x * 0.70710678118654752440);
+}
+double normalPdf(double x) {
+  if (!(std::abs(x) <= kNormalTail)) return std::isnan(x) ? x : 0.0;
+  return 0.39894228040143267794 * std::exp(-0.5 * x * x);
+}
 
 }  // namespace
 

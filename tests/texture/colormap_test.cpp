@@ -335,6 +335,53 @@ TEST(PrefilteredColorMap, ClosedFormMatchesBruteForce) {
   }
 }
 
+// exact() without its tail shortcut: every CDF and density from the library calls. The
+// shortcut (no calls past 40 standard deviations) is only a speed-up if no bit changes.
+Rgb exactByLibraryCalls(const ColorMap& m, float tf, float sf) {
+  const double t = std::clamp(tf, 0.0f, 1.0f), s = sf;
+  const auto cdf = [](double x) { return 0.5 * std::erfc(-x * 0.70710678118654752440); };
+  const auto pdf = [](double x) { return 0.39894228040143267794 * std::exp(-0.5 * x * x); };
+  const auto& st = m.stops();
+  double cdfA = cdf(-t / s), pdfA = pdf(-t / s);
+  double acc[3];
+  for (int k = 0; k < 3; ++k) acc[k] = channel(st.front().color, k) * cdfA;
+  for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+    const double p = st[i].position, q = st[i + 1].position, beta = (q - t) / s;
+    const double cdfB = cdf(beta), pdfB = pdf(beta), dPhi = cdfB - cdfA;
+    const double moment = (t - p) * dPhi + s * (pdfA - pdfB), inv = 1.0 / (q - p);
+    for (int k = 0; k < 3; ++k) {
+      const double a = channel(st[i].color, k), b = channel(st[i + 1].color, k);
+      acc[k] += a * dPhi + (b - a) * inv * moment;
+    }
+    cdfA = cdfB, pdfA = pdfB;
+  }
+  for (int k = 0; k < 3; ++k) acc[k] += channel(st.back().color, k) * (1.0 - cdfA);
+  return {float(acc[0]), float(acc[1]), float(acc[2])};
+}
+
+TEST(PrefilteredColorMap, TailShortcutKeepsEveryBitOfTheTable) {
+  // Every node of every built-in map's table (512 x 64), where narrow columns put most
+  // stops hundreds of widths away, and widths straddling the 40-sigma cut-off.
+  for (const std::string& name : ColorMap::builtinNames()) {
+    const ColorMap m = ColorMap::builtin(name);
+    const PrefilteredColorMap pf(m, NoiseToT::fromSigma(1.0), {16, 3, 1e-3f, 1.0f});  // exact() only
+    const PrefilteredColorMap::Options o;
+    const PrefilteredColorMap grid(m, NoiseToT::fromSigma(1.0), {2, o.sResolution, o.minS, o.maxS});
+    std::vector<float> widths;
+    for (int j = 1; j < o.sResolution; ++j) widths.push_back(grid.sNode(j));
+    for (float s : {0.0249f, 0.025f, 0.0251f}) widths.push_back(s);  // |t - p| / s near 40
+    int compared = 0;
+    for (float s : widths)
+      for (int i = 0; i < o.tResolution; ++i) {
+        const float t = float(i) / float(o.tResolution - 1);
+        const Rgb a = pf.exact(t, s), b = exactByLibraryCalls(m, t, s);
+        ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b) << name << " t " << t << " s " << s;
+        ++compared;
+      }
+    EXPECT_EQ(compared, (o.sResolution + 2) * o.tResolution);
+  }
+}
+
 TEST(PrefilteredColorMap, NoiseUnitsGoThroughTheMapping) {
   const ColorMap m = ColorMap::builtin("wood");
   const NoiseToT n = NoiseToT::fromSigma(0.25);
