@@ -77,6 +77,8 @@ SurfaceGaborNoise::SurfaceGaborNoise(const NoiseParams& params) : params_(params
                                      .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
                                      .add(L.expNegMean).add(L.orient).add(L.gen).bytes);
     L.id = L.ref.id();
+    const float key[8] = {L.a, L.radius, L.cell, L.invCell, L.cosW0, L.sinW0, L.window ? 1.0f : 0.0f, float(L.orient)};
+    std::memcpy(L.keptSumsKey, key, sizeof key);
     layers_.push_back(L);
   }
   // Unfiltered variance with the exact truncated (or windowed) kernel energy.
@@ -143,13 +145,20 @@ struct SumsInputs {
   float layer[8];       // a, radius, cell, invCell, cosW0, sinW0, window, orient
   uint64_t id;
 };
-constexpr unsigned kSumsKey = sizeof(SumsInputs) / 4;
+constexpr unsigned kSumsKey = sizeof(SumsInputs) / 8;
 static_assert(sizeof(SumsInputs) == 4 * (9 + 1 + 10 + 8 + 2), "no padding inside the key: its bytes are compared");
+static_assert(sizeof(SumsInputs) % 8 == 0, "compared as 64-bit words");
 struct KeptSums {
-  uint32_t key[kSumsKey] = {};  // all zero: never a real key (radius > 0)
+  uint64_t key[kSumsKey] = {};  // all zero: never a real key (radius > 0)
   int out = -1;
   float sums[3] = {};
 };
+// Inline word compares, not memcmp: asked once per shared layer and call.
+uint64_t keyWord(const SumsInputs& in, unsigned w) {
+  uint64_t v;
+  std::memcpy(&v, reinterpret_cast<const char*>(&in) + 8 * w, 8);
+  return v;
+}
 thread_local KeptSums keptSumsTable[8];
 
 // The call's part of the key (point, footprint), once per call.
@@ -163,27 +172,28 @@ SumsInputs callInputs(const SurfacePoint& s, const Jacobian2* J, float sigma) {
   return in;
 }
 
-// The layer's part, then the whole key.
+// The layer's part of the key, from the fields set at construction (Layer::keptSumsKey: built
+// float by float here, its 16-byte reads stalled on the stores, ~0.5 % of snake's render).
 template <class Layer>  // SurfaceGaborNoise::Layer
-void sumsKey(SumsInputs& in, const Layer& L, uint32_t* key) {
-  const float layer[8] = {L.a, L.radius, L.cell, L.invCell, L.cosW0, L.sinW0, L.window ? 1.0f : 0.0f, float(L.orient)};
-  std::memcpy(in.layer, layer, sizeof layer);
+void sumsKey(SumsInputs& in, const Layer& L) {
+  std::memcpy(in.layer, L.keptSumsKey, sizeof in.layer);
   in.id = L.id;
-  std::memcpy(key, &in, sizeof in);
 }
 
-bool keptSums(uint64_t id, const uint32_t* key, int out, float* sums) {
-  const KeptSums& k = keptSumsTable[id % 8];
+bool keptSums(const SumsInputs& in, int out, float* sums) {
+  const KeptSums& k = keptSumsTable[in.id % 8];
   // A value-and-gradient pass also serves a value; otherwise the same output only.
   if (!(k.out == out || (k.out == lanes::kTermGrad && out == lanes::kTermValue))) return false;
-  if (std::memcmp(k.key, key, sizeof k.key) != 0) return false;
+  bool same = true;
+  for (unsigned w = 0; w < kSumsKey; ++w) same &= k.key[w] == keyWord(in, w);
+  if (!same) return false;
   std::memcpy(sums, k.sums, sizeof k.sums);
   return true;
 }
 
-void keepSums(uint64_t id, const uint32_t* key, int out, const float* sums) {
-  KeptSums& k = keptSumsTable[id % 8];
-  std::memcpy(k.key, key, sizeof k.key);
+void keepSums(const SumsInputs& in, int out, const float* sums) {
+  KeptSums& k = keptSumsTable[in.id % 8];
+  for (unsigned w = 0; w < kSumsKey; ++w) k.key[w] = keyWord(in, w);
   k.out = out;
   std::memcpy(k.sums, sums, sizeof k.sums);
 }
@@ -300,11 +310,10 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
   for (const Layer& L : layers_) {
     float sums[3];  // the layer's value and gradient (or imaginary part) sums
     const bool keep = evaluator == Evaluator::Cached && L.ref.shared();
-    uint32_t key[kSumsKey];
     if (keep) {
       if (!haveInputs) inputs = callInputs(s, J, sigma), haveInputs = true;
-      sumsKey(inputs, L, key);
-      if (keptSums(L.id, key, termOut, sums)) {
+      sumsKey(inputs, L);
+      if (keptSums(inputs, termOut, sums)) {
         accumulate(L, sums);
         continue;
       }
@@ -331,7 +340,7 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
       if (phasor || grad) sx.addAll(ls.g0.data(), m);
       if (grad) sy.addAll(ls.g1.data(), m);
       sums[0] = sv.total(), sums[1] = sx.total(), sums[2] = sy.total();
-      if (keep) keepSums(L.id, key, termOut, sums);
+      if (keep) keepSums(inputs, termOut, sums);
     } else {
       // Reference: every impulse of every cell, generated afresh; culled ones skip the
       // rest of their draws.

@@ -97,6 +97,7 @@ class SurfaceGaborNoise {
     float cosW0, sinW0;  // of w0min (anisotropic kernels' direction from t)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
     IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
+    float keptSumsKey[8];  // the fields a shared layer's kept sums depend on (surface_noise.cpp)
   };
   // f: the pixel footprint, nullptr for none (then, or when noFiltering, unfiltered).
   // termOut: lanes::TermOut; with kTermGrad the gradient goes to *gradient, with
