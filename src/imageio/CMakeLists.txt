@@ -18,7 +18,7 @@ add_library(gt_imageio STATIC
 )
 target_include_directories(gt_imageio PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # content_hash.cpp: SHA-1 from OpenSSL's libcrypto, which the design server's cpp-httplib
-# loads anyway (OpenImageIO_Util's SHA-1 cost every process ~17 ms of static start-up).
+# loads anyway (OpenImageIO_Util's SHA-1 cost every process ~14 ms of static start-up).
 target_link_libraries(gt_imageio PUBLIC OpenEXR::OpenEXRCore Imath::Imath PkgConfig::LIBDEFLATE TBB::tbb PNG::PNG OpenSSL::Crypto ${CMAKE_DL_LIBS})
 # The build tree's module, the last place oiio_module.cpp looks (tests, the Python module).
 target_compile_definitions(gt_imageio PRIVATE GT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:gabortrace_oiio>")

@@ -14,7 +14,7 @@ namespace {
 
 // SHA-1 through OpenSSL's libcrypto (already in the process for the design server's
 // cpp-httplib). It replaced OpenImageIO_Util's SHA1, whose start-up (a ustring table
-// built by static constructors) cost every gabortrace process ~17 ms. The digest is
+// built by static constructors) cost every gabortrace process ~14 ms. The digest is
 // printed as OpenImageIO printed it, upper-case hex, so existing manifests still match.
 class Sha1 {
  public:
