@@ -3,6 +3,7 @@
 // map, multiplies each kernel's spectrum; the product is again a Gabor kernel with
 // parameters (K', a', F0', w0').
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 namespace gabor {
@@ -17,6 +18,9 @@ struct Jacobian2 {
 // Footprints whose Jacobian entries exceed this (units per pixel) are treated as
 // infinitely large: the filtered kernel is the noise's mean, zero.
 constexpr double kMaxFootprint = 1e12;
+
+// See PixelFilter::negligible.
+constexpr double kNegligibleKScale = 1e-3;
 
 struct FilteredKernel {
   double K, a, F0, w0;
@@ -59,6 +63,21 @@ class PixelFilter {
   // frequency (mx, my): K'^2 / (4 a'^2) (1 + damp e^{-2 pi F0'^2 / a'^2}). `damp` scales
   // the cross term (solid slices: the average of cos 2 phase). 0 when killsAll().
   double filteredEnergy(double K, double mx, double my, double damp = 1.0) const;
+  // An upper bound of apply()'s kScale over every frequency |mu| >= fmin: amp
+  // e^{-beta fmin^2 lambda_min(T) / 2}, T = A Sigma_FG being symmetric (A and Sigma_FG
+  // share eigenvectors). 1 without a footprint, 0 when killsAll().
+  double maxKScale(double fmin) const {
+    if (kill_) return 0.0;
+    const double t01 = 0.5 * (T01_ + T10_), d = 0.5 * (T00_ - T11_);
+    const double lmin = 0.5 * (T00_ + T11_) - std::sqrt(d * d + t01 * t01);
+    return amp_ * std::exp(-0.5 * beta_ * fmin * fmin * std::max(0.0, lmin));
+  }
+  // A layer whose kernels (frequencies |mu| >= fmin) all keep less than
+  // kNegligibleKScale of their amplitude is dropped (frequency clamping, as Cook and
+  // DeRose drop octaves): its filtered value is < 0.1 % of its unfiltered standard
+  // deviation, ~25x below an 8-bit step of a colour map spanning +-3 sigma. Its variance
+  // counts as removed, so prefiltered colour maps stay consistent.
+  bool negligible(double fmin) const { return maxKScale(fmin) < kNegligibleKScale; }
   // The same averaged over w0 uniform on the circle, mu = F0 (cos w0, sin w0), in closed
   // form: both terms are e^{-c - alpha cos 2w - gamma sin 2w}, whose average is
   // e^{-c} I0(hypot(alpha, gamma)). Exact where a quadrature over w0 would not be.

@@ -238,7 +238,8 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
       // bandwidth (as surface noise does).
       if (!previous || previous->a != L.a) filter.build(L.a, *J, sigma);
       previous = &L;
-      if (filter->killsAll()) continue;
+      // A slice's projected frequencies reach 0, so only the amplitude bound can drop it.
+      if (filter->killsAll() || filter->negligible(0.0)) continue;
       F.filter = lanes::FloatFilter::from(*filter);
       detail::setPlane(F, frame[0], frame[1], frame[2]);
     }
@@ -352,7 +353,7 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   for (std::size_t k = 0; k < layers_.size(); ++k) {
     const Layer& L = layers_[k];
     const PixelFilter filter(L.a, J, sigma);  // once per layer: Eq. 20-23's footprint part
-    if (filter.killsAll()) continue;
+    if (filter.killsAll() || filter.negligible(0.0)) continue;  // evaluate drops it too
     const double lew2 = solidLambdaEW2(params_.layers[k], params_, k);
     double e = 0.0;
     if (L.type == uint8_t(BandType::Isotropic)) {

@@ -325,7 +325,8 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
       else filter.build(PixelFilter::identity(L.a));
     }
     previous = &L;
-    if (filter->killsAll()) continue;  // the layer averages to its mean, 0
+    // The layer averages to its mean, 0 (or all but: PixelFilter::negligible).
+    if (filter->killsAll() || filter->negligible(L.F0min)) continue;
     const bool filtered = !filter->nothing();
     lanes::SurfaceFrame F;  // layerFrame sets every field (zeroing it first cost a rep stos per layer)
     int32_t lo[3], hi[3];
@@ -446,6 +447,7 @@ namespace {
 double averageFilteredEnergy(double K, double a, double F0min, double F0range, double w0min, double w0range,
                              bool iso, const Jacobian2& J, double sigma) {
   const PixelFilter filter(a, J, sigma);
+  if (filter.negligible(F0min)) return 0.0;  // evaluateImpl drops the layer
   if (iso) return filter.ringFilteredEnergy(K, F0min);
   const int nf = F0range > 0 ? 8 : 1;
   const int nw = w0range > 0 ? 16 : 1;

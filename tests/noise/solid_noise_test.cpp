@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "noise/filter.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/spectrum.h"
 
@@ -111,6 +112,37 @@ TEST(SolidNoise, SliceFilteringDegeneratesGracefully) {
   const float nan = std::nanf("");
   EXPECT_EQ(noise.evaluateFiltered(s, Footprint{{nan, 0, 0}, {0, 1, 0}}, 0.5f), 0.0f);
   EXPECT_LT(std::abs(noise.evaluateFiltered(s, Footprint{{1e30f, 0, 0}, {0, 1e30f, 0}}, 0.5f)), 1e-6);
+}
+
+// A slice's projected frequencies reach 0, so a layer is dropped only when the filter's
+// amplitude factor itself (a'^2 / a^2) falls below kNegligibleKScale: then from the value
+// and the slice variance alike.
+TEST(SolidNoise, NegligibleSliceLayersAreDroppedFromValueAndVariance) {
+  NoiseParams two = solid(Band::isotropic(0.0625f));
+  LayerParams fine;
+  fine.a = 0.4f, fine.weight = 0.5f, fine.band = Band::isotropic(0.5f);
+  two.layers.push_back(fine);
+  NoiseParams one = two;
+  one.layers.pop_back();
+  const GaborNoise3D noiseTwo(two), noiseOne(one);
+  const float sigma = 0.5f;
+  // For J = s I, a'^2 / a^2 = beta / (A + beta), beta = 2 pi / a^2, A = 4 pi^2 sigma^2 s^2:
+  // at 170 units per pixel 1.4e-4 for the fine layer (a = 0.4), 8.7e-3 for the coarse one.
+  const Footprint wide{{170.0f, 0, 0}, {0, 170.0f, 0}}, narrow{{0.3f, 0, 0}, {0, 0.3f, 0}};
+  const SurfacePoint probe{{0, 0, 0.3f}, {0, 0, 1}, {1, 0, 0}};
+  const Jacobian2 J{170.0, 0, 0, 170.0};
+  ASSERT_TRUE(PixelFilter(fine.a, J, sigma).negligible(0.0));
+  ASSERT_FALSE(PixelFilter(0.05, J, sigma).negligible(0.0));
+  EXPECT_EQ(noiseTwo.sliceVariance(probe, wide, sigma), noiseOne.sliceVariance(probe, wide, sigma));
+  EXPECT_GT(noiseTwo.sliceVariance(probe, narrow, sigma), 1.05 * noiseOne.sliceVariance(probe, narrow, sigma));
+  int differ = 0;
+  for (int i = 0; i < 400; ++i) {
+    const SurfacePoint s{{1.37f * i, 0.71f * (i % 23), 0.3f}, {0, 0, 1}, {1, 0, 0}};
+    for (Evaluator e : {Evaluator::Cached, Evaluator::Reference})
+      EXPECT_EQ(noiseTwo.evaluateFiltered(s, wide, sigma, e), noiseOne.evaluateFiltered(s, wide, sigma, e)) << i;
+    differ += noiseTwo.evaluateFiltered(s, narrow, sigma) != noiseOne.evaluateFiltered(s, narrow, sigma);
+  }
+  EXPECT_GT(differ, 300);
 }
 
 // Filtered slice variance on the plane z = c for a camera facing it (J = s I): the

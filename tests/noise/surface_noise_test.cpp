@@ -162,6 +162,68 @@ TEST(Filter, DegenerateFootprintsGiveTheMeanNotNaN) {
   EXPECT_LT(filteredKernelEnergy(along), filteredKernelEnergy(across));
 }
 
+// maxKScale bounds apply()'s amplitude factor over every frequency of magnitude >= fmin,
+// and is reached (the eigenvector of the quadratic form), so it is no looser than needed.
+TEST(Filter, MaxKScaleBoundsEveryKernelAndIsTight) {
+  const Jacobian2 Js[] = {{3.0, 0, 0, 3.0}, {3.0, 0.4, -0.2, 0.6}, {0.2, 1.5, 2.5, -0.3}, {1e3, 0, 0, 0.01}};
+  for (const Jacobian2& J : Js)
+    for (double fmin : {0.0, 0.03, 0.0625}) {
+      const PixelFilter f(0.05, J, 0.5);
+      const double bound = f.maxKScale(fmin);
+      double reached = 0.0;
+      for (int i = 0; i < 4096; ++i) {
+        const double w = 2.0 * M_PI * i / 4096;
+        for (double F0 : {fmin, 1.3 * fmin + 0.01}) {
+          double ux, uy, k;
+          f.apply(F0 * std::cos(w), F0 * std::sin(w), ux, uy, k);
+          EXPECT_LE(k, bound * (1.0 + 1e-12)) << "J00 " << J.j00 << " fmin " << fmin << " w " << w;
+          if (F0 == fmin) reached = std::max(reached, k);
+        }
+      }
+      EXPECT_NEAR(reached, bound, 1e-4 * bound) << "J00 " << J.j00 << " fmin " << fmin;
+    }
+  EXPECT_EQ(PixelFilter::identity(0.05).maxKScale(0.0625), 1.0);
+  EXPECT_EQ(PixelFilter(0.05, Jacobian2{NAN, 0, 0, 1}, 0.5).maxKScale(0.0), 0.0);
+}
+
+// A layer whose filtered kernels all keep < kNegligibleKScale of their amplitude is
+// dropped from the value and from the filtered variance alike (so a prefiltered colour
+// map counts its variance as removed); a layer that keeps more is not.
+TEST(SurfaceNoise, NegligibleLayersAreDroppedFromValueAndVariance) {
+  NoiseParams two = params(Band::isotropic(0.0625f));
+  LayerParams fine;
+  fine.a = 0.1f, fine.weight = 0.5f, fine.impulses = 24.0f, fine.band = Band::isotropic(0.5f);
+  two.layers.push_back(fine);
+  NoiseParams one = two;
+  one.layers.pop_back();
+  const SurfaceGaborNoise noiseTwo(two), noiseOne(one);
+  const float sigma = 0.5f;
+  // 3 units per pixel: the coarse layer keeps ~0.8 of its amplitude, the fine one ~5e-5
+  // (beta = 2 pi / a^2, A = 4 pi^2 sigma^2 s^2: amp = beta / (A + beta), q = beta F0^2 A /
+  // (A + beta)); at 0.3 units per pixel both keep most of theirs.
+  const Footprint wide{{3.0f, 0, 0}, {0, 3.0f, 0}}, narrow{{0.3f, 0, 0}, {0, 0.3f, 0}};
+  const SurfacePoint probe{{0, 0, 0.3f}, kUp, kX};
+  const Jacobian2 Jw = SurfaceGaborNoise::jacobian(probe, wide), Jn = SurfaceGaborNoise::jacobian(probe, narrow);
+  ASSERT_TRUE(PixelFilter(fine.a, Jw, sigma).negligible(0.5));
+  ASSERT_FALSE(PixelFilter(0.05, Jw, sigma).negligible(0.0625));
+  ASSERT_FALSE(PixelFilter(fine.a, Jn, sigma).negligible(0.5));
+  EXPECT_EQ(noiseTwo.filteredVariance(probe, wide, sigma), noiseOne.filteredVariance(probe, wide, sigma));
+  EXPECT_GT(noiseTwo.filteredVariance(probe, narrow, sigma), 1.05 * noiseOne.filteredVariance(probe, narrow, sigma));
+  int differ = 0;
+  for (int i = 0; i < 400; ++i) {
+    const SurfacePoint s{{1.37f * i, 0.71f * (i % 23), 0.3f}, kUp, kX};
+    for (Evaluator e : {Evaluator::Cached, Evaluator::Reference}) {
+      EXPECT_EQ(noiseTwo.evaluateFiltered(s, wide, sigma, e), noiseOne.evaluateFiltered(s, wide, sigma, e)) << i;
+      const SurfaceValueGrad g2 = noiseTwo.evaluateGrad(s, &wide, sigma, e), g1 = noiseOne.evaluateGrad(s, &wide, sigma, e);
+      EXPECT_EQ(g2.value, g1.value);
+      EXPECT_EQ(g2.gradient.x, g1.gradient.x);
+      EXPECT_EQ(g2.gradient.y, g1.gradient.y);
+    }
+    differ += noiseTwo.evaluateFiltered(s, narrow, sigma) != noiseOne.evaluateFiltered(s, narrow, sigma);
+  }
+  EXPECT_GT(differ, 300);
+}
+
 TEST(SurfaceNoise, DegenerateFootprintsNeverNaN) {
   const SurfaceGaborNoise noise(params(Band::isotropic(0.0625f)));
   const SurfacePoint s{{1.0f, 2.0f, 3.0f}, kUp, kX};
