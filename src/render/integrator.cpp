@@ -12,17 +12,28 @@ V3f offsetOrigin(const SurfaceHit& hit, const V3f& dir) {
   return hit.p + hit.ng * (dot(dir, hit.ng) > 0.0f ? eps : -eps);
 }
 
-SurfaceHit Integrator::hitRecord(const RayDifferential& ray, const RayHit& h) const {
+SurfaceHit Integrator::hitRecord(const RayDifferential& ray, const RayHit& h, float coneWidth) const {
   SurfaceHit hit = embree_.surfaceHit(ray, h);
   computeDifferentials(ray, hit);
   if (!hit.exactDifferentials) {
     // pbrt-v4's approximation after non-specular bounces: the footprint the point would
-    // have if the camera saw it directly. It ignores the spread the rough bounce adds
-    // (which would need path-space differentials) but keeps texture filtering sane.
+    // have if the camera saw it directly, widened (same shape) to the path's ray cone
+    // (Akenine-Moller et al. 2021), which holds the spread the rough bounces added:
+    // textures seen by indirect light are filtered over what the path stands for.
     camera_.approximateDpDxy(hit.p, hit.ng, hit.dpdx, hit.dpdy);
+    const float w = hit.footprint();
+    if (coneWidth > w && w > 0.0f && std::isfinite(coneWidth)) {
+      const float s = coneWidth / w;
+      hit.dpdx *= s, hit.dpdy *= s;
+    }
     computeUvDerivatives(hit);
   }
   return hit;
+}
+
+float lobeSpread(float pdf) {
+  if (!(pdf > 0.0f)) return kMaxConeSpread;
+  return std::min(kMaxConeSpread, std::sqrt(1.0f / (float(M_PI) * pdf)));
 }
 
 PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
@@ -32,6 +43,8 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
   bool specularBounce = false;
   float prevPdf = 0.0f;
   V3f prevP(0, 0, 0);
+  // The ray cone: its width at the last vertex (world units) and the angle it opens at.
+  float coneWidth = 0.0f, coneSpread = 0.0f;
   for (int depth = 0;; ++depth) {
     RayHit rh;
     if (!embree_.intersect(ray, rh)) {
@@ -43,7 +56,9 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
       }
       break;
     }
-    SurfaceHit hit = hitRecord(ray, rh);
+    if (depth > 0) coneWidth += coneSpread * rh.t;
+    SurfaceHit hit = hitRecord(ray, rh, coneWidth);
+    if (hit.exactDifferentials) coneWidth = hit.footprint();
     // A mix material draws one extra sample to choose between its two materials.
     const bool mix = hit.materialId >= 0 && hit.materialId < int(scene_.materials.size()) &&
                      scene_.materials[hit.materialId].type == scene::MaterialType::Mix;
@@ -110,6 +125,7 @@ PathSample Integrator::trace(RayDifferential ray, PixelSampler& rng) const {
     if (!isFinite(beta) || isBlack(beta)) break;
     if (bs.transmission) etaScale *= sqr(bs.eta);
     specularBounce = bs.specular;
+    if (!bs.specular) coneSpread = std::min(kMaxConeSpread, coneSpread + lobeSpread(bs.pdf));
     prevPdf = bs.pdf;
     prevP = hit.p;
 

@@ -32,8 +32,9 @@ class Integrator {
   PathSample trace(RayDifferential ray, PixelSampler& rng) const;
 
   // The full hit record (geometry + differentials) for a ray; used by trace() and by
-  // tests. Differentials come from the ray if it carries them, else from the camera.
-  SurfaceHit hitRecord(const RayDifferential& ray, const RayHit& h) const;
+  // tests. Differentials come from the ray if it carries them, else from the camera,
+  // widened to at least coneWidth (the path's ray cone after rough bounces, world units).
+  SurfaceHit hitRecord(const RayDifferential& ray, const RayHit& h, float coneWidth = 0.0f) const;
 
  private:
   const scene::Scene& scene_;
@@ -47,5 +48,12 @@ class Integrator {
 // Offset of a spawned ray's origin along the geometric normal, to the side of `dir`:
 // large enough to escape the surface's own floating-point error.
 V3f offsetOrigin(const SurfaceHit& hit, const V3f& dir);
+
+// The angle a non-specular bounce adds to the path's ray cone: the half-angle of the cone
+// whose solid angle is 1 / pdf (the share of the lobe one sample stands for), at most
+// kMaxConeSpread. A diffuse bounce at normal incidence adds 1 rad, a GGX lobe of
+// roughness 0.1 about 0.1 rad.
+constexpr float kMaxConeSpread = 2.0f;
+float lobeSpread(float pdf);
 
 }  // namespace gt::render

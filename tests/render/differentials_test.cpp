@@ -62,6 +62,46 @@ TEST(Differentials, PerspectiveCameraFacingAPlane) {
   expectVecNear(ay, h.dpdy, 1e-5f, "approx dpdy");
 }
 
+// After a rough bounce (no differentials) the camera-based footprint is widened, shape
+// kept, to the path's ray cone when the cone is wider; a narrower cone leaves it alone.
+TEST(Differentials, RoughBounceFootprintWidensToTheRayCone) {
+  const float d = 3.0f;
+  scene::Scene s;
+  s.camera.fovY = 30.0f;
+  addShape(s, geom::makeQuad(10, 10), addMaterial(s, scene::MaterialType::Diffuse, C3f(0.5f)),
+           translate(V3f(0, 0, -d)));
+  Fixture f(s, 40, 30);
+  RayDifferential r;  // a bounce ray: no differentials
+  r.o = V3f(0.3f, -0.2f, -1.0f);
+  r.d = normalize(V3f(0.1f, 0.05f, -1.0f));
+  RayHit rh;
+  ASSERT_TRUE(f.embree.intersect(r, rh));
+  const SurfaceHit camera = f.integrator.hitRecord(r, rh);
+  ASSERT_FALSE(camera.exactDifferentials);
+  const float w = camera.footprint();
+  ASSERT_GT(w, 0.0f);
+  const SurfaceHit narrow = f.integrator.hitRecord(r, rh, 0.5f * w);
+  EXPECT_EQ(narrow.dpdx, camera.dpdx);
+  EXPECT_EQ(narrow.dpdy, camera.dpdy);
+  const SurfaceHit wide = f.integrator.hitRecord(r, rh, 40.0f * w);
+  EXPECT_NEAR(wide.footprint(), 40.0f * w, 1e-4f * 40.0f * w);
+  expectVecNear(wide.dpdx, camera.dpdx * 40.0f, 1e-4f * length(wide.dpdx), "dpdx scaled");
+  expectVecNear(wide.dpdy, camera.dpdy * 40.0f, 1e-4f * length(wide.dpdy), "dpdy scaled");
+  EXPECT_NEAR(wide.dudx, camera.dudx * 40.0f, 1e-4f * std::abs(wide.dudx) + 1e-9f);
+  const SurfaceHit bad = f.integrator.hitRecord(r, rh, INFINITY);
+  EXPECT_EQ(bad.dpdx, camera.dpdx);
+}
+
+// A lobe's spread: the half-angle of a cone of solid angle 1 / pdf, capped.
+TEST(Differentials, LobeSpreadFromThePdf) {
+  EXPECT_NEAR(lobeSpread(1.0f / kPi), 1.0f, 1e-6f);             // diffuse at normal incidence
+  EXPECT_NEAR(lobeSpread(100.0f), std::sqrt(0.01f / kPi), 1e-6f);  // a narrow glossy lobe
+  EXPECT_LT(lobeSpread(1000.0f), lobeSpread(100.0f));
+  EXPECT_EQ(lobeSpread(0.0f), kMaxConeSpread);
+  EXPECT_EQ(lobeSpread(NAN), kMaxConeSpread);
+  EXPECT_EQ(lobeSpread(1e-6f), kMaxConeSpread);
+}
+
 TEST(Differentials, OrthographicCameraFootprintIsThePixelSize) {
   scene::Scene s;
   s.camera.type = scene::CameraType::Orthographic;
