@@ -279,8 +279,29 @@ void withVariant(int orient, bool filtered, int out, F&& f) {
 
 }  // namespace
 
+namespace {
+// Average filtered energy over the band's kernel parameters: w0 uniform over the circle
+// (isotropic: closed form) or the sector, F0 over its range. 0 for a layer that
+// evaluateImpl drops (PixelFilter::negligible).
+double layerEnergy(const PixelFilter& filter, double K, double F0min, double F0range, double w0min, double w0range,
+                   bool iso) {
+  if (filter.negligible(F0min)) return 0.0;
+  if (iso) return filter.ringFilteredEnergy(K, F0min);
+  const int nf = F0range > 0 ? 8 : 1;
+  const int nw = w0range > 0 ? 16 : 1;
+  double e = 0;
+  for (int i = 0; i < nf; ++i)
+    for (int j = 0; j < nw; ++j) {
+      const double F0 = F0min + (i + 0.5) / nf * F0range;
+      const double w0 = w0min + (nw > 1 ? (j + 0.5) / nw * w0range : 0.0);
+      e += filter.filteredEnergy(K, F0 * std::cos(w0), F0 * std::sin(w0));
+    }
+  return e / (nf * nw);
+}
+}  // namespace
+
 float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut,
-                                      Evaluator evaluator, Vec3* gradient, float* imag) const {
+                                      Evaluator evaluator, Vec3* gradient, float* imag, double* variance) const {
   float value = 0.0f;
   const bool grad = termOut == lanes::kTermGrad, phasor = termOut == lanes::kTermPhasor;
   if (gradient) *gradient = Vec3{};
@@ -310,21 +331,26 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
   for (const Layer& L : layers_) {
     float sums[3];  // the layer's value and gradient (or imaginary part) sums
     const bool keep = evaluator == Evaluator::Cached && L.ref.shared();
+    bool kept = false;
     if (keep) {
       if (!haveInputs) inputs = callInputs(s, J, sigma), haveInputs = true;
       sumsKey(inputs, L);
-      if (keptSums(inputs, termOut, sums)) {
-        accumulate(L, sums);
-        continue;
-      }
+      kept = keptSums(inputs, termOut, sums);
     }
     // Filtering: the footprint-dependent part of Eq. 22-23, once per point for each
     // bandwidth (layers of one bandwidth share it: the snake's three directions).
-    if (!previous || previous->a != L.a) {
-      if (J) filter.build(L.a, *J, sigma);
-      else filter.build(PixelFilter::identity(L.a));
+    if (!kept || variance) {
+      if (!previous || previous->a != L.a) {
+        if (J) filter.build(L.a, *J, sigma);
+        else filter.build(PixelFilter::identity(L.a));
+      }
+      previous = &L;
+      if (variance) *variance += layerVariance(L, *filter);  // what filteredVariance adds, bit for bit
     }
-    previous = &L;
+    if (kept) {
+      accumulate(L, sums);
+      continue;
+    }
     // The layer averages to its mean, 0 (or all but: PixelFilter::negligible).
     if (filter->killsAll() || filter->negligible(L.F0min)) continue;
     const bool filtered = !filter->nothing();
@@ -388,6 +414,16 @@ float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint
   return evaluateImpl(s, &f, sigma, lanes::kTermValue, e);
 }
 
+float SurfaceGaborNoise::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma,
+                                          double& filteredVar, Evaluator e) const {
+  filteredVar = 0.0;
+  if (!isFinite(s.p) || !isFinite(s.n) || !(length(s.n) > 0.0f)) {  // evaluateImpl returns early
+    filteredVar = filteredVariance(s, f, sigma);
+    return evaluateImpl(s, &f, sigma, lanes::kTermValue, e);
+  }
+  return evaluateImpl(s, &f, sigma, lanes::kTermValue, e, nullptr, nullptr, &filteredVar);
+}
+
 SurfaceValueGrad SurfaceGaborNoise::evaluateGrad(const SurfacePoint& s, const Footprint* f, float sigma,
                                                  Evaluator e) const {
   SurfaceValueGrad r;
@@ -441,41 +477,22 @@ double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footpri
   return std::sqrt(std::max(0.0, footprintMeanIntensity2(groups, J, sigma) + missing));
 }
 
-namespace {
-// Average filtered energy over the band's kernel parameters: w0 uniform over the circle
-// (isotropic: closed form) or the sector, F0 over its range. One PixelFilter per layer.
-double averageFilteredEnergy(double K, double a, double F0min, double F0range, double w0min, double w0range,
-                             bool iso, const Jacobian2& J, double sigma) {
-  const PixelFilter filter(a, J, sigma);
-  if (filter.negligible(F0min)) return 0.0;  // evaluateImpl drops the layer
-  if (iso) return filter.ringFilteredEnergy(K, F0min);
-  const int nf = F0range > 0 ? 8 : 1;
-  const int nw = w0range > 0 ? 16 : 1;
-  double e = 0;
-  for (int i = 0; i < nf; ++i)
-    for (int j = 0; j < nw; ++j) {
-      const double F0 = F0min + (i + 0.5) / nf * F0range;
-      const double w0 = w0min + (nw > 1 ? (j + 0.5) / nw * w0range : 0.0);
-      e += filter.filteredEnergy(K, F0 * std::cos(w0), F0 * std::sin(w0));
-    }
-  return e / (nf * nw);
+
+double SurfaceGaborNoise::layerVariance(const Layer& L, const PixelFilter& filter) {
+  return double(L.weight) * L.weight * L.lambdaEW2 *
+         layerEnergy(filter, L.K, L.F0min, L.F0range, L.w0min, L.w0range, L.type == uint8_t(BandType::Isotropic));
 }
-}  // namespace
 
 double SurfaceGaborNoise::filteredVariance(const SurfacePoint& s, const Footprint& f, float sigma) const {
   const Jacobian2 J = jacobian(s, f);
   double v = 0;
-  for (const Layer& L : layers_)
-    v += double(L.weight) * L.weight * L.lambdaEW2 *
-         averageFilteredEnergy(L.K, L.a, L.F0min, L.F0range, L.w0min, L.w0range, L.type == uint8_t(BandType::Isotropic), J, sigma);
+  for (const Layer& L : layers_) v += layerVariance(L, PixelFilter(L.a, J, sigma));
   return v;
 }
 
 double SurfaceGaborNoise::untruncatedVariance() const {
   double v = 0;
-  for (const Layer& L : layers_)
-    v += double(L.weight) * L.weight * L.lambdaEW2 *
-         averageFilteredEnergy(L.K, L.a, L.F0min, L.F0range, L.w0min, L.w0range, L.type == uint8_t(BandType::Isotropic), Jacobian2{}, 0.0);
+  for (const Layer& L : layers_) v += layerVariance(L, PixelFilter(L.a, Jacobian2{}, 0.0));
   return v;
 }
 

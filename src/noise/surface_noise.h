@@ -53,6 +53,10 @@ class SurfaceGaborNoise {
   // Each kernel replaced by its filtered version (Eq. 22-23) for the Gaussian pixel
   // filter of width sigma (pixels) carried by the footprint.
   float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e = Evaluator::Cached) const;
+  // The same value, and filteredVariance(s, f, sigma) (bit for bit) from the same pass:
+  // the layers' filters are built once for both (what a prefiltered colour map asks for).
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, double& filteredVariance,
+                         Evaluator e = Evaluator::Cached) const;
   // Value and gradient in one pass; with a footprint, of the filtered noise (the
   // gradient of the filtered kernels, so a bump fades where the noise does).
   SurfaceValueGrad evaluateGrad(const SurfacePoint& s, const Footprint* f = nullptr, float sigma = 0.0f,
@@ -103,8 +107,11 @@ class SurfaceGaborNoise {
   // termOut: lanes::TermOut; with kTermGrad the gradient goes to *gradient, with
   // kTermPhasor the imaginary part to *imag. Returns the value as a float: a returned
   // SurfaceValueGrad was packed through the stack (a store-forwarding stall per call).
+  // variance: when given, filteredVariance(s, *f, sigma) is added to it.
   float evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
-                     Vec3* gradient = nullptr, float* imag = nullptr) const;
+                     Vec3* gradient = nullptr, float* imag = nullptr, double* variance = nullptr) const;
+  // A layer's term of filteredVariance for its filter (0 when evaluateImpl drops it).
+  static double layerVariance(const Layer& L, const PixelFilter& filter);
 
   // The frame by reference: by value, its floats were stored one by one and reloaded as
   // pairs for the call (a store-forwarding stall per layer).

@@ -164,10 +164,14 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
       const gabor::SurfaceValueGrad vg = surface_->evaluateGrad(q, sigma > 0.0f ? &fp : nullptr, sigma);
       out.value = vg.value;
       out.gradient = s * vg.gradient;
+    } else if (wantRemoved && sigma > 0.0f) {
+      double filtered;  // from the value's own pass: its filters are built once
+      out.value = surface_->evaluateFiltered(q, fp, sigma, filtered);
+      out.removedVariance = float(std::max(0.0, referenceVariance_ - filtered));
     } else {
       out.value = sigma > 0.0f ? surface_->evaluateFiltered(q, fp, sigma) : surface_->evaluate(q);
     }
-    if (wantRemoved && sigma > 0.0f)
+    if (wantGradient && wantRemoved && sigma > 0.0f)
       out.removedVariance = float(std::max(0.0, referenceVariance_ - surface_->filteredVariance(q, fp, sigma)));
   } else {
     out.value = sigma > 0.0f ? solid_->evaluateFiltered(q, fp, sigma) : solid_->evaluate(q.p);
