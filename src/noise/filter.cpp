@@ -48,18 +48,19 @@ FilteredKernel filterKernel(double K, double a, double F0, double w0, const Jaco
 }
 
 namespace {
-// e^{-x} I0(x) for x >= 0, Abramowitz & Stegun 9.8.1-9.8.2 (relative error < 2e-7).
-double besselI0ScaledFast(double x) {
-  if (x <= 3.75) {
-    const double t = (x / 3.75) * (x / 3.75);
+// e^{-c} I0(R) for R >= 0 (the average over w of e^{-c - R cos(2w - phi)}), with
+// Abramowitz & Stegun 9.8.1-9.8.2 for I0 (relative error < 2e-7): one exp either way.
+double expI0(double c, double R) {
+  if (R <= 3.75) {
+    const double t = (R / 3.75) * (R / 3.75);
     const double i0 =
         1.0 + t * (3.5156229 + t * (3.0899424 + t * (1.2067492 + t * (0.2659732 + t * (0.0360768 + t * 0.0045813)))));
-    return i0 * std::exp(-x);
+    return i0 * std::exp(-c);
   }
-  const double u = 3.75 / x;
+  const double u = 3.75 / R;
   const double p = 0.39894228 + u * (0.01328592 + u * (0.00225319 + u * (-0.00157565 + u * (0.00916281 +
                    u * (-0.02057706 + u * (0.02635537 + u * (-0.01647633 + u * 0.00392377)))))));
-  return p / std::sqrt(x);
+  return p / std::sqrt(R) * std::exp(R - c);  // I0(R) ~ e^R p / sqrt(R)
 }
 }  // namespace
 
@@ -82,9 +83,11 @@ double PixelFilter::ringFilteredEnergy(double K, double F0, double damp) const {
   const double b2 = kappa * beta_ * beta_ * f2;
   const double c2 = c1 + b2 * 0.5 * (P00 + P11);
   const double al2 = al1 + b2 * 0.5 * (P00 - P11), ga2 = ga1 + b2 * P01;
-  const double R1 = std::hypot(al1, ga1), R2 = std::hypot(al2, ga2);
-  const double avg1 = std::exp(R1 - c1) * besselI0ScaledFast(R1);  // <e^{-q}>
-  const double avg2 = std::exp(R2 - c2) * besselI0ScaledFast(R2);  // <e^{-q - kappa F0'^2}>
+  // No need for hypot's overflow guard: below kMaxFootprint these squares stay far inside
+  // double range, and sqrt is several times cheaper.
+  const double R1 = std::sqrt(al1 * al1 + ga1 * ga1), R2 = std::sqrt(al2 * al2 + ga2 * ga2);
+  const double avg1 = expI0(c1, R1);  // <e^{-q}>
+  const double avg2 = expI0(c2, R2);  // <e^{-q - kappa F0'^2}>
   return K * K * amp_ * amp_ / (4.0 * a2) * (avg1 + damp * avg2);
 }
 

@@ -16,6 +16,12 @@
 namespace gabor {
 namespace {
 
+// 8-point Gauss-Legendre nodes on [-1, 1] (as integrateRadius), for sliceVariance.
+constexpr double kX8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                        0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+constexpr double kW8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                        0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+
 using detail::layerOffset;
 using detail::Sum8;
 
@@ -118,6 +124,11 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
                                      .add(L.period).add(L.offset).add(L.fast).add(L.fixedCount)
                                      .add(L.expNegMean).add(L.gen).bytes)
                .id();
+    for (int q = 0; q < 8; ++q) {  // sliceVariance's nodes on [0, 1]
+      const double z = 0.5 + 0.5 * kX8[q];
+      L.sliceDamp[q] = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
+      L.sliceF0[q] = L.F0min * std::sqrt(1.0 - z * z);
+    }
     layers_.push_back(L);
 
     const int nf = L.F0range > 0.0f ? 16 : 1;
@@ -344,11 +355,6 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   Vec3 n, t, b;
   detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = detail::footprintJacobian(t, b, f);
-  // 8-point Gauss-Legendre nodes on [-1, 1] (as integrateRadius).
-  static constexpr double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                   0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-  static constexpr double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                   0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
   double v = 0.0;
   for (std::size_t k = 0; k < layers_.size(); ++k) {
     const Layer& L = layers_[k];
@@ -362,11 +368,7 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
       // 8 Gauss-Legendre nodes on [0, 1]: against 512 nodes, off by at most 0.4 % of the
       // largest slice variance over random normals, footprints and bands (16 nodes: 0.2 %),
       // at half the cost; prefiltering the colour map needs no more.
-      for (int q = 0; q < 8; ++q) {
-        const double z = 0.5 + 0.5 * x8[q];
-        const double damp = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
-        e += 0.5 * w8[q] * filter.ringFilteredEnergy(1.0, L.F0min * std::sqrt(1.0 - z * z), damp);
-      }
+      for (int q = 0; q < 8; ++q) e += 0.5 * kW8[q] * filter.ringFilteredEnergy(1.0, L.sliceF0[q], L.sliceDamp[q]);
       e /= L.a * std::sqrt(2.0);
     } else if (L.type == uint8_t(BandType::Sector)) {
       // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.

@@ -69,6 +69,10 @@ class GaborNoise3D {
     uint64_t id;  // the impulse caches' key (impulse_cache.h)
     lanes::ImpulseGen gen;  // how a cell's impulses are drawn
     IntensityProfile intensity;  // what the filtered intensity adds for kernels beyond r
+    // Isotropic bands' slice variance: per Gauss-Legendre node z = d.n, the in-plane
+    // frequency F0 sqrt(1 - z^2) and the phase damping e^{-2 pi F0^2 z^2 / a^2}, which
+    // depend on the layer alone (sliceVariance).
+    double sliceF0[8], sliceDamp[8];
   };
   // kMode: lanes::SolidMode (value, gradient, filtered slice); frame: the slice's n, t, b
   // (slice modes only).

@@ -162,6 +162,23 @@ TEST(Filter, DegenerateFootprintsGiveTheMeanNotNaN) {
   EXPECT_LT(filteredKernelEnergy(along), filteredKernelEnergy(across));
 }
 
+// The ring's closed form (e^{-c} I0(R) per term) against a 4096-point average over w of
+// filteredEnergy: within the I0 approximation's 2e-7, on both sides of its switch at 3.75.
+TEST(Filter, RingEnergyMatchesTheAverageOverDirections) {
+  const Jacobian2 Js[] = {{3.0, 0, 0, 3.0}, {3.0, 0.4, -0.2, 0.6}, {0.2, 1.5, 2.5, -0.3}, {40.0, 0, 0, 0.5}, {}};
+  for (const Jacobian2& J : Js)
+    for (double F0 : {0.01, 0.0625, 0.2})
+      for (double damp : {1.0, 0.3}) {
+        const PixelFilter f(0.05, J, 0.5);
+        double avg = 0.0;
+        for (int i = 0; i < 4096; ++i) {
+          const double w = 2.0 * M_PI * (i + 0.5) / 4096;
+          avg += f.filteredEnergy(1.0, F0 * std::cos(w), F0 * std::sin(w), damp) / 4096;
+        }
+        EXPECT_NEAR(f.ringFilteredEnergy(1.0, F0, damp), avg, 5e-7 * avg + 1e-300) << "J00 " << J.j00 << " F0 " << F0;
+      }
+}
+
 // maxKScale bounds apply()'s amplitude factor over every frequency of magnitude >= fmin,
 // and is reached (the eigenvector of the quadratic form), so it is no looser than needed.
 TEST(Filter, MaxKScaleBoundsEveryKernelAndIsTight) {
