@@ -22,6 +22,14 @@ constexpr double kX8[8] = {-0.9602898564975363, -0.7966664774136267, -0.52553240
 constexpr double kW8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
                         0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 
+// An isotropic layer's slice energy per unit K^2 (see sliceVariance).
+template <class Layer>
+double isoSliceEnergy(const PixelFilter& filter, const Layer& L) {
+  double e = 0.0;
+  for (int q = 0; q < 8; ++q) e += 0.5 * kW8[q] * filter.ringFilteredEnergy(1.0, L.sliceF0[q], L.sliceDamp[q]);
+  return e / (L.a * std::sqrt(2.0));
+}
+
 using detail::layerOffset;
 using detail::Sum8;
 
@@ -129,6 +137,8 @@ GaborNoise3D::GaborNoise3D(const NoiseParams& params) : params_(params) {
       L.sliceDamp[q] = std::exp(-2.0 * M_PI * L.F0min * L.F0min * z * z / (double(L.a) * L.a));
       L.sliceF0[q] = L.F0min * std::sqrt(1.0 - z * z);
     }
+    L.isoSliceUnfiltered = isoSliceEnergy(PixelFilter(L.a, Jacobian2{}, 0.0), L);
+    L.lambdaEW2 = solidLambdaEW2(lp, params_, k);
     layers_.push_back(L);
 
     const int nf = L.F0range > 0.0f ? 16 : 1;
@@ -360,7 +370,7 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
     const Layer& L = layers_[k];
     const PixelFilter filter(L.a, J, sigma);  // once per layer: Eq. 20-23's footprint part
     if (filter.killsAll() || filter.negligible(0.0)) continue;  // evaluate drops it too
-    const double lew2 = solidLambdaEW2(params_.layers[k], params_, k);
+    const double lew2 = L.lambdaEW2;
     double e = 0.0;
     if (L.type == uint8_t(BandType::Isotropic)) {
       // Directions uniform on the sphere: z = d.n uniform on [-1, 1] (even integrand: [0, 1]),
@@ -368,8 +378,8 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
       // 8 Gauss-Legendre nodes on [0, 1]: against 512 nodes, off by at most 0.4 % of the
       // largest slice variance over random normals, footprints and bands (16 nodes: 0.2 %),
       // at half the cost; prefiltering the colour map needs no more.
-      for (int q = 0; q < 8; ++q) e += 0.5 * kW8[q] * filter.ringFilteredEnergy(1.0, L.sliceF0[q], L.sliceDamp[q]);
-      e /= L.a * std::sqrt(2.0);
+      e = J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0 ? L.isoSliceUnfiltered  // no footprint
+                                                                        : isoSliceEnergy(filter, L);
     } else if (L.type == uint8_t(BandType::Sector)) {
       // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.
       const int nd = 48, nf = L.F0range > 0.0f ? 4 : 1;

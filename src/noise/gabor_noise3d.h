@@ -73,6 +73,8 @@ class GaborNoise3D {
     // frequency F0 sqrt(1 - z^2) and the phase damping e^{-2 pi F0^2 z^2 / a^2}, which
     // depend on the layer alone (sliceVariance).
     double sliceF0[8], sliceDamp[8];
+    double isoSliceUnfiltered;  // that energy without a footprint (isotropic: any normal)
+    double lambdaEW2;           // solidLambdaEW2 of the layer
   };
   // kMode: lanes::SolidMode (value, gradient, filtered slice); frame: the slice's n, t, b
   // (slice modes only).
