@@ -68,16 +68,24 @@ class PixelFilter {
   // share eigenvectors). 1 without a footprint, 0 when killsAll().
   double maxKScale(double fmin) const {
     if (kill_) return 0.0;
-    const double t01 = 0.5 * (T01_ + T10_), d = 0.5 * (T00_ - T11_);
-    const double lmin = 0.5 * (T00_ + T11_) - std::sqrt(d * d + t01 * t01);
-    return amp_ * std::exp(-0.5 * beta_ * fmin * fmin * std::max(0.0, lmin));
+    return amp_ * std::exp(-0.5 * beta_ * fmin * fmin * lambdaMinT());
   }
   // A layer whose kernels (frequencies |mu| >= fmin) all keep less than
   // kNegligibleKScale of their amplitude is dropped (frequency clamping, as Cook and
   // DeRose drop octaves): its filtered value is < 0.1 % of its unfiltered standard
   // deviation, ~25x below an 8-bit step of a colour map spanning +-3 sigma. Its variance
   // counts as removed, so prefiltered colour maps stay consistent.
-  bool negligible(double fmin) const { return maxKScale(fmin) < kNegligibleKScale; }
+  bool negligible(double fmin) const {
+    if (kill_) return true;
+    // Most footprints keep far more: amp (1 - x/8)^8 <= amp e^{-x} = maxKScale settles
+    // those without the exp (the same answer: only a bound >= the threshold returns here).
+    const double x = 0.5 * beta_ * fmin * fmin * lambdaMinT(), y = 1.0 - 0.125 * x;
+    if (y > 0.0) {
+      const double y2 = y * y, y4 = y2 * y2;
+      if (amp_ * (y4 * y4) >= kNegligibleKScale) return false;
+    }
+    return maxKScale(fmin) < kNegligibleKScale;
+  }
   // The same averaged over w0 uniform on the circle, mu = F0 (cos w0, sin w0), in closed
   // form: both terms are e^{-c - alpha cos 2w - gamma sin 2w}, whose average is
   // e^{-c} I0(hypot(alpha, gamma)). Exact where a quadrature over w0 would not be.
@@ -94,6 +102,10 @@ class PixelFilter {
 
  private:
   PixelFilter() = default;
+  double lambdaMinT() const {  // the smaller eigenvalue of T (symmetric in exact arithmetic), >= 0
+    const double t01 = 0.5 * (T01_ + T10_), d = 0.5 * (T00_ - T11_);
+    return std::max(0.0, 0.5 * (T00_ + T11_) - std::sqrt(d * d + t01 * t01));
+  }
   bool nothing_ = false, kill_ = false;
   double a_ = 0, beta_ = 0, amp_ = 1;
   double S00_ = 0, S01_ = 0, S11_ = 0, T00_ = 0, T01_ = 0, T10_ = 0, T11_ = 0;

@@ -199,6 +199,17 @@ TEST(Filter, MaxKScaleBoundsEveryKernelAndIsTight) {
       }
       EXPECT_NEAR(reached, bound, 1e-4 * bound) << "J00 " << J.j00 << " fmin " << fmin;
     }
+  // negligible() is maxKScale < kNegligibleKScale, its shortcut included: footprints from
+  // 0.01 to 1e4 units per pixel, so that the bound crosses the threshold.
+  int dropped = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double sc = std::pow(10.0, -2.0 + 6.0 * i / 4000.0);
+    const PixelFilter f(0.05, Jacobian2{sc, 0.3 * sc, -0.1 * sc, 0.5 * sc}, 0.5);
+    EXPECT_EQ(f.negligible(0.0625), f.maxKScale(0.0625) < kNegligibleKScale) << sc;
+    dropped += f.negligible(0.0625);
+  }
+  EXPECT_GT(dropped, 100);
+  EXPECT_LT(dropped, 3900);
   EXPECT_EQ(PixelFilter::identity(0.05).maxKScale(0.0625), 1.0);
   EXPECT_EQ(PixelFilter(0.05, Jacobian2{NAN, 0, 0, 1}, 0.5).maxKScale(0.0), 0.0);
 }
