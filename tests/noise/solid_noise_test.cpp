@@ -9,6 +9,7 @@
 #include "noise/filter.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/spectrum.h"
+#include "dropped_layer.h"
 
 using namespace gabor;
 
@@ -118,31 +119,19 @@ TEST(SolidNoise, SliceFilteringDegeneratesGracefully) {
 // amplitude factor itself (a'^2 / a^2) falls below kNegligibleKScale: then from the value
 // and the slice variance alike.
 TEST(SolidNoise, NegligibleSliceLayersAreDroppedFromValueAndVariance) {
-  NoiseParams two = solid(Band::isotropic(0.0625f));
-  LayerParams fine;
-  fine.a = 0.4f, fine.weight = 0.5f, fine.band = Band::isotropic(0.5f);
-  two.layers.push_back(fine);
-  NoiseParams one = two;
-  one.layers.pop_back();
-  const GaborNoise3D noiseTwo(two), noiseOne(one);
+  const test::WithAndWithout p = test::withFineLayer(solid(Band::isotropic(0.0625f)), 0.4f, 0.5f);
+  const GaborNoise3D noiseTwo(p.with), noiseOne(p.without);
   const float sigma = 0.5f;
   // For J = s I, a'^2 / a^2 = beta / (A + beta), beta = 2 pi / a^2, A = 4 pi^2 sigma^2 s^2:
   // at 170 units per pixel 1.4e-4 for the fine layer (a = 0.4), 8.7e-3 for the coarse one.
   const Footprint wide{{170.0f, 0, 0}, {0, 170.0f, 0}}, narrow{{0.3f, 0, 0}, {0, 0.3f, 0}};
   const SurfacePoint probe{{0, 0, 0.3f}, {0, 0, 1}, {1, 0, 0}};
   const Jacobian2 J{170.0, 0, 0, 170.0};
-  ASSERT_TRUE(PixelFilter(fine.a, J, sigma).negligible(0.0));
+  ASSERT_TRUE(PixelFilter(0.4, J, sigma).negligible(0.0));
   ASSERT_FALSE(PixelFilter(0.05, J, sigma).negligible(0.0));
   EXPECT_EQ(noiseTwo.sliceVariance(probe, wide, sigma), noiseOne.sliceVariance(probe, wide, sigma));
   EXPECT_GT(noiseTwo.sliceVariance(probe, narrow, sigma), 1.05 * noiseOne.sliceVariance(probe, narrow, sigma));
-  int differ = 0;
-  for (int i = 0; i < 400; ++i) {
-    const SurfacePoint s{{1.37f * i, 0.71f * (i % 23), 0.3f}, {0, 0, 1}, {1, 0, 0}};
-    for (Evaluator e : {Evaluator::Cached, Evaluator::Reference})
-      EXPECT_EQ(noiseTwo.evaluateFiltered(s, wide, sigma, e), noiseOne.evaluateFiltered(s, wide, sigma, e)) << i;
-    differ += noiseTwo.evaluateFiltered(s, narrow, sigma) != noiseOne.evaluateFiltered(s, narrow, sigma);
-  }
-  EXPECT_GT(differ, 300);
+  test::expectFineLayerDropped(noiseTwo, noiseOne, wide, narrow, sigma, {0, 0, 1});
 }
 
 // Filtered slice variance on the plane z = c for a camera facing it (J = s I): the

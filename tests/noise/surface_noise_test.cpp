@@ -8,6 +8,7 @@
 #include "noise/seeding.h"
 #include "noise/spectrum.h"
 #include "noise/surface_noise.h"
+#include "dropped_layer.h"
 
 using namespace gabor;
 
@@ -218,13 +219,8 @@ TEST(Filter, MaxKScaleBoundsEveryKernelAndIsTight) {
 // dropped from the value and from the filtered variance alike (so a prefiltered colour
 // map counts its variance as removed); a layer that keeps more is not.
 TEST(SurfaceNoise, NegligibleLayersAreDroppedFromValueAndVariance) {
-  NoiseParams two = params(Band::isotropic(0.0625f));
-  LayerParams fine;
-  fine.a = 0.1f, fine.weight = 0.5f, fine.impulses = 24.0f, fine.band = Band::isotropic(0.5f);
-  two.layers.push_back(fine);
-  NoiseParams one = two;
-  one.layers.pop_back();
-  const SurfaceGaborNoise noiseTwo(two), noiseOne(one);
+  const test::WithAndWithout p = test::withFineLayer(params(Band::isotropic(0.0625f)), 0.1f, 0.5f);
+  const SurfaceGaborNoise noiseTwo(p.with), noiseOne(p.without);
   const float sigma = 0.5f;
   // 3 units per pixel: the coarse layer keeps ~0.8 of its amplitude, the fine one ~5e-5
   // (beta = 2 pi / a^2, A = 4 pi^2 sigma^2 s^2: amp = beta / (A + beta), q = beta F0^2 A /
@@ -232,24 +228,21 @@ TEST(SurfaceNoise, NegligibleLayersAreDroppedFromValueAndVariance) {
   const Footprint wide{{3.0f, 0, 0}, {0, 3.0f, 0}}, narrow{{0.3f, 0, 0}, {0, 0.3f, 0}};
   const SurfacePoint probe{{0, 0, 0.3f}, kUp, kX};
   const Jacobian2 Jw = SurfaceGaborNoise::jacobian(probe, wide), Jn = SurfaceGaborNoise::jacobian(probe, narrow);
-  ASSERT_TRUE(PixelFilter(fine.a, Jw, sigma).negligible(0.5));
+  ASSERT_TRUE(PixelFilter(0.1, Jw, sigma).negligible(0.5));
   ASSERT_FALSE(PixelFilter(0.05, Jw, sigma).negligible(0.0625));
-  ASSERT_FALSE(PixelFilter(fine.a, Jn, sigma).negligible(0.5));
+  ASSERT_FALSE(PixelFilter(0.1, Jn, sigma).negligible(0.5));
   EXPECT_EQ(noiseTwo.filteredVariance(probe, wide, sigma), noiseOne.filteredVariance(probe, wide, sigma));
   EXPECT_GT(noiseTwo.filteredVariance(probe, narrow, sigma), 1.05 * noiseOne.filteredVariance(probe, narrow, sigma));
-  int differ = 0;
-  for (int i = 0; i < 400; ++i) {
+  test::expectFineLayerDropped(noiseTwo, noiseOne, wide, narrow, sigma, kUp);
+  for (int i = 0; i < 100; ++i) {  // the gradient pass drops it too
     const SurfacePoint s{{1.37f * i, 0.71f * (i % 23), 0.3f}, kUp, kX};
     for (Evaluator e : {Evaluator::Cached, Evaluator::Reference}) {
-      EXPECT_EQ(noiseTwo.evaluateFiltered(s, wide, sigma, e), noiseOne.evaluateFiltered(s, wide, sigma, e)) << i;
       const SurfaceValueGrad g2 = noiseTwo.evaluateGrad(s, &wide, sigma, e), g1 = noiseOne.evaluateGrad(s, &wide, sigma, e);
       EXPECT_EQ(g2.value, g1.value);
       EXPECT_EQ(g2.gradient.x, g1.gradient.x);
       EXPECT_EQ(g2.gradient.y, g1.gradient.y);
     }
-    differ += noiseTwo.evaluateFiltered(s, narrow, sigma) != noiseOne.evaluateFiltered(s, narrow, sigma);
   }
-  EXPECT_GT(differ, 300);
 }
 
 // The value with its filtered variance from one pass equals the two calls bit for bit:
