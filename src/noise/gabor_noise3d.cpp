@@ -240,7 +240,7 @@ double GaborNoise3D::filteredIntensity(const SurfacePoint& s, const Footprint& f
 
 template <int kMode>
 float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Jacobian2* J, float sigma,
-                                 Evaluator evaluator, float* imag) const {
+                                 Evaluator evaluator, float* imag, double* variance) const {
   constexpr bool kSlice = kMode == lanes::kSolidSlice || kMode == lanes::kSolidSlicePhasor;
   constexpr bool kPhasor = kMode == lanes::kSolidPhasor || kMode == lanes::kSolidSlicePhasor;
   if (imag) *imag = 0.0f;
@@ -259,6 +259,7 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
       // bandwidth (as surface noise does).
       if (!previous || previous->a != L.a) filter.build(L.a, *J, sigma);
       previous = &L;
+      if (variance) *variance += sliceLayerVariance(L, *filter, frame[0], frame[1], frame[2]);  // sliceVariance's term
       // A slice's projected frequencies reach 0, so only the amplitude bound can drop it.
       if (filter->killsAll() || filter->negligible(0.0)) continue;
       F.filter = lanes::FloatFilter::from(*filter);
@@ -330,6 +331,24 @@ float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, 
   return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, frame, &J, sigma, e);
 }
 
+float GaborNoise3D::evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, double& filteredVar,
+                                     Evaluator e) const {
+  filteredVar = 0.0;
+  Vec3 frame[3];
+  bool slice = isFinite(s.p) && isFinite(s.n) && length(s.n) > 0.0f;
+  Jacobian2 J;
+  if (slice) {
+    detail::tangentFrame(s, frame[0], frame[1], frame[2]);
+    J = detail::footprintJacobian(frame[1], frame[2], f);
+    slice = !detail::noFiltering(J, sigma);
+  }
+  if (!slice) {  // the cases evaluateFiltered does not slice, or evaluateImpl returns early
+    filteredVar = sliceVariance(s, f, sigma);
+    return evaluateFiltered(s, f, sigma, e);
+  }
+  return evaluateImpl<lanes::kSolidSlice>(s.p, nullptr, frame, &J, sigma, e, nullptr, &filteredVar);
+}
+
 Phasor GaborNoise3D::evaluatePhasor(Vec3 p, Evaluator e) const {
   Phasor z;
   z.re = evaluateImpl<lanes::kSolidPhasor>(p, nullptr, nullptr, nullptr, 0.0f, e, &z.im);
@@ -360,44 +379,43 @@ double sliceEnergy(const PixelFilter& filter, double a, double F0, Vec3 d, Vec3 
 
 }  // namespace
 
+double GaborNoise3D::sliceLayerVariance(const Layer& L, const PixelFilter& filter, Vec3 n, Vec3 t, Vec3 b) {
+  if (filter.killsAll() || filter.negligible(0.0)) return 0.0;  // evaluateImpl drops it too
+  const double lew2 = L.lambdaEW2;
+  double e = 0.0;
+  if (L.type == uint8_t(BandType::Isotropic)) {
+    // Directions uniform on the sphere: z = d.n uniform on [-1, 1] (even integrand: [0, 1]),
+    // the in-plane azimuth uniform, whose average is the ring's closed form at F0 sqrt(1 - z^2).
+    // 8 Gauss-Legendre nodes on [0, 1]: against 512 nodes, off by at most 0.4 % of the
+    // largest slice variance over random normals, footprints and bands (16 nodes: 0.2 %),
+    // at half the cost; prefiltering the colour map needs no more.
+    e = filter.nothing() ? L.isoSliceUnfiltered : isoSliceEnergy(filter, L);  // nothing(): no footprint
+  } else if (L.type == uint8_t(BandType::Sector)) {
+    // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.
+    const int nd = 48, nf = L.F0range > 0.0f ? 4 : 1;
+    for (int i = 0; i < nf; ++i) {
+      const double F0 = L.F0min + (i + 0.5) / nf * L.F0range;
+      for (int j = 0; j < nd; ++j) {
+        const double z = L.cosThMin + (j + 0.5) / nd * L.cosThRange;
+        const double phi = L.w0min + std::fmod(j * 0.618033988749895, 1.0) * L.w0range;
+        const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+        const Vec3 d{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)};
+        e += sliceEnergy(filter, L.a, F0, d, n, t, b) / (nd * nf);
+      }
+    }
+  } else {
+    e = sliceEnergy(filter, L.a, L.F0min, Vec3{L.dirX, L.dirY, L.dirZ}, n, t, b);
+  }
+  return double(L.weight) * L.weight * lew2 * L.K * L.K * e;
+}
+
 double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, float sigma) const {
   if (!isFinite(s.n) || !(length(s.n) > 0.0f)) return 0.0;
   Vec3 n, t, b;
   detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = detail::footprintJacobian(t, b, f);
   double v = 0.0;
-  for (std::size_t k = 0; k < layers_.size(); ++k) {
-    const Layer& L = layers_[k];
-    const PixelFilter filter(L.a, J, sigma);  // once per layer: Eq. 20-23's footprint part
-    if (filter.killsAll() || filter.negligible(0.0)) continue;  // evaluate drops it too
-    const double lew2 = L.lambdaEW2;
-    double e = 0.0;
-    if (L.type == uint8_t(BandType::Isotropic)) {
-      // Directions uniform on the sphere: z = d.n uniform on [-1, 1] (even integrand: [0, 1]),
-      // the in-plane azimuth uniform, whose average is the ring's closed form at F0 sqrt(1 - z^2).
-      // 8 Gauss-Legendre nodes on [0, 1]: against 512 nodes, off by at most 0.4 % of the
-      // largest slice variance over random normals, footprints and bands (16 nodes: 0.2 %),
-      // at half the cost; prefiltering the colour map needs no more.
-      e = J.j00 == 0.0 && J.j01 == 0.0 && J.j10 == 0.0 && J.j11 == 0.0 ? L.isoSliceUnfiltered  // no footprint
-                                                                        : isoSliceEnergy(filter, L);
-    } else if (L.type == uint8_t(BandType::Sector)) {
-      // Directions: a Fibonacci set over the band's zone, 48 points; F0 at 4 points of its range.
-      const int nd = 48, nf = L.F0range > 0.0f ? 4 : 1;
-      for (int i = 0; i < nf; ++i) {
-        const double F0 = L.F0min + (i + 0.5) / nf * L.F0range;
-        for (int j = 0; j < nd; ++j) {
-          const double z = L.cosThMin + (j + 0.5) / nd * L.cosThRange;
-          const double phi = L.w0min + std::fmod(j * 0.618033988749895, 1.0) * L.w0range;
-          const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
-          const Vec3 d{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)};
-          e += sliceEnergy(filter, L.a, F0, d, n, t, b) / (nd * nf);
-        }
-      }
-    } else {
-      e = sliceEnergy(filter, L.a, L.F0min, Vec3{L.dirX, L.dirY, L.dirZ}, n, t, b);
-    }
-    v += double(L.weight) * L.weight * lew2 * L.K * L.K * e;
-  }
+  for (const Layer& L : layers_) v += sliceLayerVariance(L, PixelFilter(L.a, J, sigma), n, t, b);
   return v;
 }
 

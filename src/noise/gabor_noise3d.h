@@ -29,6 +29,9 @@ class GaborNoise3D {
   // its frequency, a phase from the normal part), which is filtered by Eq. 22-23 for the
   // pixel footprint. Equals evaluate(s.p) when the footprint is zero.
   float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, Evaluator e = Evaluator::Cached) const;
+  // The same value, and sliceVariance(s, f, sigma) (bit for bit) from the same pass.
+  float evaluateFiltered(const SurfacePoint& s, const Footprint& f, float sigma, double& sliceVariance,
+                         Evaluator e = Evaluator::Cached) const;
 
   // The sum of complex kernels (noise/phasor.h): re = evaluate(p) bit for bit, im the
   // same kernels with sin for cos; filtered: the complex kernels of the filtered slice
@@ -79,8 +82,11 @@ class GaborNoise3D {
   // kMode: lanes::SolidMode (value, gradient, filtered slice); frame: the slice's n, t, b
   // (slice modes only).
   template <int kMode>
+  // variance: when given (slice modes), sliceVariance's terms are added to it.
   float evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Jacobian2* J, float sigma, Evaluator e,
-                     float* imag = nullptr) const;
+                     float* imag = nullptr, double* variance = nullptr) const;
+  // A layer's term of sliceVariance for its filter and the slice's frame.
+  static double sliceLayerVariance(const Layer& L, const PixelFilter& filter, Vec3 n, Vec3 t, Vec3 b);
 
   lanes::SolidFrame layerFrame(const Layer& L, Vec3 p) const;
   const detail::Neighbourhood& layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const;

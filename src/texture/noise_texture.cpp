@@ -174,7 +174,10 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
     if (wantGradient && wantRemoved && sigma > 0.0f)
       out.removedVariance = float(std::max(0.0, referenceVariance_ - surface_->filteredVariance(q, fp, sigma)));
   } else {
-    out.value = sigma > 0.0f ? solid_->evaluateFiltered(q, fp, sigma) : solid_->evaluate(q.p);
+    double filtered = 0.0;  // the slice variance, from the value's own pass when asked for
+    const bool fused = wantRemoved && sigma > 0.0f;
+    out.value = fused ? solid_->evaluateFiltered(q, fp, sigma, filtered)
+                      : sigma > 0.0f ? solid_->evaluateFiltered(q, fp, sigma) : solid_->evaluate(q.p);
     if (wantGradient) {
       Vec3 g;
       solid_->evaluateGrad(q.p, g);
@@ -183,7 +186,7 @@ NoiseSample NoiseTexture::sample(const ShadingPoint& sp, bool wantRemoved, bool 
     if (wantRemoved && sigma > 0.0f) {
       // The unfiltered slice's variance depends on n only for oriented bands.
       const double unfiltered = solidIsotropic_ ? referenceVariance_ : solid_->sliceVariance(q, {}, 0.0f);
-      out.removedVariance = float(std::max(0.0, unfiltered - solid_->sliceVariance(q, fp, sigma)));
+      out.removedVariance = float(std::max(0.0, unfiltered - filtered));
     }
   }
   if ((object || rest) && wantGradient) {
