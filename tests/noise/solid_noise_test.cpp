@@ -9,7 +9,7 @@
 #include "noise/filter.h"
 #include "noise/gabor_noise3d.h"
 #include "noise/spectrum.h"
-#include "dropped_layer.h"
+#include "test_layers.h"
 
 using namespace gabor;
 
@@ -138,15 +138,8 @@ TEST(SolidNoise, NegligibleSliceLayersAreDroppedFromValueAndVariance) {
 // isotropic, sector and fixed-direction layers (two sharing a bandwidth), footprints from
 // zero to huge, a negligible layer, bad points and normals.
 TEST(SolidNoise, ValueWithSliceVarianceEqualsTheSeparateCalls) {
-  NoiseParams p = solid(Band::anisotropic(0.0625f, 0.5f));
-  LayerParams l1, l2, l3;
-  l1.band = Band::isotropic(0.0625f), l1.weight = 0.7f;
-  l2.band = Band::sector(0.04f, 0.09f, 0.2f, 1.4f), l2.a = 0.08f;
-  l3.band = Band::isotropic(0.5f), l3.a = 0.4f, l3.weight = 0.4f;
-  p.layers = {p.layers[0], l1, l2, l3};
+  const NoiseParams p = test::everyBand(solid(Band::anisotropic(0.0625f, 0.5f)), 0.4f);
   const GaborNoise3D noise(p);
-  const Footprint fps[] = {{{0.4f, 0, 0}, {0, 0.4f, 0}}, {{3.0f, 0.2f, 0}, {0, 0.7f, 0.1f}}, {{0, 0, 0}, {0, 0, 0}},
-                           {{170.0f, 0, 0}, {0, 170.0f, 0}}, {{NAN, 0, 0}, {0, 1, 0}}, {{1e30f, 0, 0}, {0, 1e30f, 0}}};
   uint32_t state = 777u;
   const auto uni = [&] { return (state = state * 1664525u + 1013904223u) / 4294967296.0f; };
   for (int i = 0; i < 600; ++i) {
@@ -154,7 +147,7 @@ TEST(SolidNoise, ValueWithSliceVarianceEqualsTheSeparateCalls) {
                    normalize(Vec3{uni() - 0.5f, uni() - 0.5f, uni() + 0.2f}), {1, 0, 0}};
     if (i == 7) s.p.x = NAN;
     if (i == 11) s.n = Vec3{0, 0, 0};
-    const Footprint& f = fps[i % 6];
+    const Footprint& f = test::kFootprints[i % 6];
     double var = -1.0;
     const float v = noise.evaluateFiltered(s, f, 0.5f, var);
     const float ref = noise.evaluateFiltered(s, f, 0.5f);

@@ -8,7 +8,7 @@
 #include "noise/seeding.h"
 #include "noise/spectrum.h"
 #include "noise/surface_noise.h"
-#include "dropped_layer.h"
+#include "test_layers.h"
 
 using namespace gabor;
 
@@ -250,24 +250,17 @@ TEST(SurfaceNoise, NegligibleLayersAreDroppedFromValueAndVariance) {
 // with a second noise so that its kept sums serve it), footprints from zero to huge,
 // negligible layers, bad points.
 TEST(SurfaceNoise, ValueWithVarianceEqualsTheSeparateCalls) {
-  NoiseParams p = params(Band::anisotropic(0.0625f, 0.5f));
-  LayerParams l1, l2, l3;
-  l1.band = Band::isotropic(0.0625f), l1.weight = 0.7f;
-  l2.band = Band::sector(0.04f, 0.09f, 0.2f, 1.4f), l2.a = 0.08f;
-  l3.band = Band::isotropic(0.5f), l3.a = 0.1f, l3.weight = 0.4f;
-  p.layers = {p.layers[0], l1, l2, l3};
+  const NoiseParams p = test::everyBand(params(Band::anisotropic(0.0625f, 0.5f)), 0.1f);
   NoiseParams firstOnly = p;
   firstOnly.layers.resize(1);
   const SurfaceGaborNoise noise(p), sharer(firstOnly);
-  const Footprint fps[] = {{{0.4f, 0, 0}, {0, 0.4f, 0}}, {{3.0f, 0.2f, 0}, {0, 0.7f, 0.1f}}, {{0, 0, 0}, {0, 0, 0}},
-                           {{40.0f, 0, 0}, {0, 40.0f, 0}}, {{NAN, 0, 0}, {0, 1, 0}}, {{1e30f, 0, 0}, {0, 1e30f, 0}}};
   uint32_t state = 12345u;
   const auto uni = [&] { return (state = state * 1664525u + 1013904223u) / 4294967296.0f; };
   for (int i = 0; i < 600; ++i) {
     const Vec3 n = normalize(Vec3{uni() - 0.5f, uni() - 0.5f, uni() + 0.2f});
     SurfacePoint s{{60.0f * uni(), 60.0f * uni(), 60.0f * uni()}, n, kX};
     if (i == 7) s.p.x = NAN;
-    const Footprint& f = fps[i % 6];
+    const Footprint& f = test::kFootprints[i % 6];
     if (i % 3 == 0) sharer.evaluateFiltered(s, f, 0.5f);  // leaves kept sums for layer 0
     double var = -1.0;
     const float v = noise.evaluateFiltered(s, f, 0.5f, var);

@@ -1,8 +1,9 @@
-// Shared by the surface and solid tests of PixelFilter::negligible: a noise with a fine
-// layer appended and the same noise without it, and the check that a footprint which
-// makes the fine layer negligible gives the second noise's values bit for bit.
+// Layer sets shared by the surface and solid noise tests: a noise with a fine layer
+// appended and without it (PixelFilter::negligible), and one layer of each band kind.
 #pragma once
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "noise/params.h"
 #include "noise/surface_noise.h"
@@ -35,5 +36,21 @@ void expectFineLayerDropped(const Noise& with, const Noise& without, const Footp
   }
   EXPECT_GT(differ, 300);
 }
+
+// base's first layer, then isotropic, sector and a fine isotropic layer of width fineA:
+// every band kind, two layers sharing a bandwidth, one that wide footprints drop.
+inline NoiseParams everyBand(NoiseParams base, float fineA) {
+  LayerParams iso, sector, fine;
+  iso.band = Band::isotropic(0.0625f), iso.weight = 0.7f;
+  sector.band = Band::sector(0.04f, 0.09f, 0.2f, 1.4f), sector.a = 0.08f;
+  fine.band = Band::isotropic(0.5f), fine.a = fineA, fine.weight = 0.4f;
+  base.layers = {base.layers[0], iso, sector, fine};
+  return base;
+}
+
+// Footprints from none to huge and non-finite.
+inline const Footprint kFootprints[6] = {{{0.4f, 0, 0}, {0, 0.4f, 0}}, {{3.0f, 0.2f, 0}, {0, 0.7f, 0.1f}},
+                                         {{0, 0, 0}, {0, 0, 0}},       {{170.0f, 0, 0}, {0, 170.0f, 0}},
+                                         {{NAN, 0, 0}, {0, 1, 0}},     {{1e30f, 0, 0}, {0, 1e30f, 0}}};
 
 }  // namespace gabor::test
