@@ -259,9 +259,11 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
       // bandwidth (as surface noise does).
       if (!previous || previous->a != L.a) filter.build(L.a, *J, sigma);
       previous = &L;
-      if (variance) *variance += sliceLayerVariance(L, *filter, frame[0], frame[1], frame[2]);  // sliceVariance's term
-      // A slice's projected frequencies reach 0, so only the amplitude bound can drop it.
-      if (filter->killsAll() || filter->negligible(0.0)) continue;
+      // A slice's projected frequencies reach 0, so only the amplitude bound can drop it;
+      // decided once for the value and the variance.
+      const bool drop = filter->negligible(0.0);
+      if (variance) *variance += sliceLayerVariance(L, *filter, drop, frame[0], frame[1], frame[2]);
+      if (drop) continue;
       F.filter = lanes::FloatFilter::from(*filter);
       detail::setPlane(F, frame[0], frame[1], frame[2]);
     }
@@ -379,8 +381,9 @@ double sliceEnergy(const PixelFilter& filter, double a, double F0, Vec3 d, Vec3 
 
 }  // namespace
 
-double GaborNoise3D::sliceLayerVariance(const Layer& L, const PixelFilter& filter, Vec3 n, Vec3 t, Vec3 b) {
-  if (filter.killsAll() || filter.negligible(0.0)) return 0.0;  // evaluateImpl drops it too
+double GaborNoise3D::sliceLayerVariance(const Layer& L, const PixelFilter& filter, bool drop, Vec3 n, Vec3 t,
+                                        Vec3 b) {
+  if (drop) return 0.0;
   const double lew2 = L.lambdaEW2;
   double e = 0.0;
   if (L.type == uint8_t(BandType::Isotropic)) {
@@ -415,7 +418,10 @@ double GaborNoise3D::sliceVariance(const SurfacePoint& s, const Footprint& f, fl
   detail::tangentFrame(s, n, t, b);
   const Jacobian2 J = detail::footprintJacobian(t, b, f);
   double v = 0.0;
-  for (const Layer& L : layers_) v += sliceLayerVariance(L, PixelFilter(L.a, J, sigma), n, t, b);
+  for (const Layer& L : layers_) {
+    const PixelFilter filter(L.a, J, sigma);  // once per layer: Eq. 20-23's footprint part
+    v += sliceLayerVariance(L, filter, filter.negligible(0.0), n, t, b);  // evaluateImpl drops the same layers
+  }
   return v;
 }
 

@@ -85,8 +85,8 @@ class GaborNoise3D {
   // variance: when given (slice modes), sliceVariance's terms are added to it.
   float evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Jacobian2* J, float sigma, Evaluator e,
                      float* imag = nullptr, double* variance = nullptr) const;
-  // A layer's term of sliceVariance for its filter and the slice's frame.
-  static double sliceLayerVariance(const Layer& L, const PixelFilter& filter, Vec3 n, Vec3 t, Vec3 b);
+  // A layer's term of sliceVariance for its filter and the slice's frame; 0 when dropped.
+  static double sliceLayerVariance(const Layer& L, const PixelFilter& filter, bool drop, Vec3 n, Vec3 t, Vec3 b);
 
   lanes::SolidFrame layerFrame(const Layer& L, Vec3 p) const;
   const detail::Neighbourhood& layerNeighbourhood(const Layer& L, int32_t ci, int32_t cj, int32_t ck) const;

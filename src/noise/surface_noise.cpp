@@ -281,11 +281,10 @@ void withVariant(int orient, bool filtered, int out, F&& f) {
 
 namespace {
 // Average filtered energy over the band's kernel parameters: w0 uniform over the circle
-// (isotropic: closed form) or the sector, F0 over its range. 0 for a layer that
-// evaluateImpl drops (PixelFilter::negligible).
+// (isotropic: closed form) or the sector, F0 over its range. For a layer that is kept
+// (the caller has asked PixelFilter::negligible).
 double layerEnergy(const PixelFilter& filter, double K, double F0min, double F0range, double w0min, double w0range,
                    bool iso) {
-  if (filter.negligible(F0min)) return 0.0;
   if (iso) return filter.ringFilteredEnergy(K, F0min);
   const int nf = F0range > 0 ? 8 : 1;
   const int nw = w0range > 0 ? 16 : 1;
@@ -345,14 +344,16 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
         else filter.build(PixelFilter::identity(L.a));
       }
       previous = &L;
-      if (variance) *variance += layerVariance(L, *filter);  // what filteredVariance adds, bit for bit
     }
+    // A dropped layer averages to its mean, 0, or all but (PixelFilter::negligible);
+    // decided once for the value and the variance.
+    const bool drop = (!kept || variance) && filter->negligible(L.F0min);
+    if (variance) *variance += layerVariance(L, *filter, drop);  // what filteredVariance adds, bit for bit
     if (kept) {
       accumulate(L, sums);
       continue;
     }
-    // The layer averages to its mean, 0 (or all but: PixelFilter::negligible).
-    if (filter->killsAll() || filter->negligible(L.F0min)) continue;
+    if (drop) continue;
     const bool filtered = !filter->nothing();
     lanes::SurfaceFrame F;  // layerFrame sets every field (zeroing it first cost a rep stos per layer)
     int32_t lo[3], hi[3];
@@ -478,7 +479,8 @@ double SurfaceGaborNoise::filteredIntensity(const SurfacePoint& s, const Footpri
 }
 
 
-double SurfaceGaborNoise::layerVariance(const Layer& L, const PixelFilter& filter) {
+double SurfaceGaborNoise::layerVariance(const Layer& L, const PixelFilter& filter, bool drop) {
+  if (drop) return 0.0;
   return double(L.weight) * L.weight * L.lambdaEW2 *
          layerEnergy(filter, L.K, L.F0min, L.F0range, L.w0min, L.w0range, L.type == uint8_t(BandType::Isotropic));
 }
@@ -486,13 +488,16 @@ double SurfaceGaborNoise::layerVariance(const Layer& L, const PixelFilter& filte
 double SurfaceGaborNoise::filteredVariance(const SurfacePoint& s, const Footprint& f, float sigma) const {
   const Jacobian2 J = jacobian(s, f);
   double v = 0;
-  for (const Layer& L : layers_) v += layerVariance(L, PixelFilter(L.a, J, sigma));
+  for (const Layer& L : layers_) {
+    const PixelFilter filter(L.a, J, sigma);
+    v += layerVariance(L, filter, filter.negligible(L.F0min));
+  }
   return v;
 }
 
 double SurfaceGaborNoise::untruncatedVariance() const {
   double v = 0;
-  for (const Layer& L : layers_) v += layerVariance(L, PixelFilter(L.a, Jacobian2{}, 0.0));
+  for (const Layer& L : layers_) v += layerVariance(L, PixelFilter(L.a, Jacobian2{}, 0.0), false);  // none dropped
   return v;
 }
 

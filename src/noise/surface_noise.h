@@ -110,8 +110,8 @@ class SurfaceGaborNoise {
   // variance: when given, filteredVariance(s, *f, sigma) is added to it.
   float evaluateImpl(const SurfacePoint& s, const Footprint* f, float sigma, int termOut, Evaluator e,
                      Vec3* gradient = nullptr, float* imag = nullptr, double* variance = nullptr) const;
-  // A layer's term of filteredVariance for its filter (0 when evaluateImpl drops it).
-  static double layerVariance(const Layer& L, const PixelFilter& filter);
+  // A layer's term of filteredVariance for its filter; 0 when dropped (negligible).
+  static double layerVariance(const Layer& L, const PixelFilter& filter, bool drop);
 
   // The frame by reference: by value, its floats were stored one by one and reloaded as
   // pairs for the call (a store-forwarding stall per layer).

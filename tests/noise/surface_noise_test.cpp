@@ -176,6 +176,8 @@ TEST(Filter, RingEnergyMatchesTheAverageOverDirections) {
           const double w = 2.0 * M_PI * (i + 0.5) / 4096;
           avg += f.filteredEnergy(1.0, F0 * std::cos(w), F0 * std::sin(w), damp) / 4096;
         }
+        // The midpoint rule is exact to rounding for this smooth periodic integrand, so the
+        // difference is the I0 approximation's (< 2e-7 relative per term): 5e-7 allows it.
         EXPECT_NEAR(f.ringFilteredEnergy(1.0, F0, damp), avg, 5e-7 * avg + 1e-300) << "J00 " << J.j00 << " F0 " << F0;
       }
 }
@@ -194,10 +196,13 @@ TEST(Filter, MaxKScaleBoundsEveryKernelAndIsTight) {
         for (double F0 : {fmin, 1.3 * fmin + 0.01}) {
           double ux, uy, k;
           f.apply(F0 * std::cos(w), F0 * std::sin(w), ux, uy, k);
+          // 1e-12: rounding of the two formulas (double), not a slack in the bound.
           EXPECT_LE(k, bound * (1.0 + 1e-12)) << "J00 " << J.j00 << " fmin " << fmin << " w " << w;
           if (F0 == fmin) reached = std::max(reached, k);
         }
       }
+      // The nearest of 4096 directions is within pi/4096 of the bound's eigenvector, so q
+      // is off by a relative ~(pi/4096)^2 ~ 6e-7 of a value below ~100: 1e-4 allows that.
       EXPECT_NEAR(reached, bound, 1e-4 * bound) << "J00 " << J.j00 << " fmin " << fmin;
     }
   // negligible() is maxKScale < kNegligibleKScale, its shortcut included: footprints from

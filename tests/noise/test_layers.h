@@ -22,8 +22,9 @@ inline WithAndWithout withFineLayer(NoiseParams base, float a, float F0) {
   return p;
 }
 
-// At `wide` (the fine layer negligible) both evaluators give `without`'s value; at
-// `narrow` (not negligible) most of 400 points differ.
+// At `wide` (the fine layer negligible) both evaluators give `without`'s value bit for
+// bit; at `narrow` (not negligible) most of 400 points differ: a point equals only where
+// no fine kernel reaches it, rare at 24 impulses per kernel area (300 leaves room).
 template <class Noise>
 void expectFineLayerDropped(const Noise& with, const Noise& without, const Footprint& wide, const Footprint& narrow,
                             float sigma, const Vec3& n) {
