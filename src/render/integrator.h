@@ -51,8 +51,8 @@ V3f offsetOrigin(const SurfaceHit& hit, const V3f& dir);
 
 // The angle a non-specular bounce adds to the path's ray cone: the half-angle of the cone
 // whose solid angle is 1 / pdf (the share of the lobe one sample stands for), at most
-// kMaxConeSpread. A diffuse bounce at normal incidence adds 1 rad, a GGX lobe of
-// roughness 0.1 about 0.1 rad.
+// kMaxConeSpread. A diffuse bounce at normal incidence (pdf 1/pi) adds 1 rad, a glossy
+// direction of pdf 100 about 0.06 rad.
 constexpr float kMaxConeSpread = 2.0f;
 float lobeSpread(float pdf);
 
