@@ -160,21 +160,25 @@ namespace {
 // which is at least that to the sub-box (pc - c is exact, the sub-box's sides are halves);
 // reach2 adds 1e-4 relative. So the accepted impulses, their order and their sums are the
 // same bits as with the whole box.
-const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lanes::SolidFrame& F, const int32_t c[3]) {
+//
+// The sub-box is looked up first: a valid one needs no box (box() builds or finds it).
+template <class Box>
+const detail::Neighbourhood& subBox(uint64_t id, const int32_t c[3], Box&& box, const lanes::SolidFrame& F) {
   int sub = 0;
-  float lo[3], hi[3];
+  float lo[3], hi[3];  // the sub-box, cell units relative to the box's low corner c - 1
   for (int a = 0; a < 3; ++a) {
     const bool upper = F.pc[a] - float(c[a]) >= 0.5f;
     sub |= int(upper) << a;
-    lo[a] = float(c[a] - box.lo[a]) + (upper ? 0.5f : 0.0f);
+    lo[a] = 1.0f + (upper ? 0.5f : 0.0f);
     hi[a] = lo[a] + 0.5f;
   }
   detail::SubKey key;
   key.at[3] = sub;
-  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, key);
-  if (!s) return box;
+  const int32_t boxLo[3] = {c[0] - 1, c[1] - 1, c[2] - 1}, boxHi[3] = {c[0] + 1, c[1] + 1, c[2] + 1};
+  detail::Neighbourhood* s = detail::threadSubNeighbourhood(id, boxLo, boxHi, key);
+  if (!s) return box();
   if (!s->valid) {
-    detail::solidSubCull(box, lo, hi, F.r2 / (F.cell * F.cell) * (1.0f + 1e-4f), *s);
+    detail::solidSubCull(box(), lo, hi, F.r2 / (F.cell * F.cell) * (1.0f + 1e-4f), *s);
     s->sub = key;
     s->valid = true;
   }
@@ -272,7 +276,8 @@ float GaborNoise3D::evaluateImpl(Vec3 p, Vec3* grad, const Vec3* frame, const Ja
     if (evaluator == Evaluator::Cached) {
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const int32_t c[3] = {ci, cj, ck};
-      const std::size_t m = detail::solidTerms(F, kMode, subBox(layerNeighbourhood(L, ci, cj, ck), F, c), ls);
+      const auto box = [&]() -> const detail::Neighbourhood& { return layerNeighbourhood(L, ci, cj, ck); };
+      const std::size_t m = detail::solidTerms(F, kMode, subBox(L.id, c, box, F), ls);
       sv.addAll(ls.val.data(), m);
       if constexpr (kPhasor) sx.addAll(ls.g0.data(), m);
       if constexpr (kMode == lanes::kSolidGrad) {

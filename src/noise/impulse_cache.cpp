@@ -115,50 +115,59 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
   return *victim;
 }
 
-Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub) {
-  // Per layer group, kSlots sub-boxes direct-mapped by a hash of (box, sub-box, frame),
-  // and a doorkeeper of recent misses' tags: a sub-box is built on its second request. A
-  // far pixel's samples rotate over more sub-boxes than a few LRU ways held (and its box
-  // changes between samples, which the older "same box as the last request" rule took
-  // for a lone point: 16 % of the study's calls culled the whole box); a curved surface's
-  // every sample has its own frame, is never seen twice and pays a hash and a compare.
-  // 128 slots hold a 512-px row of the bench plane's sub-boxes (~88) for the next rows.
-  constexpr unsigned kSlots = 128, kSeen = 256;
+Neighbourhood* threadSubNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3], const SubKey& sub) {
+  // Per layer group, kSets x kWays sub-boxes, the set picked by a hash of (box, sub-box,
+  // frame), LRU within it, and a doorkeeper of recent misses' tags: a sub-box is built on
+  // its second request. A far pixel's samples rotate over more sub-boxes than a few LRU
+  // ways held (and its box changes between samples, which the older "same box as the
+  // last request" rule took for a lone point: 16 % of the study's calls culled the whole
+  // box); a curved surface's every sample has its own frame, is never seen twice and pays
+  // a hash and a compare. A 512-px row of the bench plane has ~88 sub-boxes, reused by the
+  // next ~6 rows: 128 direct-mapped slots lost half of them to collisions (3.4x the
+  // builds of a perfect cache, each also rebuilding its box); 64 sets of 4 ways keep them.
+  constexpr unsigned kSets = 64, kWays = 4, kSeen = 256;
   struct Group {
     std::unique_ptr<Neighbourhood[]> slots;  // allocated by a layer's first build
     Neighbourhood* last = nullptr;           // the slot returned last (most points ask for it again)
+    uint64_t clock = 0;
     uint32_t seen[kSeen] = {};
   };
   thread_local Group groups[64];
-  Group& g = groups[box.id & 63u];
+  Group& g = groups[id & 63u];
   const auto holds = [&](const Neighbourhood& s) {
-    return s.valid && s.sub == sub && s.id == box.id && s.lo[0] == box.lo[0] && s.lo[1] == box.lo[1] &&
-           s.lo[2] == box.lo[2] && s.hi[0] == box.hi[0] && s.hi[1] == box.hi[1] && s.hi[2] == box.hi[2];
+    return s.valid && s.sub == sub && s.id == id && s.lo[0] == lo[0] && s.lo[1] == lo[1] && s.lo[2] == lo[2] &&
+           s.hi[0] == hi[0] && s.hi[1] == hi[1] && s.hi[2] == hi[2];
   };
   if (g.last && holds(*g.last)) return g.last;
   // Independent multiplies (no chain): a cache index and tag, not a checksum.
   const auto pair = [](int32_t x, int32_t y) { return uint64_t(uint32_t(x)) | uint64_t(uint32_t(y)) << 32; };
   const auto fpair = [&](int k) { return uint64_t(sub.frame[k]) | uint64_t(sub.frame[k + 1]) << 32; };
-  uint64_t h = box.id * 0x9E3779B97F4A7C15ull + pair(sub.at[0], sub.at[1]) * 0xC2B2AE3D27D4EB4Full +
-               pair(sub.at[2], sub.at[3]) * 0x165667B19E3779F9ull + pair(box.lo[0], box.lo[1]) * 0xD6E8FEB86659FD93ull +
-               pair(box.lo[2], box.hi[0]) * 0xFF51AFD7ED558CCDull + pair(box.hi[1], box.hi[2]) * 0xC4CEB9FE1A85EC53ull +
+  uint64_t h = id * 0x9E3779B97F4A7C15ull + pair(sub.at[0], sub.at[1]) * 0xC2B2AE3D27D4EB4Full +
+               pair(sub.at[2], sub.at[3]) * 0x165667B19E3779F9ull + pair(lo[0], lo[1]) * 0xD6E8FEB86659FD93ull +
+               pair(lo[2], hi[0]) * 0xFF51AFD7ED558CCDull + pair(hi[1], hi[2]) * 0xC4CEB9FE1A85EC53ull +
                fpair(0) * 0xA0761D6478BD642Full + fpair(2) * 0xE7037ED1A0B428DBull +
                fpair(4) * 0x8EBC6AF09C88C6E3ull + fpair(6) * 0x589965CC75374CC3ull +
                uint64_t(sub.frame[8]) * 0x1D8E4E27C47D124Full;
   h ^= h >> 31;
   h *= 0xBF58476D1CE4E5B9ull;
   h ^= h >> 29;
-  const unsigned slot = unsigned(h) % kSlots;
-  if (g.slots && holds(g.slots[slot])) return g.last = &g.slots[slot];
+  Neighbourhood* set = g.slots ? g.slots.get() + (unsigned(h) % kSets) * kWays : nullptr;
+  Neighbourhood* victim = nullptr;
+  if (set)
+    if (Neighbourhood* hit = lruFind(set, kWays, ++g.clock, holds, victim)) return g.last = hit;
   const uint32_t tag = uint32_t(h >> 32) | 1u;  // never 0, an empty entry
   uint32_t& seen = g.seen[unsigned(h >> 8) % kSeen];
   if (seen != tag) {  // the first request: maybe alone in its sub-box
     seen = tag;
     return nullptr;
   }
-  if (!g.slots) g.slots = std::make_unique<Neighbourhood[]>(kSlots);
-  g.last = &g.slots[slot];
+  if (!g.slots) {
+    g.slots = std::make_unique<Neighbourhood[]>(kSets * kWays);
+    victim = g.slots.get() + (unsigned(h) % kSets) * kWays;
+  }
+  g.last = victim;
   g.last->valid = false;
+  g.last->used = g.clock;
   return g.last;
 }
 

@@ -228,7 +228,9 @@ Neighbourhood& threadNeighbourhood(uint64_t id, const int32_t lo[3], const int32
 // valid when built; not valid (the caller builds it) on the second request for it (a
 // doorkeeper of recent misses); nullptr on the first, so scattered points (one point per
 // box, or a curved surface's frames) take the whole box and pay nothing for the pre-cull.
-Neighbourhood* threadSubNeighbourhood(const Neighbourhood& box, const SubKey& sub);
+// Asked before the box (layer id, [lo, hi]) is looked up: a valid sub-box needs no box,
+// so a plane's rows, whose boxes outnumber a layer's box slots, rebuild no boxes.
+Neighbourhood* threadSubNeighbourhood(uint64_t id, const int32_t lo[3], const int32_t hi[3], const SubKey& sub);
 
 // The neighbourhood of box [lo, hi] of layer `id`, rebuilt when the slot holds another
 // box; `gen(i, j, k, reserve)` generates a cell (see CellCache::get). Only the first `fields` cell fields

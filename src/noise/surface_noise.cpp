@@ -212,12 +212,16 @@ void keepSums(const SumsInputs& in, int out, const float* sums) {
 // the frame (lanes::surfaceDirection, the terms' own computation) into O1, O2 once, and
 // its points then take the kRandomW0 terms, which read them: the same bits, without a
 // square root and division per term. orient says which the neighbourhood returned holds.
-const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lanes::SurfaceFrame& F, int& orient) {
+//
+// The sub-box is looked up first: a valid one needs no box (box() builds or finds it).
+template <class Box>
+const detail::Neighbourhood& subBox(uint64_t id, const int32_t lo[3], const int32_t hi[3], Box&& box,
+                                    const lanes::SurfaceFrame& F, int& orient) {
   detail::SubKey key;
   int q[3];  // the quarter of its cell pc is in, per axis
   for (int a = 0; a < 3; ++a) {
     const float c = float(detail::floorToInt(F.pc[a]));  // std::floor's bits below 2^31
-    if (!(std::abs(c) < 4194304.0f)) return box;  // below 2^22 the centre's quarters are exact
+    if (!(std::abs(c) < 4194304.0f)) return box();  // below 2^22 the centre's quarters are exact
     q[a] = std::min(3, int((F.pc[a] - c) * 4.0f));
     key.at[a] = int32_t(c);
     key.at[3] |= q[a] << (2 * a);
@@ -225,12 +229,12 @@ const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lane
   std::memcpy(key.frame, F.n, sizeof F.n);
   std::memcpy(key.frame + 3, F.t, sizeof F.t);
   std::memcpy(key.frame + 6, F.b, sizeof F.b);
-  detail::Neighbourhood* s = detail::threadSubNeighbourhood(box, key);
-  if (!s) return box;
+  detail::Neighbourhood* s = detail::threadSubNeighbourhood(id, lo, hi, key);
+  if (!s) return box();
   if (!s->valid) {  // the pre-cull, once per sub-box and frame
     detail::SurfaceSubReach R;
     for (int a = 0; a < 3; ++a) {
-      R.centre[a] = (float(key.at[a]) - float(box.lo[a])) + (float(q[a]) + 0.5f) * 0.25f;
+      R.centre[a] = (float(key.at[a]) - float(lo[a])) + (float(q[a]) + 0.5f) * 0.25f;
       R.n[a] = F.n[a], R.t[a] = F.t[a], R.b[a] = F.b[a];
     }
     const float half = 0.125f;  // the sub-box's half side, cell units
@@ -246,7 +250,7 @@ const detail::Neighbourhood& subBox(const detail::Neighbourhood& box, const lane
     R.hReach = (r + along) * (1.0f + 1e-4f);
     const float l = (r + std::sqrt(across2)) * (1.0f + 1e-4f);
     R.lReach2 = l * l;
-    detail::surfaceSubCull(box, R, *s);
+    detail::surfaceSubCull(box(), R, *s);
     if (orient == lanes::kDir3)
       for (std::size_t i = 0; i < s->n; ++i) {
         float* o[3] = {&s->f[detail::kO1][i], &s->f[detail::kO2][i], &s->f[detail::kO3][i]};
@@ -361,7 +365,8 @@ float SurfaceGaborNoise::evaluateImpl(const SurfacePoint& s, const Footprint* f,
     Sum8 sv, sx, sy;
     if (evaluator == Evaluator::Cached) {
       int orient = L.orient;  // kRandomW0 for a kDir3 layer's sub-box (projected directions)
-      const detail::Neighbourhood& nb = subBox(layerNeighbourhood(L, lo, hi), F, orient);
+      const detail::Neighbourhood& nb =
+          subBox(L.id, lo, hi, [&]() -> const detail::Neighbourhood& { return layerNeighbourhood(L, lo, hi); }, F, orient);
       detail::LaneScratch& ls = detail::threadLaneScratch();
       const std::size_t m = detail::surfaceTerms(F, orient, filtered, termOut, nb, ls, keep);
       sv.addAll(ls.val.data(), m);
