@@ -124,10 +124,15 @@ Neighbourhood* threadSubNeighbourhood(uint64_t id, const int32_t lo[3], const in
   // box); a curved surface's every sample has its own frame, is never seen twice and pays
   // a hash and a compare. A 512-px row of the bench plane has ~88 sub-boxes, reused by the
   // next ~6 rows: 128 direct-mapped slots lost half of them to collisions (3.4x the
-  // builds of a perfect cache, each also rebuilding its box); 64 sets of 4 ways keep them.
-  constexpr unsigned kSets = 64, kWays = 4, kSeen = 256;
+  // builds of a perfect cache, each also rebuilding its box); 32 sets of 8 ways keep them
+  // (LRU loses every key of an overfull set: 64 sets of 4 lose ~4 of 88 keys, 32 of 8
+  // ~0.3, simulated over 200 rows).
+  constexpr unsigned kSets = 32, kWays = 8, kSeen = 256;
+  // A set's hashes and last uses sit in two cache lines of their own: a miss (every sample
+  // of a curved surface) scans them, not 8 slots' headers 368 bytes apart.
   struct Group {
     std::unique_ptr<Neighbourhood[]> slots;  // allocated by a layer's first build
+    std::unique_ptr<uint64_t[]> tags, used;  // per slot: the hash of its key (0: none), last use
     Neighbourhood* last = nullptr;           // the slot returned last (most points ask for it again)
     uint64_t clock = 0;
     uint32_t seen[kSeen] = {};
@@ -148,13 +153,26 @@ Neighbourhood* threadSubNeighbourhood(uint64_t id, const int32_t lo[3], const in
                fpair(0) * 0xA0761D6478BD642Full + fpair(2) * 0xE7037ED1A0B428DBull +
                fpair(4) * 0x8EBC6AF09C88C6E3ull + fpair(6) * 0x589965CC75374CC3ull +
                uint64_t(sub.frame[8]) * 0x1D8E4E27C47D124Full;
-  h ^= h >> 31;
+  // splitmix64's finaliser: the sum is linear in the key, and a row's keys step by
+  // constants; half of it (one multiply) left a row's 88 keys in 21 of 32 sets.
+  h ^= h >> 30;
   h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 29;
-  Neighbourhood* set = g.slots ? g.slots.get() + (unsigned(h) % kSets) * kWays : nullptr;
-  Neighbourhood* victim = nullptr;
-  if (set)
-    if (Neighbourhood* hit = lruFind(set, kWays, ++g.clock, holds, victim)) return g.last = hit;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  h |= 1u;  // never 0, an empty slot's tag
+  const unsigned first = (unsigned(h >> 40) % kSets) * kWays;
+  unsigned victim = first;
+  if (g.slots) {
+    ++g.clock;
+    for (unsigned w = first; w < first + kWays; ++w) {
+      if (g.tags[w] == h && holds(g.slots[w])) {
+        g.used[w] = g.clock;
+        return g.last = &g.slots[w];
+      }
+      if (g.used[w] < g.used[victim]) victim = w;  // never used: 0
+    }
+  }
   const uint32_t tag = uint32_t(h >> 32) | 1u;  // never 0, an empty entry
   uint32_t& seen = g.seen[unsigned(h >> 8) % kSeen];
   if (seen != tag) {  // the first request: maybe alone in its sub-box
@@ -163,11 +181,12 @@ Neighbourhood* threadSubNeighbourhood(uint64_t id, const int32_t lo[3], const in
   }
   if (!g.slots) {
     g.slots = std::make_unique<Neighbourhood[]>(kSets * kWays);
-    victim = g.slots.get() + (unsigned(h) % kSets) * kWays;
+    g.tags = std::make_unique<uint64_t[]>(kSets * kWays);  // value-initialised: zero
+    g.used = std::make_unique<uint64_t[]>(kSets * kWays);
   }
-  g.last = victim;
+  g.tags[victim] = h, g.used[victim] = ++g.clock;
+  g.last = &g.slots[victim];
   g.last->valid = false;
-  g.last->used = g.clock;
   return g.last;
 }
 

@@ -1,7 +1,11 @@
 // The cell cache's arena is a ring (impulse_cache.h): when it fills, the oldest records
 // are overwritten and the recent ones stay, and every lookup gives the generated values
-// whatever was overwritten.
+// whatever was overwritten. The sub-box slots keep a plane row's sub-boxes for the next
+// rows.
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <thread>
 
 #include "noise/impulse_cache.h"
 
@@ -61,4 +65,45 @@ TEST(CellCache, ArenaOverwritesItsOldestCellsWhenFull) {
   EXPECT_TRUE(lookUp(cache, 18));
   EXPECT_TRUE(lookUp(cache, 0));
   EXPECT_FALSE(lookUp(cache, 16));
+}
+
+// A 512-px row of the bench plane asks for ~88 sub-boxes (quarter cells of one frame, their
+// boxes sliding along x), each for ~6 points in a row, and the next rows ask for them
+// again. Built on a second request (the doorkeeper), nearly all must still be there a row
+// later: with 32 sets of 8 ways, the expected number lost (every key of a set asked to hold
+// more than 8: LRU) is ~0.3 (simulated over 200 rows; the 128 direct-mapped slots this
+// replaced kept ~72 %, 64 sets of 4 ~95 %). Each sub-box is marked built as subBox() marks
+// it.
+TEST(SubNeighbourhood, KeepsARowOfSubBoxes) {
+  using gabor::detail::Neighbourhood;
+  using gabor::detail::SubKey;
+  constexpr int kRow = 88, kPoints = 6;
+  const float frame[9] = {0, 0, 1, 1, 0, 0, 0, 1, 0};
+  int built = 0, kept = 0, boxOnly = 0;
+  std::thread([&] {  // fresh thread-local slots
+    for (int row = 0; row < 2; ++row)
+      for (int x = 0; x < kRow; ++x)
+        for (int point = 0; point < kPoints; ++point) {
+          const int cell = x / 4;
+          const int32_t lo[3] = {cell - 1, -1, -1}, hi[3] = {cell + 1, 1, 1};
+          SubKey key;
+          key.at[0] = cell, key.at[3] = x % 4;
+          std::memcpy(key.frame, frame, sizeof frame);
+          Neighbourhood* s = gabor::detail::threadSubNeighbourhood(42, lo, hi, key);
+          if (row == 1 && point == 0) kept += s && s->valid;
+          if (!s) {
+            boxOnly += row == 1;
+            continue;  // the caller takes the whole box
+          }
+          if (s->valid) continue;
+          s->id = 42;  // what surfaceSubCull and subBox() set
+          for (int a = 0; a < 3; ++a) s->lo[a] = lo[a], s->hi[a] = hi[a];
+          s->sub = key;
+          s->valid = true;
+          built += row == 0;
+        }
+  }).join();
+  EXPECT_EQ(built, kRow) << "one build per sub-box in the first row";
+  EXPECT_GE(kept, kRow - 3) << "sub-boxes lost to collisions in one row";
+  EXPECT_LE(boxOnly, 3) << "second-row points that got no sub-box";
 }
