@@ -8,6 +8,10 @@
 //    spectrum (Eq. 10, 13 and the windowed kernel's), in 8x8-frequency blocks, beside
 //    the distance that estimation noise alone gives.
 // Speed: the 2D batch path (GaborNoise2D::rasterize), one thread, ns per evaluation.
+// With --noise surface / solid, the same for surface noise on a plane (its spectrum is the
+// 2D noise's scaled by the variances' ratio: the same kernels, another density and E[W^2])
+// and solid noise at a plane's points (no spectrum: its slices' spectrum is not Eq. 10),
+// timed over the periodogram image's points on the cached path.
 // docs/NOISE.md reports what it found.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -17,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,13 +32,16 @@
 #include "imageio/image.h"
 #include "imageio/periodogram.h"
 #include "noise/gabor_noise2d.h"
+#include "noise/gabor_noise3d.h"
 #include "noise/spectrum.h"
+#include "noise/surface_noise.h"
 
 namespace gt::app {
 namespace {
 
 struct ModesOptions {
   std::string out = "study_modes";
+  std::vector<std::string> noises = {"2d"};  // 2d, surface, solid
   std::vector<float> densities = {1, 2, 4, 8, 16, 32, 64, 128};
   int points = 65536;  // independent points per configuration (Gaussianity)
   int size = 256;      // periodogram images, pixels (1 unit per pixel)
@@ -58,8 +66,52 @@ struct BandConfig {
 const BandConfig kBands[] = {{"anisotropic", gabor::Band::anisotropic(0.0625f, 0.785398163f)},
                              {"isotropic", gabor::Band::isotropic(0.0625f)}};
 
+// Which noise is measured, and how its values at n points (x, y, z) are evaluated.
+enum class NoiseKind { Plane2D, Surface, Solid };
+NoiseKind noiseKind(const std::string& name) {
+  if (name == "2d") return NoiseKind::Plane2D;
+  if (name == "surface") return NoiseKind::Surface;
+  if (name == "solid") return NoiseKind::Solid;
+  throw CommandError("--noise: unknown noise '" + name + "' (2d, surface or solid)");
+}
+
+// One realisation of a noise kind: values at points, its analytic variance.
+class Realisation {
+ public:
+  Realisation(NoiseKind kind, const gabor::NoiseParams& p) : kind_(kind) {
+    if (kind == NoiseKind::Plane2D) plane_ = std::make_unique<gabor::GaborNoise2D>(p);
+    if (kind == NoiseKind::Surface) surface_ = std::make_unique<gabor::SurfaceGaborNoise>(p);
+    if (kind == NoiseKind::Solid) solid_ = std::make_unique<gabor::GaborNoise3D>(p);
+  }
+  double variance(const gabor::NoiseParams& p) const {
+    return surface_ ? surface_->variance() : solid_ ? solid_->variance() : gabor::noiseVariance(p);  // Eq. 9
+  }
+  // 2D noise ignores z; surface noise takes the plane's normal (0, 0, 1) and tangent x.
+  void evaluate(const float* x, const float* y, float z, float* out, int n) const {
+    if (plane_) return plane_->evaluate(x, y, out, n);
+    for (int i = 0; i < n; ++i)
+      out[i] = surface_ ? surface_->evaluate({{x[i], y[i], z}, {0, 0, 1}, {1, 0, 0}})
+                        : solid_->evaluate(gabor::Vec3{x[i], y[i], z});
+  }
+  // The N x N image of unit pixels (pixel centres), as GaborNoise2D::rasterize lays it out.
+  void image(int N, float z, float* out) const {
+    if (plane_) return plane_->rasterize(0.0, 0.0, 1.0, N, N, out);
+    std::vector<float> xs(N), ys(N);
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < N; ++i) xs[i] = float(i) + 0.5f, ys[i] = float(j) + 0.5f;
+      evaluate(xs.data(), ys.data(), z, out + std::size_t(j) * N, N);
+    }
+  }
+
+ private:
+  NoiseKind kind_;
+  std::unique_ptr<gabor::GaborNoise2D> plane_;
+  std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
+  std::unique_ptr<gabor::GaborNoise3D> solid_;
+};
+
 struct Row {
-  std::string band, mode;
+  std::string noise, band, mode;
   float impulses = 0;
   double kurtosis = 0, cvm = 0, varianceRatio = 0, spectrumError = 0, spectrumNoise = 0, ns = 0;
 };
@@ -92,37 +144,45 @@ void gaussianity(std::vector<float> v, double& kurtosis, double& cvm, double& va
   cvm = w2 / n;
 }
 
-Row measure(const BandConfig& band, const ModeConfig& mode, float impulses, const ModesOptions& o) {
+Row measure(const std::string& noise, const BandConfig& band, const ModeConfig& mode, float impulses,
+            const ModesOptions& o) {
+  const NoiseKind kind = noiseKind(noise);
   gabor::NoiseParams p;
   p.layers[0].band = band.band;
   p.layers[0].impulses = impulses;
   p.mode = mode.mode;
   p.window = mode.window;
   p.stratified = mode.stratified;
-  Row row{band.name, mode.name, impulses};
+  Row row{noise, band.name, mode.name, impulses};
   const double R = gabor::truncationRadius(p.layers[0].a, p.cutoff);
+  // The plane's height: a generic one (surface and solid cells are R wide; not on a face).
+  const float z = float(0.37 * R);
 
-  // Gaussianity: a grid of points 2.02 R apart (no kernel reaches two of them), in
-  // realisations of 4096 points each (different seeds), so that the grid's extent stays
-  // within float precision.
+  // Gaussianity: a grid of points 2.02 R apart (no kernel reaches two of them: a surface
+  // point's cylinder and a solid point's sphere have radius R too), in realisations of
+  // 4096 points each (different seeds), so that the grid's extent stays within float
+  // precision. Solid noise: a 16^3 grid, 16 planes of 16^2 points.
   std::vector<float> values;
-  const int side = 64, perSeed = side * side;
+  const int perSeed = 4096, side = kind == NoiseKind::Solid ? 16 : 64, planes = perSeed / (side * side);
+  double analytic = 0;
   for (int s = 0; values.size() < std::size_t(o.points); ++s) {
     p.seed = 1000u + unsigned(s);
-    const gabor::GaborNoise2D noise(p);
-    std::vector<float> xs(perSeed), ys(perSeed), out(perSeed);
+    const Realisation noise(kind, p);
+    analytic = noise.variance(p);  // the seed does not change it
+    std::vector<float> xs(side * side), ys(side * side), out(perSeed);
     for (int j = 0; j < side; ++j)
       for (int i = 0; i < side; ++i) {
         xs[j * side + i] = float((i + 0.5) * 2.02 * R);
         ys[j * side + i] = float((j + 0.5) * 2.02 * R);
       }
-    noise.evaluate(xs.data(), ys.data(), out.data(), perSeed);
+    for (int k = 0; k < planes; ++k)
+      noise.evaluate(xs.data(), ys.data(), z + float(k * 2.02 * R), out.data() + k * side * side, side * side);
     const int take = std::min(perSeed, o.points - int(values.size()));
     values.insert(values.end(), out.begin(), out.begin() + take);
   }
   double variance = 0;
   gaussianity(values, row.kurtosis, row.cvm, variance);
-  row.varianceRatio = variance / gabor::noiseVariance(p);  // Eq. 9 (the seed does not change it)
+  row.varianceRatio = variance / analytic;  // Eq. 9 (2D), the surface and solid noises' own
 
   // Spectrum: periodograms of `seeds` images, averaged, against the analytic spectrum,
   // both averaged over 8x8 blocks of frequencies.
@@ -132,12 +192,12 @@ Row measure(const BandConfig& band, const ModeConfig& mode, float impulses, cons
   double seconds = 1e30;
   for (int s = 0; s < o.seeds; ++s) {
     p.seed = 5000u + unsigned(s);
-    const gabor::GaborNoise2D noise(p);
+    const Realisation noise(kind, p);
     // The time of an image is the least of 3 (the machine is shared: the minimum is
     // the run least disturbed), and of all images.
     for (int rep = 0; rep < (s == 0 ? 3 : 1); ++rep) {
       const auto t0 = std::chrono::steady_clock::now();
-      noise.rasterize(0.0, 0.0, 1.0, N, N, img.data());
+      noise.image(N, z, img.data());
       seconds = std::min(seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     io::Image mono(N, N, {"Y"});
@@ -146,10 +206,19 @@ Row measure(const BandConfig& band, const ModeConfig& mode, float impulses, cons
     for (std::size_t i = 0; i < psd.pixels.size(); ++i) mean.pixels[i] += psd.pixels[i] / float(o.seeds);
   }
   row.ns = seconds * 1e9 / (double(N) * N);
+  if (kind == NoiseKind::Solid) {  // no analytic slice spectrum to compare with
+    row.spectrumError = row.spectrumNoise = std::nan("");
+    return row;
+  }
   const gabor::AnalyticSpectrum S(p, true);
   std::vector<float> exact(std::size_t(N) * N);
   // Periodogram pixel i holds frequency (i - N/2) / N: grid cell centres f0 + (i + 0.5) df.
   S.grid(-0.5 - 0.5 / N, 1.0 / N, N, exact.data());
+  // Surface noise on a plane sums the same truncated 2D kernels as the 2D noise, with its
+  // own density and E[W^2] (the tent over the slab's height): the same spectrum scaled
+  // by the variances' ratio.
+  if (kind == NoiseKind::Surface)
+    for (float& e : exact) e = float(e * analytic / gabor::noiseVariance(p));
   double num = 0, den = 0;
   for (int by = 0; by < N / B; ++by)
     for (int bx = 0; bx < N / B; ++bx) {
@@ -178,27 +247,35 @@ void run(const ModesOptions& o) {
   if (o.seeds < 1 || o.seeds > 256) throw CommandError("--seeds must be in 1..256");
   for (float d : o.densities)
     if (!(d >= 0.5f && d <= 1024.0f)) throw CommandError("--densities must be in 0.5..1024");
+  if (o.noises.empty()) throw CommandError("--noise: give 2d, surface or solid");
+  for (const std::string& n : o.noises) noiseKind(n);  // every name checked before any work
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // timings on one thread
   std::vector<Row> rows;
-  for (const BandConfig& band : kBands)
-    for (const ModeConfig& mode : kModes)
-      for (float d : o.densities) {
-        rows.push_back(measure(band, mode, d, o));
-        const Row& r = rows.back();
-        if (!o.quiet)
-          std::fprintf(stderr, "%-11s %-22s N=%-5g kurtosis %+.3f  CvM %.2e  var/Eq.9 %.3f  spectrum %.3f (noise %.3f)  %.0f ns\n",
-                       r.band.c_str(), r.mode.c_str(), r.impulses, r.kurtosis, r.cvm, r.varianceRatio, r.spectrumError,
-                       r.spectrumNoise, r.ns);
-      }
+  for (const std::string& noise : o.noises)
+    for (const BandConfig& band : kBands)
+      for (const ModeConfig& mode : kModes)
+        for (float d : o.densities) {
+          rows.push_back(measure(noise, band, mode, d, o));
+          const Row& r = rows.back();
+          if (!o.quiet)
+            std::fprintf(stderr,
+                         "%-7s %-11s %-22s N=%-5g kurtosis %+.3f  CvM %.2e  var/analytic %.3f  spectrum %.3f (noise %.3f)  %.0f ns\n",
+                         r.noise.c_str(), r.band.c_str(), r.mode.c_str(), r.impulses, r.kurtosis, r.cvm, r.varianceRatio,
+                         r.spectrumError, r.spectrumNoise, r.ns);
+        }
 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw CommandError("cannot create " + o.out + ": " + ec.message());
   std::ostringstream csv;
-  csv << "band,mode,impulses,excess_kurtosis,cvm_omega2,variance_over_eq9,spectrum_rel_l2,spectrum_noise_floor,ns_per_eval\n";
+  // variance_over_analytic: Eq. 9 for 2D noise, the surface and solid noises' own (their
+  // variance()); the spectrum fields are empty for solid noise.
+  csv << "noise,band,mode,impulses,excess_kurtosis,cvm_omega2,variance_over_analytic,spectrum_rel_l2,"
+         "spectrum_noise_floor,ns_per_eval\n";
+  const auto field = [](double v) { return std::isnan(v) ? std::string() : (std::ostringstream() << v).str(); };
   for (const Row& r : rows)
-    csv << r.band << ',' << r.mode << ',' << r.impulses << ',' << r.kurtosis << ',' << r.cvm << ',' << r.varianceRatio
-        << ',' << r.spectrumError << ',' << r.spectrumNoise << ',' << r.ns << '\n';
+    csv << r.noise << ',' << r.band << ',' << r.mode << ',' << r.impulses << ',' << r.kurtosis << ',' << r.cvm << ','
+        << r.varianceRatio << ',' << field(r.spectrumError) << ',' << field(r.spectrumNoise) << ',' << r.ns << '\n';
   io::writeTextFile(o.out + "/results.csv", csv.str());
 
   // Equal quality: for each target of a measure, each mode's cheapest tested density
@@ -210,7 +287,7 @@ void run(const ModesOptions& o) {
   md << "# Classic vs fast at equal quality\n\n" << o.points << " independent points per configuration (kurtosis standard error "
      << std::sqrt(24.0 / o.points) << ", CvM floor ~" << 0.05 / o.points << "), " << o.seeds << " periodograms of " << o.size
      << "^2; one thread.\n\n";
-  md << "| band | target | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|\n";
+  md << "| noise | band | target | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|---|\n";
   struct Target {
     const char* name;
     double value;
@@ -220,6 +297,7 @@ void run(const ModesOptions& o) {
                             {"abs(kurtosis) <= 0.1", 0.1, false}, {"abs(kurtosis) <= 0.05", 0.05, false},
                             {"CvM <= 1e-4", 1e-4, true},          {"CvM <= 2e-5", 2e-5, true},
                             {"CvM <= 5e-6", 5e-6, true}};
+  for (const std::string& noise : o.noises)
   for (const BandConfig& band : kBands)
     for (const Target& target : targets) {
       double classicNs = 0;  // classic comes first in kModes
@@ -227,10 +305,12 @@ void run(const ModesOptions& o) {
         const Row* best = nullptr;
         for (const Row& r : rows) {
           const double q = target.cvm ? r.cvm : std::fabs(r.kurtosis);
-          if (r.band == band.name && r.mode == mode.name && q <= target.value && (!best || r.ns < best->ns)) best = &r;
+          if (r.noise == noise && r.band == band.name && r.mode == mode.name && q <= target.value &&
+              (!best || r.ns < best->ns))
+            best = &r;
         }
         if (mode.mode == gabor::EvalMode::Classic && best) classicNs = best->ns;
-        md << "| " << band.name << " | " << target.name << " | " << mode.name << " | ";
+        md << "| " << noise << " | " << band.name << " | " << target.name << " | " << mode.name << " | ";
         if (!best) {
           md << "not reached | | |\n";
           continue;
@@ -259,6 +339,9 @@ void addStudyModesCommand(CLI::App& study) {
   cmd->add_option("--points", o->points, "independent points per configuration")->capture_default_str();
   cmd->add_option("--size", o->size, "periodogram image size (pixels)")->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "periodograms averaged per configuration")->capture_default_str();
+  cmd->add_option("--noise", o->noises, "noises measured, comma-separated: 2d, surface (on a plane), solid")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress or summary");
   cmd->callback([o] { run(*o); });
 }

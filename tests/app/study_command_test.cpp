@@ -81,43 +81,59 @@ TEST(StudyCommand, BadInputFailsClearly) {
 // sampling noise of 8192 points (kurtosis standard error sqrt(24/8192) = 0.054 for
 // Gaussian values, ~0.15 for classic at N = 2 whose kurtosis is ~4): the classic mode's
 // excess kurtosis falls with density (Poisson shot noise: ~8/N, measured 4.1 at N = 2
-// and 0.5 at N = 16), the fast mode is closer to Gaussian than classic at equal N, and
-// every variance is Eq. 9's within 15 % (5 standard errors of a variance estimated
-// from 8192 values of kurtosis <= 4: sqrt((2 + 4) / 8192) = 0.027).
+// and 0.5 at N = 16; surface and solid noise ~8 and ~0.8-1.0), the fast mode is closer to
+// Gaussian than classic at equal N, and every variance is the analytic one (Eq. 9, or the
+// surface and solid noises' own) within 15 % (5 standard errors of a variance estimated
+// from 8192 values of kurtosis <= 8: sqrt((2 + 8) / 8192) = 0.035).
 TEST(StudyCommand, ModesStudyMeasuresGaussianityAndSpectrum) {
   gt::test::ScratchDir dir;
   const std::string out = dir.file("modes");
-  ASSERT_EQ(gabortrace(dir, "study modes --quiet --densities 2,16 --points 8192 --size 64 --seeds 2 --out '" + out + "'"), 0);
+  ASSERT_EQ(gabortrace(dir, "study modes --quiet --densities 2,16 --points 8192 --size 64 --seeds 2 --noise 2d,surface,solid "
+                            "--out '" + out + "'"),
+            0);
   std::ifstream csv(out + "/results.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "band,mode,impulses,excess_kurtosis,cvm_omega2,variance_over_eq9,spectrum_rel_l2,spectrum_noise_floor,ns_per_eval");
-  std::map<std::string, std::vector<double>> rows;  // "band/mode/N" -> fields 3..8
+  EXPECT_EQ(line,
+            "noise,band,mode,impulses,excess_kurtosis,cvm_omega2,variance_over_analytic,spectrum_rel_l2,"
+            "spectrum_noise_floor,ns_per_eval");
+  std::map<std::string, std::vector<std::string>> rows;  // "noise/band/mode/N" -> fields 4..9
   while (std::getline(csv, line)) {
     std::stringstream ss(line);
-    std::string f[9];
+    std::string f[10];
     for (auto& x : f) std::getline(ss, x, ',');
-    rows[f[0] + "/" + f[1] + "/" + f[2]] = {std::stod(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])};
+    rows[f[0] + "/" + f[1] + "/" + f[2] + "/" + f[3]] = {f[4], f[5], f[6], f[7], f[8], f[9]};
   }
-  ASSERT_EQ(rows.size(), 2u * 4u * 2u);
-  for (const char* band : {"anisotropic", "isotropic"}) {
-    SCOPED_TRACE(band);
-    const std::string b = band;
-    EXPECT_GT(rows.at(b + "/classic/2")[0], 2.0);
-    EXPECT_LT(rows.at(b + "/classic/16")[0], 1.2);
-    EXPECT_LT(std::fabs(rows.at(b + "/fast/16")[0]), rows.at(b + "/classic/16")[0]);
-    EXPECT_LT(rows.at(b + "/fast/16")[1], rows.at(b + "/classic/16")[1]);  // CvM too
-    for (const auto& [name, r] : rows) {
-      EXPECT_NEAR(r[2], 1.0, 0.15) << name;
-      // Periodogram noise only: the error stays within 3x the estimator's own spread.
-      EXPECT_LT(r[3], 3.0 * r[4]) << name;
+  ASSERT_EQ(rows.size(), 3u * 2u * 4u * 2u);
+  const auto at = [&](const std::string& key, int field) { return std::stod(rows.at(key)[field]); };
+  for (const char* noise : {"2d", "surface", "solid"})
+    for (const char* band : {"anisotropic", "isotropic"}) {
+      SCOPED_TRACE(std::string(noise) + " " + band);
+      const std::string b = std::string(noise) + "/" + band;
+      EXPECT_GT(at(b + "/classic/2", 0), 2.0);
+      EXPECT_LT(at(b + "/classic/16", 0), 1.4);
+      EXPECT_LT(std::fabs(at(b + "/fast/16", 0)), at(b + "/classic/16", 0));
+      EXPECT_LT(at(b + "/fast/16", 1), at(b + "/classic/16", 1));  // CvM too
     }
+  for (const auto& [name, r] : rows) {
+    EXPECT_NEAR(std::stod(r[2]), 1.0, 0.15) << name;
+    if (name.rfind("solid/", 0) == 0) {  // no analytic slice spectrum: empty fields
+      EXPECT_TRUE(r[3].empty() && r[4].empty()) << name;
+      continue;
+    }
+    // Periodogram noise only: the error stays within 3x the estimator's own spread, an
+    // estimate for Gaussian values; surface noise at N = 2 (kurtosis ~8) spreads more.
+    if (name.rfind("surface/", 0) == 0 && name.substr(name.size() - 2) == "/2") continue;
+    EXPECT_LT(std::stod(r[3]), 3.0 * std::stod(r[4])) << name;
   }
   std::ifstream summary(out + "/summary.md");
   std::stringstream ss;
   ss << summary.rdbuf();
-  EXPECT_NE(ss.str().find("| isotropic | abs(kurtosis) <= 0.5 | fast |"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("| 2d | isotropic | abs(kurtosis) <= 0.5 | fast |"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("| surface | anisotropic | abs(kurtosis) <= 0.5 | fast |"), std::string::npos) << ss.str();
   std::string err;
   EXPECT_EQ(gabortrace(dir, "study modes --points 5 --out '" + out + "'", &err), 1);
   EXPECT_NE(err.find("--points must be in 1000..10000000"), std::string::npos) << err;
+  EXPECT_EQ(gabortrace(dir, "study modes --noise 2d,volume --out '" + out + "'", &err), 1);
+  EXPECT_NE(err.find("unknown noise 'volume'"), std::string::npos) << err;
 }
