@@ -217,8 +217,10 @@ Row measure(const std::string& noise, const BandConfig& band, const ModeConfig& 
   // Surface noise on a plane sums the same truncated 2D kernels as the 2D noise, with its
   // own density and E[W^2] (the tent over the slab's height): the same spectrum scaled
   // by the variances' ratio.
-  if (kind == NoiseKind::Surface)
-    for (float& e : exact) e = float(e * analytic / gabor::noiseVariance(p));
+  if (kind == NoiseKind::Surface) {
+    const double scale = analytic / gabor::noiseVariance(p);
+    for (float& e : exact) e = float(e * scale);
+  }
   double num = 0, den = 0;
   for (int by = 0; by < N / B; ++by)
     for (int bx = 0; bx < N / B; ++bx) {
@@ -298,30 +300,30 @@ void run(const ModesOptions& o) {
                             {"CvM <= 1e-4", 1e-4, true},          {"CvM <= 2e-5", 2e-5, true},
                             {"CvM <= 5e-6", 5e-6, true}};
   for (const std::string& noise : o.noises)
-  for (const BandConfig& band : kBands)
-    for (const Target& target : targets) {
-      double classicNs = 0;  // classic comes first in kModes
-      for (const ModeConfig& mode : kModes) {
-        const Row* best = nullptr;
-        for (const Row& r : rows) {
-          const double q = target.cvm ? r.cvm : std::fabs(r.kurtosis);
-          if (r.noise == noise && r.band == band.name && r.mode == mode.name && q <= target.value &&
-              (!best || r.ns < best->ns))
-            best = &r;
+    for (const BandConfig& band : kBands)
+      for (const Target& target : targets) {
+        double classicNs = 0;  // classic comes first in kModes
+        for (const ModeConfig& mode : kModes) {
+          const Row* best = nullptr;
+          for (const Row& r : rows) {
+            const double q = target.cvm ? r.cvm : std::fabs(r.kurtosis);
+            if (r.noise == noise && r.band == band.name && r.mode == mode.name && q <= target.value &&
+                (!best || r.ns < best->ns))
+              best = &r;
+          }
+          if (mode.mode == gabor::EvalMode::Classic && best) classicNs = best->ns;
+          md << "| " << noise << " | " << band.name << " | " << target.name << " | " << mode.name << " | ";
+          if (!best) {
+            md << "not reached | | |\n";
+            continue;
+          }
+          char ratio[64] = "";
+          if (classicNs > 0 && mode.mode != gabor::EvalMode::Classic)
+            std::snprintf(ratio, sizeof ratio, classicNs >= best->ns ? "%.1fx faster" : "%.1fx slower",
+                          classicNs >= best->ns ? classicNs / best->ns : best->ns / classicNs);
+          md << best->impulses << " | " << long(best->ns + 0.5) << " | " << ratio << " |\n";
         }
-        if (mode.mode == gabor::EvalMode::Classic && best) classicNs = best->ns;
-        md << "| " << noise << " | " << band.name << " | " << target.name << " | " << mode.name << " | ";
-        if (!best) {
-          md << "not reached | | |\n";
-          continue;
-        }
-        char ratio[64] = "";
-        if (classicNs > 0 && mode.mode != gabor::EvalMode::Classic)
-          std::snprintf(ratio, sizeof ratio, classicNs >= best->ns ? "%.1fx faster" : "%.1fx slower",
-                        classicNs >= best->ns ? classicNs / best->ns : best->ns / classicNs);
-        md << best->impulses << " | " << long(best->ns + 0.5) << " | " << ratio << " |\n";
       }
-    }
   io::writeTextFile(o.out + "/summary.md", md.str());
   if (!o.quiet) std::printf("%s", md.str().c_str());
 }
