@@ -288,7 +288,9 @@ void run(const ModesOptions& o) {
   std::ostringstream md;
   md << "# Classic vs fast at equal quality\n\n" << o.points << " independent points per configuration (kurtosis standard error "
      << std::sqrt(24.0 / o.points) << ", CvM floor ~" << 0.05 / o.points << "), " << o.seeds << " periodograms of " << o.size
-     << "^2; one thread.\n\n";
+     << "^2; one thread. Times per evaluation: 2D noise on its batch path (rasterize), surface and solid noise on the "
+        "cached path at the periodogram image's points. Fast mode puts round(mean) impulses in a cell, at least 1, so "
+        "low densities can be the same noise (2D: N <= 4; surface: N <= 9; solid: N <= 6 at cells r wide).\n\n";
   md << "| noise | band | target | mode | impulses | ns/eval | vs classic |\n|---|---|---|---|---|---|---|\n";
   struct Target {
     const char* name;
