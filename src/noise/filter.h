@@ -77,6 +77,7 @@ class PixelFilter {
   // counts as removed, so prefiltered colour maps stay consistent.
   bool negligible(double fmin) const {
     if (kill_) return true;
+    if (nothing_) return false;  // no footprint: maxKScale is 1 (every unfiltered layer asks)
     // Most footprints keep far more: amp (1 - x/8)^8 <= amp e^{-x} = maxKScale settles
     // those without the exp (the same answer: only a bound >= the threshold returns here).
     const double x = 0.5 * beta_ * fmin * fmin * lambdaMinT(), y = 1.0 - 0.125 * x;

@@ -16,7 +16,7 @@
 namespace gabor {
 namespace {
 
-// 8-point Gauss-Legendre nodes on [-1, 1] (as integrateRadius), for sliceVariance.
+// 8-point Gauss-Legendre nodes on [-1, 1], for integrateRadius and sliceVariance.
 constexpr double kX8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
                         0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
 constexpr double kW8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
@@ -38,14 +38,10 @@ constexpr float kTwoPi = 6.28318530717958648f;
 // Composite 8-point Gauss-Legendre on [0, R] (as in spectrum.cpp).
 template <class F>
 double integrateRadius(F&& f, double R, int pieces) {
-  static constexpr double x[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                  0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-  static constexpr double w[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                  0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
   const double h = R / pieces;
   double sum = 0;
   for (int p = 0; p < pieces; ++p)
-    for (int k = 0; k < 8; ++k) sum += w[k] * f((p + 0.5) * h + 0.5 * h * x[k]);
+    for (int k = 0; k < 8; ++k) sum += kW8[k] * f((p + 0.5) * h + 0.5 * h * kX8[k]);
   return sum * 0.5 * h;
 }
 
