@@ -78,7 +78,7 @@ NoiseKind noiseKind(const std::string& name) {
 // One realisation of a noise kind: values at points, its analytic variance.
 class Realisation {
  public:
-  Realisation(NoiseKind kind, const gabor::NoiseParams& p) : kind_(kind) {
+  Realisation(NoiseKind kind, const gabor::NoiseParams& p) {
     if (kind == NoiseKind::Plane2D) plane_ = std::make_unique<gabor::GaborNoise2D>(p);
     if (kind == NoiseKind::Surface) surface_ = std::make_unique<gabor::SurfaceGaborNoise>(p);
     if (kind == NoiseKind::Solid) solid_ = std::make_unique<gabor::GaborNoise3D>(p);
@@ -104,7 +104,6 @@ class Realisation {
   }
 
  private:
-  NoiseKind kind_;
   std::unique_ptr<gabor::GaborNoise2D> plane_;
   std::unique_ptr<gabor::SurfaceGaborNoise> surface_;
   std::unique_ptr<gabor::GaborNoise3D> solid_;
@@ -250,7 +249,11 @@ void run(const ModesOptions& o) {
   for (float d : o.densities)
     if (!(d >= 0.5f && d <= 1024.0f)) throw CommandError("--densities must be in 0.5..1024");
   if (o.noises.empty()) throw CommandError("--noise: give 2d, surface or solid");
-  for (const std::string& n : o.noises) noiseKind(n);  // every name checked before any work
+  for (std::size_t i = 0; i < o.noises.size(); ++i) {  // every name checked before any work
+    noiseKind(o.noises[i]);
+    if (std::find(o.noises.begin(), o.noises.begin() + i, o.noises[i]) != o.noises.begin() + i)
+      throw CommandError("--noise: '" + o.noises[i] + "' given twice");
+  }
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // timings on one thread
   std::vector<Row> rows;
   for (const std::string& noise : o.noises)

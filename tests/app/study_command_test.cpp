@@ -136,4 +136,6 @@ TEST(StudyCommand, ModesStudyMeasuresGaussianityAndSpectrum) {
   EXPECT_NE(err.find("--points must be in 1000..10000000"), std::string::npos) << err;
   EXPECT_EQ(gabortrace(dir, "study modes --noise 2d,volume --out '" + out + "'", &err), 1);
   EXPECT_NE(err.find("unknown noise 'volume'"), std::string::npos) << err;
+  EXPECT_EQ(gabortrace(dir, "study modes --noise surface,2d,surface --out '" + out + "'", &err), 1);
+  EXPECT_NE(err.find("'surface' given twice"), std::string::npos) << err;
 }
