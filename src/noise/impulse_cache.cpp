@@ -51,7 +51,7 @@ SharedLayer::~SharedLayer() {
 }
 
 CellCache::CellCache()
-    : table_(static_cast<Entry*>(std::calloc(kSlots, sizeof(Entry)))), arena_(new float[kArenaFloats]) {
+    : table_(static_cast<Entry*>(std::calloc(kSlots, sizeof(Entry)))), arena_(new float[kArenaFloats + kShortCell]) {
   static_assert(std::is_trivially_copyable_v<Entry> && std::is_trivially_destructible_v<Entry>,
                 "entries live in calloc'd memory");
   if (!table_) throw std::bad_alloc();

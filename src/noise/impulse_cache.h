@@ -48,6 +48,9 @@ struct CellSink {
 // 4x the cells fit in the arena and a rebuild reads a quarter of the lines.)
 constexpr std::size_t kChunk = 16;
 constexpr std::size_t kCopy = 4;
+// A cell of at most this many impulses is copied into neighbourhoods as this many floats
+// per field: reads run past a short field into the next one (or the arena's slack).
+constexpr std::size_t kShortCell = 2 * kCopy;
 struct CellImpulses {
   const float* data;
   std::size_t count, stride;
@@ -172,7 +175,7 @@ class CellCache {
     void operator()(void* p) const { std::free(p); }
   };
   std::unique_ptr<Entry[], Free> table_;
-  std::unique_ptr<float[]> arena_;
+  std::unique_ptr<float[]> arena_;  // kArenaFloats + kShortCell: neighbourhoods' short copies read past a record
   std::vector<float> scratch_;
   uint64_t head_ = 0;
   uint64_t hits_ = 0, misses_ = 0;
@@ -259,15 +262,26 @@ const Neighbourhood& neighbourhood(uint64_t id, const int32_t lo[3], const int32
         // cell or is padding. (Whole 16-float chunks stored 4x what fine layers' cells of
         // ~4 impulses hold: the rebuilds' main cost.)
         const float cell[3] = {float(i), float(j), float(k)};
-        for (unsigned a = 0; a < 3; ++a) {
-          float* dst = h.f[kCi + a].data() + n0;
-          for (std::size_t m = 0; m < c.count; m += kCopy)
-            for (std::size_t q = 0; q < kCopy; ++q) dst[m + q] = cell[a];
-        }
-        for (unsigned fld = 0; fld < fields; ++fld) {
-          const float* src = c.data + fld * c.stride;
-          float* dst = h.f[kUx + fld].data() + n0;
-          for (std::size_t m = 0; m < c.count; m += kCopy) std::memcpy(dst + m, src + m, kCopy * sizeof(float));
+        if (c.count <= kShortCell) {
+          // Most cells: kShortCell floats per field, whatever the count, without a loop. A
+          // Poisson count's loop exits cost a mispredict per field (eleven per cell).
+          for (unsigned a = 0; a < 3; ++a) {
+            float* dst = h.f[kCi + a].data() + n0;
+            for (std::size_t q = 0; q < kShortCell; ++q) dst[q] = cell[a];
+          }
+          for (unsigned fld = 0; fld < fields; ++fld)
+            std::memcpy(h.f[kUx + fld].data() + n0, c.data + fld * c.stride, kShortCell * sizeof(float));
+        } else {
+          for (unsigned a = 0; a < 3; ++a) {
+            float* dst = h.f[kCi + a].data() + n0;
+            for (std::size_t m = 0; m < c.count; m += kCopy)
+              for (std::size_t q = 0; q < kCopy; ++q) dst[m + q] = cell[a];
+          }
+          for (unsigned fld = 0; fld < fields; ++fld) {
+            const float* src = c.data + fld * c.stride;
+            float* dst = h.f[kUx + fld].data() + n0;
+            for (std::size_t m = 0; m < c.count; m += kCopy) std::memcpy(dst + m, src + m, kCopy * sizeof(float));
+          }
         }
         h.n = n1;
       }
