@@ -14,7 +14,11 @@ endif()
 # Portable x86-64 baseline: no -march=native. Wider SIMD is chosen at run time
 # (GCC target_clones in the noise kernels; Embree dispatches on its own).
 # -ffp-contract=off: no silent FMA contraction, so every ISA path rounds alike.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+# -fno-semantic-interposition: position-independent code (for the Python module) would
+# otherwise let any exported function be replaced at load time, so GCC stopped inlining
+# them into their callers (Bsdf::toLocal became a call per BSDF evaluation). Nothing here
+# is meant to be interposed.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-semantic-interposition)
 
 option(GABORTRACE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GABORTRACE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
