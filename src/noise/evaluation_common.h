@@ -25,12 +25,18 @@ namespace gabor::detail {
 struct Sum8 {
   float p[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   void add(unsigned index, float v) { p[index & 7u] += v; }
-  // Adds v[0..n) as add(i, v[i]) would, eight lanes at a time.
+  // Adds v[0..n) as add(i, v[i]) would, eight lanes at a time. The partial sums stay in
+  // locals indexed by constants, so in registers: p itself may alias v, and kept in memory
+  // each block's add waited on the last block's store (~2.6 % of evaluateImpl on snake).
   void addAll(const float* v, std::size_t n) {
+    float a[8];
+    for (unsigned k = 0; k < 8; ++k) a[k] = p[k];
     std::size_t i = 0;
     for (; i + 8 <= n; i += 8)
-      for (unsigned k = 0; k < 8; ++k) p[k] += v[i + k];
-    for (unsigned k = 0; i < n; ++i, ++k) p[k] += v[i];
+      for (unsigned k = 0; k < 8; ++k) a[k] += v[i + k];
+    for (unsigned k = 0; k < 8; ++k)
+      if (i + k < n) a[k] += v[i + k];
+    for (unsigned k = 0; k < 8; ++k) p[k] = a[k];
   }
   float total() const { return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7])); }
 };
