@@ -48,8 +48,8 @@ struct CellSink {
 // 4x the cells fit in the arena and a rebuild reads a quarter of the lines.)
 constexpr std::size_t kChunk = 16;
 constexpr std::size_t kCopy = 4;
-// A cell of at most this many impulses is copied into neighbourhoods as this many floats
-// per field: reads run past a short field into the next one (or the arena's slack).
+// Neighbourhoods copy at least this many floats per field of every cell: reads run past a
+// shorter field into the next one (or the arena's slack).
 constexpr std::size_t kShortCell = 2 * kCopy;
 struct CellImpulses {
   const float* data;
@@ -258,30 +258,23 @@ const Neighbourhood& neighbourhood(uint64_t id, const int32_t lo[3], const int32
         const std::size_t n0 = h.n, n1 = n0 + c.count;
         if (h.f[0].size() < n1 + Neighbourhood::kPad)
           for (auto& v : h.f) v.resize(2 * (n1 + Neighbourhood::kPad), 0.0f);
-        // Groups of kCopy floats (one SSE move): the tail past n1 is overwritten by the next
-        // cell or is padding. (Whole 16-float chunks stored 4x what fine layers' cells of
-        // ~4 impulses hold: the rebuilds' main cost.)
+        // Every cell: kShortCell floats per field whatever its count, without a loop (a
+        // Poisson count's loop exits cost a mispredict per field, eleven per cell), then
+        // groups of kCopy floats (one SSE move) for the rest of the few longer cells. The
+        // tail past n1 is overwritten by the next cell or is padding. (Whole 16-float chunks
+        // stored 4x what fine layers' cells of ~4 impulses hold: the rebuilds' main cost.)
         const float cell[3] = {float(i), float(j), float(k)};
-        if (c.count <= kShortCell) {
-          // Most cells: kShortCell floats per field, whatever the count, without a loop. A
-          // Poisson count's loop exits cost a mispredict per field (eleven per cell).
-          for (unsigned a = 0; a < 3; ++a) {
-            float* dst = h.f[kCi + a].data() + n0;
-            for (std::size_t q = 0; q < kShortCell; ++q) dst[q] = cell[a];
-          }
-          for (unsigned fld = 0; fld < fields; ++fld)
-            std::memcpy(h.f[kUx + fld].data() + n0, c.data + fld * c.stride, kShortCell * sizeof(float));
-        } else {
-          for (unsigned a = 0; a < 3; ++a) {
-            float* dst = h.f[kCi + a].data() + n0;
-            for (std::size_t m = 0; m < c.count; m += kCopy)
-              for (std::size_t q = 0; q < kCopy; ++q) dst[m + q] = cell[a];
-          }
-          for (unsigned fld = 0; fld < fields; ++fld) {
-            const float* src = c.data + fld * c.stride;
-            float* dst = h.f[kUx + fld].data() + n0;
-            for (std::size_t m = 0; m < c.count; m += kCopy) std::memcpy(dst + m, src + m, kCopy * sizeof(float));
-          }
+        for (unsigned a = 0; a < 3; ++a) {
+          float* dst = h.f[kCi + a].data() + n0;
+          for (std::size_t q = 0; q < kShortCell; ++q) dst[q] = cell[a];
+          for (std::size_t m = kShortCell; m < c.count; m += kCopy)
+            for (std::size_t q = 0; q < kCopy; ++q) dst[m + q] = cell[a];
+        }
+        for (unsigned fld = 0; fld < fields; ++fld) {
+          const float* src = c.data + fld * c.stride;
+          float* dst = h.f[kUx + fld].data() + n0;
+          std::memcpy(dst, src, kShortCell * sizeof(float));
+          for (std::size_t m = kShortCell; m < c.count; m += kCopy) std::memcpy(dst + m, src + m, kCopy * sizeof(float));
         }
         h.n = n1;
       }
